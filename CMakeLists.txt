@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.22)
+project(rgbdlab VERSION 0.1.0 LANGUAGES C CXX)
+
+# a default build type only when none is given
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(RGBDLAB_WERROR "Treat warnings as errors" OFF)
+option(RGBDLAB_BUILD_TESTS "Build the GoogleTest tests" ON)
+option(RGBDLAB_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+set(RGBDLAB_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(Dependencies)
+include(CompilerOptions)
+
+add_subdirectory(core)
+# add_subdirectory(scenes)
+add_subdirectory(sim)
+add_subdirectory(slam)
+add_subdirectory(evaluation)
+add_subdirectory(apps)
+
+if(RGBDLAB_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

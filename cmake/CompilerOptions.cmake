@@ -1,0 +1,39 @@
+function(rgbdlab_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_compile_options(${target} PRIVATE
+    -Wall -Wextra -Wpedantic -Wno-sign-conversion
+    $<$<BOOL:${RGBDLAB_WERROR}>:-Werror>)
+  if(RGBDLAB_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${RGBDLAB_SANITIZE} -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=${RGBDLAB_SANITIZE})
+  endif()
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})   # "slam/icp.hpp"
+endfunction()
+
+# one library per module dir: rgbdlab_<name>, alias rgbdlab::<name>
+function(rgbdlab_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(rgbdlab_${name} STATIC ${ARG_SOURCES})
+  add_library(rgbdlab::${name} ALIAS rgbdlab_${name})
+  target_link_libraries(rgbdlab_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  rgbdlab_target_defaults(rgbdlab_${name})
+endfunction()
+
+# one gtest binary per <name>.cpp
+function(rgbdlab_add_test name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main GTest::gmock)
+  rgbdlab_target_defaults(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# one Google Benchmark binary per <name>.cpp
+function(rgbdlab_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  rgbdlab_target_defaults(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+endfunction()

@@ -1,0 +1,7 @@
+rgbdlab_add_library(core
+  SOURCES
+    types.cpp
+    config_io.cpp
+    io/file_io.cpp
+    io/trajectory_io.cpp
+  DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs Threads::Threads)

@@ -1,0 +1,171 @@
+#include "core/io/trajectory_io.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "core/io/file_io.hpp"
+
+namespace rgbdlab::io {
+
+bool ParseSecondsToNs(const std::string& text, TimestampNs* out) {
+  size_t i = 0;
+  bool negative = false;
+  if (i < text.size() && (text[i] == '-' || text[i] == '+')) negative = text[i++] == '-';
+  std::int64_t whole = 0;
+  std::int64_t frac = 0;
+  int frac_digits = 0;
+  bool any_digit = false;
+  for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) {
+    if (whole > 9'000'000'000) return false;  // beyond int64 nanoseconds
+    whole = whole * 10 + (text[i] - '0');
+    any_digit = true;
+  }
+  if (i < text.size() && text[i] == '.') {
+    for (++i; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) {
+      any_digit = true;
+      if (frac_digits < 9) {
+        frac = frac * 10 + (text[i] - '0');
+        ++frac_digits;
+      } else if (text[i] != '0') {
+        return false;  // finer than a nanosecond
+      }
+    }
+  }
+  if (!any_digit || i != text.size()) return false;
+  for (; frac_digits < 9; ++frac_digits) frac *= 10;
+  const std::int64_t ns = whole * 1'000'000'000 + frac;
+  *out = negative ? -ns : ns;
+  return true;
+}
+
+std::string FormatNsAsSeconds(TimestampNs ns) {
+  const bool negative = ns < 0;
+  const std::uint64_t abs_ns = negative ? static_cast<std::uint64_t>(-ns) : ns;
+  char buffer[48];
+  std::snprintf(buffer, sizeof(buffer), "%s%llu.%09llu", negative ? "-" : "",
+                static_cast<unsigned long long>(abs_ns / 1'000'000'000),
+                static_cast<unsigned long long>(abs_ns % 1'000'000'000));
+  std::string text(buffer);
+  // trim trailing zeros, keeping at least 6 decimals (the TUM convention)
+  const size_t dot = text.find('.');
+  while (text.size() > dot + 7 && text.back() == '0') text.pop_back();
+  return text;
+}
+
+namespace {
+
+[[noreturn]] void FailAt(const std::string& path, int line, const std::string& what) {
+  throw std::invalid_argument(path + ":" + std::to_string(line) + ": " + what);
+}
+
+// splits a line on whitespace (and commas, which some tools write)
+std::vector<std::string> Fields(const std::string& line) {
+  std::string cleaned = line;
+  for (char& c : cleaned) {
+    if (c == ',' || c == '\t' || c == '\r') c = ' ';
+  }
+  std::vector<std::string> fields;
+  std::istringstream in(cleaned);
+  for (std::string f; in >> f;) fields.push_back(f);
+  return fields;
+}
+
+double ParseFinite(const std::string& text, const std::string& path, int line) {
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0') FailAt(path, line, "'" + text + "' is not a number");
+  if (!std::isfinite(value)) FailAt(path, line, "non-finite value '" + text + "'");
+  return value;
+}
+
+template <typename OnLine>
+void ForEachDataLine(const std::string& path, OnLine on_line) {
+  const std::string text = ReadTextFile(path);
+  std::istringstream in(text);
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    on_line(Fields(line), number);
+  }
+}
+
+}  // namespace
+
+Trajectory ReadTumTrajectory(const std::string& path) {
+  Trajectory trajectory;
+  ForEachDataLine(path, [&](const std::vector<std::string>& f, int line) {
+    if (f.size() != 8) {
+      FailAt(path, line,
+             "expected 8 columns 'timestamp tx ty tz qx qy qz qw', got " +
+                 std::to_string(f.size()));
+    }
+    TimestampNs stamp_ns = 0;
+    if (!ParseSecondsToNs(f[0], &stamp_ns)) {
+      FailAt(path, line, "timestamp '" + f[0] + "' is not a decimal number of seconds");
+    }
+    double v[7];
+    for (int i = 0; i < 7; ++i) v[i] = ParseFinite(f[i + 1], path, line);
+    const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+    if (q.norm() < 1e-6) FailAt(path, line, "quaternion has zero length");
+    if (!trajectory.empty() && stamp_ns < trajectory.stamps_ns.back()) {
+      FailAt(path, line, "timestamps must not decrease (" + f[0] + " after " +
+                             FormatNsAsSeconds(trajectory.stamps_ns.back()) + ")");
+    }
+    Pose pose = Pose::Identity();
+    pose.linear() = q.normalized().toRotationMatrix();
+    pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    trajectory.Append(stamp_ns, pose);
+  });
+  if (trajectory.empty()) throw std::invalid_argument(path + ": no poses in trajectory file");
+  return trajectory;
+}
+
+Trajectory ReadKittiTrajectory(const std::string& path) {
+  Trajectory trajectory;
+  ForEachDataLine(path, [&](const std::vector<std::string>& f, int line) {
+    if (f.size() != 12) {
+      FailAt(path, line, "expected 12 numbers (3x4 row-major), got " + std::to_string(f.size()));
+    }
+    Eigen::Matrix<double, 3, 4> m;
+    for (int i = 0; i < 12; ++i) m(i / 4, i % 4) = ParseFinite(f[i], path, line);
+    Pose pose = Pose::Identity();
+    // re-orthonormalise the rotation, which KITTI prints with 6 to 9 digits
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m.leftCols<3>(),
+                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
+    pose.linear() = svd.matrixU() * svd.matrixV().transpose();
+    pose.translation() = m.col(3);
+    trajectory.Append(static_cast<TimestampNs>(trajectory.size()) * 1'000'000'000, pose);
+  });
+  if (trajectory.empty()) throw std::invalid_argument(path + ": no poses in trajectory file");
+  return trajectory;
+}
+
+std::string FormatTumTrajectory(const Trajectory& trajectory, const std::string& header) {
+  std::string out;
+  if (!header.empty()) out += "# " + header + "\n";
+  out += "# timestamp tx ty tz qx qy qz qw\n";
+  char buffer[256];
+  for (size_t i = 0; i < trajectory.size(); ++i) {
+    const Pose& T = trajectory.T_parent_body[i];
+    Eigen::Quaterniond q(T.linear());
+    if (q.w() < 0) q.coeffs() *= -1.0;
+    const Eigen::Vector3d t = T.translation();
+    std::snprintf(buffer, sizeof(buffer), " %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", t.x(), t.y(),
+                  t.z(), q.x(), q.y(), q.z(), q.w());
+    out += FormatNsAsSeconds(trajectory.stamps_ns[i]) + buffer;
+  }
+  return out;
+}
+
+void WriteTumTrajectory(const std::string& path,
+                        const Trajectory& trajectory,
+                        const std::string& header) {
+  WriteFileAtomic(path, FormatTumTrajectory(trajectory, header));
+}
+
+}  // namespace rgbdlab::io

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <string>
+
+#include "core/types.hpp"
+
+namespace rgbdlab::io {
+
+/// Reads a TUM trajectory: `timestamp tx ty tz qx qy qz qw` per line, seconds and metres, lines
+/// starting with '#' and blank lines ignored. Timestamps are parsed from their decimal text exactly
+/// to nanoseconds.
+/// @throws std::exception naming the file and line for a missing file, a line without 8 numbers,
+///         a non-finite value, a zero quaternion or timestamps that go backwards.
+Trajectory ReadTumTrajectory(const std::string& path);
+
+/// Reads a KITTI trajectory: 12 numbers per line (3x4 row-major [R|t]); pose i is stamped i
+/// seconds, as KITTI's poses carry no time. @throws std::exception naming file and line.
+Trajectory ReadKittiTrajectory(const std::string& path);
+
+/// Returns the text of a TUM trajectory (nanosecond stamps printed as seconds with 9 decimals,
+/// trimmed to 6 where exact; quaternions with qw >= 0).
+std::string FormatTumTrajectory(const Trajectory& trajectory, const std::string& header = "");
+
+/// Writes a TUM trajectory atomically (temporary file, then rename).
+void WriteTumTrajectory(const std::string& path,
+                        const Trajectory& trajectory,
+                        const std::string& header = "");
+
+/// Parses a decimal number of seconds ("1305031102.175304", "12", "-0.5") exactly to nanoseconds.
+/// @return false if the text is not a plain decimal or has more than 9 decimals of non-zero digits.
+bool ParseSecondsToNs(const std::string& text, TimestampNs* out);
+
+/// Formats nanoseconds as decimal seconds with at least 6 decimals (more where needed).
+std::string FormatNsAsSeconds(TimestampNs ns);
+
+}  // namespace rgbdlab::io

@@ -1,0 +1,1 @@
+rgbdlab_add_library(scenes SOURCES scene.cpp DEPS rgbdlab::core)

@@ -1,0 +1,1 @@
+# sim libraries: world (Embree), sensors (Kinect v1), robot (Bullet), simulator

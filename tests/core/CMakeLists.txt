@@ -1,0 +1,2 @@
+rgbdlab_add_test(config_io_test DEPS rgbdlab::core)
+rgbdlab_add_test(trajectory_io_test DEPS rgbdlab::core)

@@ -1,0 +1,67 @@
+#include "core/io/trajectory_io.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/io/file_io.hpp"
+
+namespace rgbdlab::io {
+namespace {
+
+std::string TempFile(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "rgbdlab_trajectory_io_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  WriteFileAtomic(path, text);
+  return path;
+}
+
+TEST(ParseSecondsToNs, IsExactForTumStamps) {
+  TimestampNs ns = 0;
+  ASSERT_TRUE(ParseSecondsToNs("1305031102.175304", &ns));
+  EXPECT_EQ(ns, 1305031102175304000);
+  ASSERT_TRUE(ParseSecondsToNs("-0.5", &ns));
+  EXPECT_EQ(ns, -500000000);
+  EXPECT_FALSE(ParseSecondsToNs("1e3", &ns));
+  EXPECT_FALSE(ParseSecondsToNs("abc", &ns));
+  EXPECT_EQ(FormatNsAsSeconds(1305031102175304000), "1305031102.175304");
+  EXPECT_EQ(FormatNsAsSeconds(33333333), "0.033333333");
+}
+
+TEST(TumTrajectory, RoundTripKeepsStampsAndPoses) {
+  Trajectory t;
+  for (int i = 0; i < 5; ++i) {
+    const Pose pose = Eigen::Translation3d(0.1 * i, -0.2, 1.0) *
+                      Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d::UnitZ());
+    t.Append(1'000'000'000LL * i + 33'333'333LL, pose);
+  }
+  const std::string path = TempFile("roundtrip.txt", FormatTumTrajectory(t, "test"));
+  const Trajectory read = ReadTumTrajectory(path);
+  ASSERT_EQ(read.size(), t.size());
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(read.stamps_ns[i], t.stamps_ns[i]);
+    EXPECT_TRUE(read.T_parent_body[i].isApprox(t.T_parent_body[i], 1e-8));
+  }
+}
+
+TEST(TumTrajectory, MalformedLinesNameFileAndLine) {
+  const std::string seven = TempFile("seven.txt", "# header\n1.0 0 0 0 0 0 1\n");
+  EXPECT_THAT([&] { ReadTumTrajectory(seven); },
+              testing::ThrowsMessage<std::invalid_argument>(
+                  testing::AllOf(testing::HasSubstr("seven.txt:2"), testing::HasSubstr("8 columns"))));
+  const std::string nan = TempFile("nan.txt", "1.0 0 nan 0 0 0 0 1\n");
+  EXPECT_THAT([&] { ReadTumTrajectory(nan); },
+              testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("nan.txt:1")));
+  const std::string unsorted = TempFile("unsorted.txt", "2.0 0 0 0 0 0 0 1\n1.0 0 0 0 0 0 0 1\n");
+  EXPECT_THAT([&] { ReadTumTrajectory(unsorted); },
+              testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("unsorted.txt:2")));
+  const std::string empty = TempFile("empty.txt", "# nothing\n");
+  EXPECT_THROW(ReadTumTrajectory(empty), std::invalid_argument);
+  EXPECT_THROW(ReadTumTrajectory("/nonexistent/traj.txt"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace rgbdlab::io
