@@ -1,0 +1,15 @@
+#pragma once
+
+/// The subcommands of `rgbdlab`, one file each. Each takes its arguments without the program and
+/// subcommand names and returns the process exit code; errors propagate as exceptions to main().
+
+#include <string>
+#include <vector>
+
+namespace rgbdlab::apps {
+
+using CommandArgs = std::vector<std::string>;
+
+int SimulateMain(const CommandArgs& args);
+
+}  // namespace rgbdlab::apps

@@ -1,0 +1,52 @@
+// rgbdlab: simulation-and-evaluation harness for RGB-D SLAM. One binary, one subcommand per file.
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "apps/commands.hpp"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*main)(const rgbdlab::apps::CommandArgs&);
+};
+
+constexpr Command kCommands[] = {
+    {"simulate", "run a scenario and write a TUM dataset folder with truth", rgbdlab::apps::SimulateMain},
+};
+
+void PrintUsage(std::FILE* out) {
+  std::fprintf(out, "usage: rgbdlab COMMAND [ARGS...]   (rgbdlab COMMAND --help for details)\n\n");
+  std::fprintf(out, "commands:\n");
+  for (const Command& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage(stderr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "-h" || name == "--help" || name == "help") {
+    PrintUsage(stdout);
+    return 0;
+  }
+  for (const Command& c : kCommands) {
+    if (name != c.name) continue;
+    try {
+      return c.main(rgbdlab::apps::CommandArgs(argv + 2, argv + argc));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rgbdlab %s: error: %s\n", c.name, e.what());
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "rgbdlab: unknown command '%s'\n", name.c_str());
+  PrintUsage(stderr);
+  return 2;
+}

@@ -1,0 +1,1 @@
+# one Google Benchmark binary per file: rgbdlab_add_benchmark(NAME DEPS ...)
