@@ -4,4 +4,7 @@ rgbdlab_add_library(core
     config_io.cpp
     io/file_io.cpp
     io/trajectory_io.cpp
-  DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs Threads::Threads)
+    io/ply_io.cpp
+    io/image_io.cpp
+    io/dataset.cpp
+  DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_imgproc Threads::Threads)

@@ -1,0 +1,115 @@
+#pragma once
+
+/// The dataset folder of INTERFACE.md: a TUM RGB-D sequence plus truth.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/io/frame_source.hpp"
+#include "core/types.hpp"
+
+namespace rgbdlab::io {
+
+/// calibration.yaml: the cameras of a dataset.
+struct DatasetCalibration {
+  /// Intrinsics of the IR (depth) camera.
+  CameraIntrinsics ir_intrinsics{640, 480, 594.21, 591.04, 339.31, 242.74};
+  /// Intrinsics of the RGB camera.
+  CameraIntrinsics rgb_intrinsics{640, 480, 529.22, 525.56, 328.94, 267.48};
+  double depth_scale = 5000.0;   ///< PNG value per metre (TUM). @pre > 0.
+  bool depth_registered = true;  ///< Depth PNGs re-projected into the RGB camera (TUM default).
+  Pose T_rgb_ir = Pose::Identity();       ///< Takes IR-camera points into the RGB camera.
+  Pose T_base_camera = Pose::Identity();  ///< Pose of the depth PNGs' camera on the body.
+
+  /// Intrinsics of the camera that the depth PNGs are expressed in.
+  const CameraIntrinsics& depth_intrinsics() const {
+    return depth_registered ? rgb_intrinsics : ir_intrinsics;
+  }
+  /// The calibration TUM publishes for its sequences when a folder has no calibration.yaml:
+  /// registered depth at fx = fy = 525, cx 319.5, cy 239.5.
+  static DatasetCalibration TumDefault();
+
+  std::optional<std::string> Validate() const;
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(RGBDLAB_NVP(ir_intrinsics));
+    a->Visit(RGBDLAB_NVP(rgb_intrinsics));
+    a->Visit(RGBDLAB_NVP(depth_scale));
+    a->Visit(RGBDLAB_NVP(depth_registered));
+    a->Visit(RGBDLAB_NVP(T_rgb_ir));
+    a->Visit(RGBDLAB_NVP(T_base_camera));
+  }
+};
+
+/// Writes a dataset folder. Everything goes to a staging folder beside `path`, which replaces
+/// `path` only in Finish(): a run that fails halfway leaves an existing dataset untouched.
+class DatasetWriter {
+ public:
+  /// @throws std::exception if the staging folder cannot be created.
+  DatasetWriter(std::string path, DatasetCalibration calibration);
+  ~DatasetWriter();  ///< Removes the staging folder unless Finish() ran.
+  DatasetWriter(const DatasetWriter&) = delete;
+  DatasetWriter& operator=(const DatasetWriter&) = delete;
+
+  /// Writes the frame's PNGs (and truth images when present) and records its poses.
+  void Write(const Frame& frame);
+  /// Writes a file at `relative_path` inside the dataset (scene.ply, objects.yaml, ...).
+  void WriteFile(const std::string& relative_path, const std::string& bytes);
+  void WriteFile(const std::string& relative_path, const std::vector<unsigned char>& bytes);
+  /// Writes the text files (rgb.txt, depth.txt, trajectories, calibration.yaml) and moves the
+  /// folder into place.
+  void Finish();
+
+  const std::string& path() const { return path_; }
+  const std::string& staging_path() const { return staging_; }
+  std::size_t frames_written() const { return rgb_lines_.size(); }
+
+ private:
+  std::string path_;
+  std::string staging_;
+  DatasetCalibration calibration_;
+  bool finished_ = false;
+  std::vector<std::string> rgb_lines_;
+  std::vector<std::string> depth_lines_;
+  Trajectory truth_camera_;
+  Trajectory truth_base_;
+  Trajectory odometry_;
+  Trajectory localizer_;
+};
+
+/// One entry of rgb.txt / depth.txt.
+struct ImageEntry {
+  TimestampNs stamp_ns = 0;
+  std::string file;  ///< Relative to the dataset folder.
+};
+
+/// Reads "timestamp filename" lines. @throws std::exception naming file and line.
+std::vector<ImageEntry> ReadImageList(const std::string& path);
+
+/// Reads a dataset folder (simulated, or a real TUM RGB-D sequence) as a stream of SensorFrames:
+/// one per depth image, paired with the RGB image nearest in time (within 0.02 s, TUM's
+/// associate.py) and the odometry and localizer poses nearest in time when those files exist.
+class DatasetReader final : public FrameSource {
+ public:
+  /// @throws std::exception naming the file if rgb.txt / depth.txt are missing or malformed.
+  explicit DatasetReader(std::string folder);
+
+  std::optional<SensorFrame> Next() override;
+  std::size_t size_hint() const override { return depth_.size(); }
+
+  const DatasetCalibration& calibration() const { return calibration_; }
+  const std::string& folder() const { return folder_; }
+
+ private:
+  std::string folder_;
+  DatasetCalibration calibration_;
+  std::vector<ImageEntry> depth_;
+  std::vector<ImageEntry> rgb_;
+  std::vector<TimestampNs> rgb_stamps_;  ///< Of rgb_, for association.
+  Trajectory odometry_;
+  Trajectory localizer_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace rgbdlab::io
