@@ -1,0 +1,80 @@
+#include "apps/preview.hpp"
+
+#include <cstdio>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/io/file_io.hpp"
+#include "core/io/trajectory_io.hpp"
+
+namespace rgbdlab::apps {
+namespace {
+
+cv::Mat RgbTile(const RgbImage& rgb) {
+  cv::Mat image(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+cv::Mat DepthTile(const DepthImage& depth, double max_depth_m) {
+  cv::Mat scaled(depth.height, depth.width, CV_8UC1);
+  cv::Mat invalid(depth.height, depth.width, CV_8UC1);
+  for (int v = 0; v < depth.height; ++v) {
+    for (int u = 0; u < depth.width; ++u) {
+      const double z = depth.at(u, v);
+      const double f = std::clamp((z - 0.5) / (max_depth_m - 0.5), 0.0, 1.0);
+      scaled.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(255.0 * f);
+      invalid.at<std::uint8_t>(v, u) = z > 0 ? 0 : 255;
+    }
+  }
+  cv::Mat colored;
+  cv::applyColorMap(scaled, colored, cv::COLORMAP_TURBO);
+  colored.setTo(cv::Scalar(0, 0, 0), invalid);
+  return colored;
+}
+
+cv::Mat LabelTile(const LabelImage& labels, int width, int height) {
+  cv::Mat out(height, width, CV_8UC3, cv::Scalar(0, 0, 0));
+  if (labels.ids.empty()) return out;
+  for (int v = 0; v < labels.height; ++v) {
+    for (int u = 0; u < labels.width; ++u) {
+      const std::uint32_t id = labels.ids[static_cast<size_t>(v) * labels.width + u];
+      if (id == 0) continue;
+      // a fixed, well-spread colour per id
+      const std::uint32_t h = id * 2654435761u;
+      out.at<cv::Vec3b>(v, u) = cv::Vec3b(64 + (h & 0xBF), 64 + ((h >> 8) & 0xBF), 64 + ((h >> 16) & 0xBF));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void WritePreview(const std::string& path, const std::vector<Frame>& frames, double max_depth_m) {
+  std::vector<cv::Mat> rows;
+  for (const Frame& f : frames) {
+    const int w = f.sensors.depth.width;
+    const int h = f.sensors.depth.height;
+    std::vector<cv::Mat> tiles = {RgbTile(f.sensors.rgb), DepthTile(f.sensors.depth, max_depth_m),
+                                  LabelTile(f.truth.labels, w, h)};
+    for (cv::Mat& t : tiles) cv::resize(t, t, cv::Size(w / 2, h / 2), 0, 0, cv::INTER_AREA);
+    const std::string caption = "frame " + std::to_string(f.sensors.index) +
+                                "  t = " + io::FormatNsAsSeconds(f.sensors.stamp_ns) + " s";
+    cv::putText(tiles[0], caption, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1);
+    cv::putText(tiles[1], "depth", {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1);
+    cv::putText(tiles[2], "object ids", {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1);
+    cv::Mat row;
+    cv::hconcat(tiles, row);
+    rows.push_back(row);
+  }
+  if (rows.empty()) return;
+  cv::Mat sheet;
+  cv::vconcat(rows, sheet);
+  std::vector<unsigned char> bytes;
+  cv::imencode(".png", sheet, bytes);
+  io::WriteFileAtomic(path, bytes);
+}
+
+}  // namespace rgbdlab::apps

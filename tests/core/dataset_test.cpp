@@ -1,0 +1,135 @@
+#include "core/io/dataset.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/io/file_io.hpp"
+#include "core/io/image_io.hpp"
+
+namespace rgbdlab::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "rgbdlab_dataset_test" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+Frame MakeFrame(int i) {
+  Frame f;
+  f.sensors.index = static_cast<std::uint64_t>(i);
+  f.sensors.stamp_ns = 1'000'000'000LL + i * 33'333'333LL;
+  f.sensors.intrinsics = {4, 3, 2.0, 2.0, 2.0, 1.5};
+  f.sensors.depth = {4, 3, std::vector<float>(12, 0.0f)};
+  for (int k = 0; k < 12; ++k) f.sensors.depth.depth_m[k] = 0.5f + 0.001f * (k + i);
+  f.sensors.depth.depth_m[5] = 0.0f;  // no measurement
+  f.sensors.rgb = {4, 3, std::vector<std::uint8_t>(36)};
+  for (int k = 0; k < 36; ++k) f.sensors.rgb.rgb[k] = static_cast<std::uint8_t>(7 * k + i);
+  f.sensors.T_odom_body = Pose(Eigen::Translation3d(0.1 * i, 0, 0));
+  f.truth.T_world_camera = Pose(Eigen::Translation3d(0.1 * i, 0.5, 1.0));
+  f.truth.T_world_body = Pose(Eigen::Translation3d(0.1 * i, 0.5, 0.0));
+  f.truth.depth = f.sensors.depth;
+  f.truth.labels = {4, 3, std::vector<std::uint16_t>(12, static_cast<std::uint16_t>(3 + i))};
+  return f;
+}
+
+DatasetCalibration SmallCalibration() {
+  DatasetCalibration c;
+  c.rgb_intrinsics = {4, 3, 2.0, 2.0, 2.0, 1.5};
+  c.ir_intrinsics = c.rgb_intrinsics;
+  return c;
+}
+
+TEST(Dataset, WriteThenReadGivesTheSameSensorFrames) {
+  const fs::path dir = TempDir("roundtrip");
+  {
+    DatasetWriter writer(dir.string(), SmallCalibration());
+    for (int i = 0; i < 3; ++i) writer.Write(MakeFrame(i));
+    writer.Finish();
+  }
+  for (const char* f : {"rgb.txt", "depth.txt", "groundtruth.txt", "groundtruth_base.txt",
+                        "odometry.txt", "calibration.yaml"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  DatasetReader reader(dir.string());
+  ASSERT_EQ(reader.size_hint(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    const auto frame = reader.Next();
+    ASSERT_TRUE(frame.has_value());
+    const Frame expected = MakeFrame(i);
+    EXPECT_EQ(frame->stamp_ns, expected.sensors.stamp_ns);
+    EXPECT_EQ(frame->rgb.rgb, expected.sensors.rgb.rgb);
+    for (int k = 0; k < 12; ++k) {
+      // TUM depth PNGs hold 1/5000 m steps
+      EXPECT_NEAR(frame->depth.depth_m[k], expected.sensors.depth.depth_m[k], 1e-4);
+    }
+    EXPECT_EQ(frame->depth.depth_m[5], 0.0f);
+    ASSERT_TRUE(frame->T_odom_body.has_value());
+    EXPECT_TRUE(frame->T_odom_body->isApprox(*expected.sensors.T_odom_body, 1e-9));
+    EXPECT_FALSE(frame->T_map_body_localizer.has_value());
+  }
+  EXPECT_FALSE(reader.Next().has_value());
+  const LabelImage labels = ReadLabelPng((dir / "truth/labels/1.033333333.png").string());
+  EXPECT_EQ(labels.ids[0], 4);
+}
+
+TEST(Dataset, AFailedRunLeavesTheOldDatasetUntouched) {
+  const fs::path dir = TempDir("untouched");
+  {
+    DatasetWriter writer(dir.string(), SmallCalibration());
+    writer.Write(MakeFrame(0));
+    writer.Finish();
+  }
+  const std::string before = ReadTextFile((dir / "depth.txt").string());
+  {
+    DatasetWriter writer(dir.string(), SmallCalibration());
+    writer.Write(MakeFrame(0));
+    writer.Write(MakeFrame(1));
+    // destroyed without Finish(), as when a run throws
+  }
+  EXPECT_EQ(ReadTextFile((dir / "depth.txt").string()), before);
+  for (const auto& entry : fs::directory_iterator(dir.parent_path())) {
+    EXPECT_THAT(entry.path().string(), testing::Not(testing::HasSubstr(".partial")));
+  }
+}
+
+TEST(Dataset, BadFilesAreErrorsNamingTheFile) {
+  const fs::path dir = TempDir("bad");
+  {
+    DatasetWriter writer(dir.string(), SmallCalibration());
+    writer.Write(MakeFrame(0));
+    writer.Finish();
+  }
+  // a truncated depth PNG
+  const std::string png = (dir / "depth/1.000000.png").string();
+  const std::string bytes = ReadTextFile(png);
+  WriteFileAtomic(png, bytes.substr(0, bytes.size() / 2));
+  DatasetReader reader(dir.string());
+  EXPECT_THAT([&] { reader.Next(); },
+              testing::ThrowsMessage<std::runtime_error>(testing::HasSubstr("1.000000.png")));
+  // a malformed list line
+  WriteFileAtomic((dir / "depth.txt").string(), "# x\n1.0\n");
+  EXPECT_THAT([&] { DatasetReader again(dir.string()); },
+              testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("depth.txt:2")));
+  EXPECT_THROW(DatasetReader("/nonexistent/dataset"), std::runtime_error);
+}
+
+TEST(Dataset, FolderWithoutCalibrationUsesTumDefaults) {
+  const fs::path dir = TempDir("tum");
+  {
+    DatasetWriter writer(dir.string(), SmallCalibration());
+    writer.Write(MakeFrame(0));
+    writer.Finish();
+  }
+  fs::remove(dir / "calibration.yaml");
+  DatasetReader reader(dir.string());
+  EXPECT_DOUBLE_EQ(reader.calibration().depth_intrinsics().fx, 525.0);
+}
+
+}  // namespace
+}  // namespace rgbdlab::io
