@@ -1,4 +1,6 @@
 add_subdirectory(core)
+add_subdirectory(simulator)
+add_subdirectory(evaluation)
 if(RGBDLAB_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
 endif()

@@ -1,0 +1,1 @@
+rgbdlab_add_test(rigs_test DEPS rgbdlab::sim_rigs)
