@@ -1,1 +1,2 @@
 # evaluation libraries
+add_subdirectory(metrics)

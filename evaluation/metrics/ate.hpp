@@ -1,0 +1,72 @@
+#pragma once
+
+/// Absolute trajectory error exactly as the TUM RGB-D benchmark's evaluate_ate.py computes it
+/// (and evaluate_ate_scale.py for the Sim(3) variant): greedy association of stamps, Horn's
+/// closed-form alignment of the matched positions, translational errors.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/nvp.hpp"
+#include "core/types.hpp"
+#include "evaluation/metrics/error_stats.hpp"
+
+namespace rgbdlab::eval {
+
+/// Parameters of ComputeAte().
+struct AteConfig {
+  /// Largest stamp difference |t_gt - (t_est + offset_s)| of a pair, exclusive [s]
+  /// (evaluate_ate.py --max_difference). @pre > 0.
+  double max_difference_s = 0.02;
+  /// Time offset added to the estimate's stamps [s] (evaluate_ate.py --offset). @pre finite.
+  double offset_s = 0.0;
+  /// How the estimate is aligned to the truth before errors are taken: "se3" (Horn, rotation and
+  /// translation), "sim3" (also a scale, evaluate_ate_scale.py) or "none". @pre one of these.
+  std::string alignment = "se3";
+
+  /// Returns a message naming the first violated precondition, or std::nullopt if valid.
+  std::optional<std::string> Validate() const;
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(RGBDLAB_NVP(max_difference_s));
+    a->Visit(RGBDLAB_NVP(offset_s));
+    a->Visit(RGBDLAB_NVP(alignment));
+  }
+};
+
+/// What ComputeAte() found. When fewer than two pose pairs match, `message` says so, `error_m`
+/// holds NaNs and `error_m.n` the number of pairs.
+struct AteResult {
+  ErrorStats error_m;                   ///< Statistics of the translational errors [m].
+  std::string alignment;                ///< The AteConfig::alignment used.
+  Pose T_world_map = Pose::Identity();  ///< Rotation and translation of the alignment.
+  double scale = 1.0;  ///< Scale of the alignment (1 unless "sim3"): p_world = s R p_map + t.
+  std::vector<TimestampNs> gt_stamps_ns;   ///< Matched truth stamps, in increasing order.
+  std::vector<TimestampNs> est_stamps_ns;  ///< The estimate stamp paired with each.
+  std::vector<double> errors_m;            ///< Translational error of each pair [m].
+  std::string message;  ///< Empty on success, otherwise why nothing could be computed.
+
+  int pairs() const { return static_cast<int>(errors_m.size()); }
+  bool ok() const { return message.empty(); }
+};
+
+/// One associated pose pair: indices into the truth and the estimate.
+struct PosePair {
+  size_t gt = 0;
+  size_t est = 0;
+};
+
+/// Associates stamps as associate.py does: all pairs with |t_gt - (t_est + offset_s)| <
+/// max_difference_s, taken greedily in order of increasing difference when neither stamp is used
+/// yet, returned in increasing truth stamp. Differences are computed in float64 seconds, as the
+/// script computes them. @throws std::exception for an invalid config or decreasing stamps.
+std::vector<PosePair> AssociateTum(const Trajectory& gt,
+                                   const Trajectory& est,
+                                   const AteConfig& config = {});
+
+/// Computes the ATE of `est` (any parent frame) against `gt`.
+/// @throws std::exception for an invalid config or malformed trajectories (decreasing stamps).
+AteResult ComputeAte(const Trajectory& gt, const Trajectory& est, const AteConfig& config = {});
+
+}  // namespace rgbdlab::eval

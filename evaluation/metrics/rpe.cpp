@@ -1,0 +1,142 @@
+#include "evaluation/metrics/rpe.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "evaluation/metrics/script_stamps.hpp"
+
+namespace rgbdlab::eval {
+
+std::optional<std::string> RpeConfig::Validate() const {
+  if (!(delta > 0.0) || !std::isfinite(delta)) return "RpeConfig::delta must be > 0 and finite";
+  if (delta_unit != "s" && delta_unit != "f") {
+    return "RpeConfig::delta_unit must be s or f, got '" + delta_unit + "'";
+  }
+  if (!std::isfinite(offset_s)) return "RpeConfig::offset_s must be finite";
+  return std::nullopt;
+}
+
+namespace {
+
+// evaluate_rpe.py's find_closest_index: a bisection that remembers the closest value it visited
+size_t FindClosestIndex(const std::vector<double>& values, double t) {
+  size_t beginning = 0;
+  double difference = std::abs(values[0] - t);
+  size_t best = 0;
+  size_t end = values.size();
+  while (beginning < end) {
+    const size_t middle = (end + beginning) / 2;
+    if (std::abs(values[middle] - t) < difference) {
+      difference = std::abs(values[middle] - t);
+      best = middle;
+    }
+    if (t == values[middle]) return middle;
+    if (values[middle] > t) {
+      end = middle;
+    } else {
+      beginning = middle + 1;
+    }
+  }
+  return best;
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t mid = values.size() / 2;
+  return values.size() % 2 == 1 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
+}
+
+RpeResult Failed(RpeResult result, std::string message) {
+  result.trans_m = ComputeErrorStats({});
+  result.rot_deg = ComputeErrorStats({});
+  result.trans_m.n = result.rot_deg.n = result.pairs();
+  result.message = std::move(message);
+  return result;
+}
+
+}  // namespace
+
+RpeResult ComputeRpe(const Trajectory& gt, const Trajectory& est, const RpeConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  const ScriptStamps gt_stamps = MakeScriptStamps(gt, "ground truth");
+  const ScriptStamps est_stamps = MakeScriptStamps(est, "estimate");
+  const std::vector<double>& stamps_gt = gt_stamps.seconds;
+  const std::vector<double>& stamps_est = est_stamps.seconds;
+  const double offset = config.offset_s;
+  RpeResult result;
+  if (stamps_gt.size() < 2 || stamps_est.size() < 2) {
+    return Failed(result, "both trajectories need at least 2 poses");
+  }
+
+  // the script's overlap check: estimate stamps that are the round trip of some truth stamp
+  std::vector<size_t> returned;
+  for (const double t_est : stamps_est) {
+    const double t_gt = stamps_gt[FindClosestIndex(stamps_gt, t_est + offset)];
+    const size_t back = FindClosestIndex(stamps_est, t_gt - offset);
+    if (std::find(returned.begin(), returned.end(), back) == returned.end()) {
+      returned.push_back(back);
+      if (returned.size() >= 2) break;
+    }
+  }
+  if (returned.size() < 2) {
+    return Failed(result, "the timestamps of truth and estimate overlap in fewer than 2 poses");
+  }
+
+  // pairs (i, j) a fixed delta apart in estimate time or frames
+  const size_t n = stamps_est.size();
+  std::vector<double> index_est(n);
+  for (size_t i = 0; i < n; ++i) {
+    index_est[i] = config.delta_unit == "s" ? stamps_est[i] : static_cast<double>(i);
+  }
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = FindClosestIndex(index_est, index_est[i] + config.delta);
+    if (j != n - 1) pairs.emplace_back(i, j);  // the script drops pairs that end at the last pose
+  }
+
+  // truth stamps farther than twice the median truth interval do not count as matches
+  std::vector<double> intervals(stamps_gt.size() - 1);
+  for (size_t k = 0; k + 1 < stamps_gt.size(); ++k) {
+    intervals[k] = stamps_gt[k + 1] - stamps_gt[k];
+  }
+  const double gt_max_time_difference = 2.0 * Median(intervals);
+
+  // relative pose error of each pair
+  for (const auto& [i, j] : pairs) {
+    const double stamp_est_0 = stamps_est[i];
+    const double stamp_est_1 = stamps_est[j];
+    const size_t k0 = FindClosestIndex(stamps_gt, stamp_est_0 + offset);
+    const size_t k1 = FindClosestIndex(stamps_gt, stamp_est_1 + offset);
+    if (std::abs(stamps_gt[k0] - (stamp_est_0 + offset)) > gt_max_time_difference ||
+        std::abs(stamps_gt[k1] - (stamp_est_1 + offset)) > gt_max_time_difference) {
+      continue;
+    }
+    const Pose& P_i = est.T_parent_body[est_stamps.index[i]];
+    const Pose& P_j = est.T_parent_body[est_stamps.index[j]];
+    const Pose& Q_i = gt.T_parent_body[gt_stamps.index[k0]];
+    const Pose& Q_j = gt.T_parent_body[gt_stamps.index[k1]];
+    // ominus(a, b) = a^-1 b; error44 = ominus(ominus(P_j, P_i), ominus(Q_j, Q_i))
+    const Pose E = (P_j.inverse() * P_i).inverse() * (Q_j.inverse() * Q_i);
+    const double cos_angle = std::clamp((E.linear().trace() - 1.0) / 2.0, -1.0, 1.0);
+    result.est_stamps_ns_0.push_back(est.stamps_ns[est_stamps.index[i]]);
+    result.est_stamps_ns_1.push_back(est.stamps_ns[est_stamps.index[j]]);
+    result.trans_errors_m.push_back(E.translation().norm());
+    result.rot_errors_deg.push_back(std::acos(cos_angle));  // radians until the stats are taken
+  }
+  if (result.pairs() < 2) {
+    return Failed(result,
+                  "fewer than 2 pose pairs " + std::to_string(config.delta) + config.delta_unit +
+                      " apart have matching truth poses");
+  }
+
+  // statistics; the script converts the rotation statistics to degrees at the end
+  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+  result.trans_m = ComputeErrorStats(result.trans_errors_m);
+  result.rot_deg = ScaleErrorStats(ComputeErrorStats(result.rot_errors_deg), kDegPerRad);
+  for (double& e : result.rot_errors_deg) e *= kDegPerRad;
+  return result;
+}
+
+}  // namespace rgbdlab::eval

@@ -1,0 +1,231 @@
+#include "evaluation/metrics/ate.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/config_io.hpp"
+#include "core/io/trajectory_io.hpp"
+#include "tests/evaluation/eval_ref.hpp"
+
+namespace rgbdlab::eval {
+namespace {
+
+using testing::MatchesPrinted;
+
+constexpr int kPrintedDecimals = 6;  // expected.json rounds like the scripts' "%f"
+
+nlohmann::json LoadExpected(const std::string& dir) {
+  std::ifstream in(dir + "/expected.json");
+  return nlohmann::json::parse(in);
+}
+
+// checks every statistic that `expected` lists against `stats`, to the printed digits
+void ExpectStatsMatch(const ErrorStats& stats, const nlohmann::json& expected) {
+  EXPECT_EQ(stats.n, expected.at("n").get<int>());
+  EXPECT_TRUE(MatchesPrinted(stats.rmse, expected.at("rmse"), kPrintedDecimals)) << "rmse";
+  EXPECT_TRUE(MatchesPrinted(stats.mean, expected.at("mean"), kPrintedDecimals)) << "mean";
+  EXPECT_TRUE(MatchesPrinted(stats.median, expected.at("median"), kPrintedDecimals)) << "median";
+  EXPECT_TRUE(MatchesPrinted(stats.std, expected.at("std"), kPrintedDecimals)) << "std";
+  EXPECT_TRUE(MatchesPrinted(stats.min, expected.at("min"), kPrintedDecimals)) << "min";
+  EXPECT_TRUE(MatchesPrinted(stats.max, expected.at("max"), kPrintedDecimals)) << "max";
+  EXPECT_TRUE(MatchesPrinted(stats.sse, expected.at("sse"), kPrintedDecimals)) << "sse";
+}
+
+Trajectory MakeWigglyTrajectory(int n) {
+  Trajectory t;
+  for (int i = 0; i < n; ++i) {
+    const double s = 0.05 * i;
+    const Pose pose = Eigen::Translation3d(std::cos(s), std::sin(2 * s), 0.1 * s) *
+                      Eigen::AngleAxisd(0.3 * s, Eigen::Vector3d(0.2, 0.3, 1.0).normalized());
+    t.Append(1'000'000'000LL + 33'333'333LL * i, pose);
+  }
+  return t;
+}
+
+Trajectory Transformed(const Trajectory& t, const Pose& T_map_world, double scale = 1.0) {
+  Trajectory out;
+  out.parent_frame = "map";
+  for (size_t i = 0; i < t.size(); ++i) {
+    Pose p = T_map_world * t.T_parent_body[i];
+    p.translation() = scale * p.translation();
+    out.Append(t.stamps_ns[i], p);
+  }
+  return out;
+}
+
+TEST(AteConfig, DefaultsAreValid) {
+  EXPECT_EQ(AteConfig{}.Validate(), std::nullopt);
+}
+
+TEST(AteConfig, RejectsInvalid) {
+  AteConfig c;
+  c.max_difference_s = 0.0;
+  EXPECT_NE(c.Validate(), std::nullopt);
+  c = {};
+  c.offset_s = std::nan("");
+  EXPECT_NE(c.Validate(), std::nullopt);
+  c = {};
+  c.alignment = "affine";
+  ASSERT_NE(c.Validate(), std::nullopt);
+  EXPECT_NE(c.Validate()->find("AteConfig::alignment"), std::string::npos);
+  EXPECT_THROW(ComputeAte(MakeWigglyTrajectory(5), MakeWigglyTrajectory(5), c),
+               std::invalid_argument);
+}
+
+TEST(AteConfig, YamlRoundTrip) {
+  AteConfig c;
+  c.max_difference_s = 0.01;
+  c.offset_s = -0.25;
+  c.alignment = "sim3";
+  AteConfig read;
+  ReadConfig(ParseYaml(SaveYaml(c), "test"), "test", &read);
+  EXPECT_EQ(read.max_difference_s, c.max_difference_s);
+  EXPECT_EQ(read.offset_s, c.offset_s);
+  EXPECT_EQ(read.alignment, c.alignment);
+}
+
+TEST(Ate, RigidlyMovedCopyHasZeroError) {
+  const Trajectory gt = MakeWigglyTrajectory(200);
+  const Pose T_map_world = Eigen::Translation3d(3.0, -1.0, 0.5) *
+                           Eigen::AngleAxisd(1.2, Eigen::Vector3d(1, -2, 0.5).normalized());
+  const AteResult ate = ComputeAte(gt, Transformed(gt, T_map_world));
+  ASSERT_TRUE(ate.ok()) << ate.message;
+  EXPECT_EQ(ate.pairs(), 200);
+  EXPECT_LT(ate.error_m.rmse, 1e-9);
+  EXPECT_LT(ate.error_m.max, 1e-9);
+  EXPECT_TRUE(ate.T_world_map.isApprox(T_map_world.inverse(), 1e-9));
+  EXPECT_DOUBLE_EQ(ate.scale, 1.0);
+}
+
+TEST(Ate, Sim3RecoversScaleOfScaledCopy) {
+  const Trajectory gt = MakeWigglyTrajectory(200);
+  const Pose T_map_world =
+      Eigen::Translation3d(0.5, 2.0, -1.0) * Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitZ());
+  const Trajectory est = Transformed(gt, T_map_world, 2.5);
+  AteConfig config;
+  config.alignment = "sim3";
+  const AteResult ate = ComputeAte(gt, est, config);
+  ASSERT_TRUE(ate.ok());
+  EXPECT_NEAR(ate.scale, 1.0 / 2.5, 1e-12);
+  EXPECT_LT(ate.error_m.rmse, 1e-9);
+  // se3 cannot undo the scale
+  EXPECT_GT(ComputeAte(gt, est).error_m.rmse, 0.1);
+}
+
+TEST(Ate, KnownIsotropicNoiseGivesKnownRmse) {
+  // positions jittered by N(0, sigma^2) per axis: the RMSE is sigma * sqrt(3), less what the
+  // alignment's 6 degrees of freedom absorb
+  constexpr double kSigmaM = 0.01;
+  constexpr int kPoses = 20000;
+  const Trajectory gt = MakeWigglyTrajectory(kPoses);
+  Trajectory est = gt;
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> noise(0.0, kSigmaM);
+  for (Pose& p : est.T_parent_body) {
+    p.translation() += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  }
+  const AteResult ate = ComputeAte(gt, est);
+  ASSERT_TRUE(ate.ok());
+  EXPECT_NEAR(ate.error_m.rmse, kSigmaM * std::sqrt(3.0), 0.02 * kSigmaM * std::sqrt(3.0));
+  // the mean of a chi distribution with 3 dof: sigma * 2 sqrt(2 / pi)
+  EXPECT_NEAR(ate.error_m.mean, kSigmaM * 2.0 * std::sqrt(2.0 / M_PI), 0.02 * kSigmaM);
+  AteConfig none;
+  none.alignment = "none";
+  EXPECT_NEAR(ComputeAte(gt, est, none).error_m.rmse, kSigmaM * std::sqrt(3.0), 0.02 * kSigmaM);
+}
+
+TEST(Ate, NoOverlapIsReportedNotThrown) {
+  const Trajectory gt = MakeWigglyTrajectory(10);
+  Trajectory est = gt;
+  for (TimestampNs& s : est.stamps_ns) s += 5'000'000'000LL;
+  const AteResult ate = ComputeAte(gt, est);
+  EXPECT_FALSE(ate.ok());
+  EXPECT_EQ(ate.error_m.n, 0);
+  EXPECT_TRUE(std::isnan(ate.error_m.rmse));
+}
+
+TEST(Ate, DecreasingStampsThrow) {
+  Trajectory gt = MakeWigglyTrajectory(10);
+  std::swap(gt.stamps_ns[3], gt.stamps_ns[4]);
+  EXPECT_THROW(ComputeAte(gt, MakeWigglyTrajectory(10)), std::invalid_argument);
+}
+
+TEST(AssociateTum, TakesClosestPairsGreedilyAndOnce) {
+  // truth at 0, 10, 20 ms, estimate at 4, 6, 19 ms, max 5 ms: each estimate stamp has exactly
+  // one truth stamp within reach
+  Trajectory gt;
+  Trajectory est;
+  for (const TimestampNs ms : {0, 10, 20}) gt.Append(ms * 1'000'000, Pose::Identity());
+  for (const TimestampNs ms : {4, 6, 19}) est.Append(ms * 1'000'000, Pose::Identity());
+  AteConfig config;
+  config.max_difference_s = 0.005;
+  const std::vector<PosePair> pairs = AssociateTum(gt, est, config);
+  ASSERT_EQ(pairs.size(), 3u);
+  EXPECT_EQ(pairs[0].gt, 0u);
+  EXPECT_EQ(pairs[0].est, 0u);
+  EXPECT_EQ(pairs[1].gt, 1u);
+  EXPECT_EQ(pairs[1].est, 1u);
+  EXPECT_EQ(pairs[2].gt, 2u);
+  EXPECT_EQ(pairs[2].est, 2u);
+  // the offset shifts the estimate: with +10 ms, 4 -> 14 is 4 ms from 10 and 6 from 20
+  config.offset_s = 0.010;
+  const std::vector<PosePair> shifted = AssociateTum(gt, est, config);
+  ASSERT_EQ(shifted.size(), 2u);
+  EXPECT_EQ(shifted[0].gt, 1u);
+  EXPECT_EQ(shifted[0].est, 0u);
+  EXPECT_EQ(shifted[1].gt, 2u);
+  EXPECT_EQ(shifted[1].est, 1u);
+}
+
+TEST(AteReference, Fr2DeskSe3MatchesEvaluateAte) {
+  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const nlohmann::json expected =
+      LoadExpected(dir)["tum_fr2_desk_ORB"]["tum_evaluate_ate_se3_maxdiff0.02"];
+  const Trajectory gt = io::ReadTumTrajectory(dir + "/tum/fr2_desk_groundtruth.txt");
+  const Trajectory est = io::ReadTumTrajectory(dir + "/tum/fr2_desk_ORB.txt");
+  const AteResult ate = ComputeAte(gt, est);
+  ASSERT_TRUE(ate.ok()) << ate.message;
+  ExpectStatsMatch(ate.error_m, expected);
+  EXPECT_TRUE(MatchesPrinted(ate.scale, expected.at("scale"), kPrintedDecimals));
+  // the README's headline digits
+  EXPECT_EQ(ate.pairs(), 2223);
+  EXPECT_TRUE(MatchesPrinted(ate.error_m.rmse, 0.008144, 6));
+}
+
+TEST(AteReference, Fr2DeskSim3MatchesEvaluateAteScale) {
+  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const nlohmann::json expected =
+      LoadExpected(dir)["tum_fr2_desk_ORB"]["tum_evaluate_ate_scale_sim3_maxdiff0.02"];
+  const Trajectory gt = io::ReadTumTrajectory(dir + "/tum/fr2_desk_groundtruth.txt");
+  const Trajectory est = io::ReadTumTrajectory(dir + "/tum/fr2_desk_ORB.txt");
+  AteConfig config;
+  config.alignment = "sim3";
+  const AteResult ate = ComputeAte(gt, est, config);
+  ASSERT_TRUE(ate.ok()) << ate.message;
+  ExpectStatsMatch(ate.error_m, expected);
+  EXPECT_TRUE(MatchesPrinted(ate.scale, expected.at("scale"), kPrintedDecimals));
+}
+
+TEST(AteReference, Kitti00MatchesEvoApe) {
+  // KITTI poses are stamped by index, so association pairs pose i with pose i, and evo's APE
+  // translation part equals the TUM ATE of the positions
+  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const nlohmann::json expected = LoadExpected(dir)["kitti_00_ORB"];
+  const Trajectory gt = io::ReadKittiTrajectory(dir + "/kitti/KITTI_00_gt.txt");
+  const Trajectory est = io::ReadKittiTrajectory(dir + "/kitti/KITTI_00_ORB.txt");
+  const AteResult aligned = ComputeAte(gt, est);
+  ASSERT_TRUE(aligned.ok());
+  ExpectStatsMatch(aligned.error_m, expected["evo_ape_align_se3"]);
+  AteConfig none;
+  none.alignment = "none";
+  const AteResult unaligned = ComputeAte(gt, est, none);
+  ASSERT_TRUE(unaligned.ok());
+  ExpectStatsMatch(unaligned.error_m, expected["evo_ape_not_aligned"]);
+}
+
+}  // namespace
+}  // namespace rgbdlab::eval
