@@ -2,6 +2,8 @@
 add_executable(rgbdlab
   main.cpp
   args.cpp
+  ate.cpp
+  rpe.cpp
 )
-target_link_libraries(rgbdlab PRIVATE rgbdlab::core)
+target_link_libraries(rgbdlab PRIVATE rgbdlab::core rgbdlab::evaluation_metrics)
 rgbdlab_target_defaults(rgbdlab)

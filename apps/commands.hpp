@@ -11,5 +11,7 @@ namespace rgbdlab::apps {
 using CommandArgs = std::vector<std::string>;
 
 int SimulateMain(const CommandArgs& args);
+int AteMain(const CommandArgs& args);
+int RpeMain(const CommandArgs& args);
 
 }  // namespace rgbdlab::apps

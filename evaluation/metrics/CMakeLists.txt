@@ -5,4 +5,5 @@ rgbdlab_add_library(evaluation_metrics
     script_stamps.cpp
     ate.cpp
     rpe.cpp
-  DEPS rgbdlab::core)
+    metrics_json.cpp
+  DEPS rgbdlab::core nlohmann_json::nlohmann_json)

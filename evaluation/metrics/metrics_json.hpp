@@ -1,0 +1,20 @@
+#pragma once
+
+/// The metrics.json objects of INTERFACE.md for each metric's result. A value that could not be
+/// computed (NaN) is written as null.
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "evaluation/metrics/ate.hpp"
+#include "evaluation/metrics/rpe.hpp"
+
+namespace rgbdlab::eval {
+
+/// The "ate" object: rmse_m, mean_m, median_m, std_m, min_m, max_m, pairs, alignment, scale.
+nlohmann::json AteToJson(const AteResult& ate);
+
+/// The "rpe" object: delta, unit, trans_rmse_m, rot_rmse_deg, pairs, and the other statistics as
+/// trans_{mean,median,std,min,max}_m and rot_{mean,median,std,min,max}_deg.
+nlohmann::json RpeToJson(const RpeResult& rpe, const RpeConfig& config);
+
+}  // namespace rgbdlab::eval
