@@ -1,1 +1,34 @@
-# slam libraries
+# slam libraries: PCL and OpenCV stay private (only .cpp files include them)
+rgbdlab_add_library(slam_preprocess
+  SOURCES preprocess/depth_to_cloud.cpp
+  DEPS rgbdlab::core)
+
+rgbdlab_add_library(slam_search
+  SOURCES search/kd_tree.cpp
+  DEPS rgbdlab::core)
+
+rgbdlab_add_library(slam_filters
+  SOURCES
+    filters/pass_through.cpp
+    filters/voxel_grid.cpp
+    filters/outlier_removal.cpp
+    filters/mls.cpp
+    filters/random_sampling.cpp
+    filters/bionic_filter.cpp
+  DEPS rgbdlab::core
+  PRIVATE_DEPS rgbdlab::slam_search rgbdlab::pcl TBB::tbb)
+
+rgbdlab_add_library(slam_registration
+  SOURCES
+    registration/rigid_fit.cpp
+    registration/icp.cpp
+    registration/icp_pcl.cpp
+    registration/fast_icp.cpp
+    registration/sac_ia.cpp
+    registration/feature_alignment.cpp
+  DEPS rgbdlab::core rgbdlab::slam_search rgbdlab::slam_filters
+  PRIVATE_DEPS rgbdlab::slam_preprocess rgbdlab::pcl TBB::tbb opencv_core opencv_imgproc opencv_features2d)
+
+# GCC 12 reports -Warray-bounds false positives inside PCL's inlined Eigen code
+set_source_files_properties(registration/icp_pcl.cpp registration/sac_ia.cpp filters/mls.cpp
+  PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)

@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(slam)
 add_subdirectory(simulator)
 add_subdirectory(evaluation)
 if(RGBDLAB_BUILD_BENCHMARKS)

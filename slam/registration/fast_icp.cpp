@@ -1,0 +1,248 @@
+#include "slam/registration/fast_icp.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "slam/registration/rigid_fit.hpp"
+
+namespace rgbdlab::slam {
+
+namespace {
+
+// fixed chunk size: partial sums per chunk are reduced in chunk order (deterministic)
+constexpr size_t kChunk = 512;
+constexpr int kMinCorrespondences = 3;  // PCL's min_number_correspondences_
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+// per-chunk partial sums of one ICP iteration
+struct Accumulator {
+  RigidMoments moments;             // point-to-point
+  Matrix6d JTJ = Matrix6d::Zero();  // point-to-plane normal equations
+  Vector6d JTr = Vector6d::Zero();
+  double sum_d2 = 0.0;  // for the mean squared distance
+  int count = 0;
+};
+
+template <typename Body>
+std::vector<Accumulator> ForEachChunk(size_t n, const Body& body) {
+  const size_t num_chunks = (n + kChunk - 1) / kChunk;
+  std::vector<Accumulator> partial(num_chunks);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, num_chunks), [&](const auto& range) {
+    for (size_t c = range.begin(); c != range.end(); ++c) {
+      const size_t end = std::min(n, (c + 1) * kChunk);
+      for (size_t i = c * kChunk; i < end; ++i) body(i, &partial[c]);
+    }
+  });
+  return partial;
+}
+
+// pcl::registration::DefaultConvergenceCriteria with its defaults (no similar-iteration slack,
+// absolute MSE threshold 1e-12, rotation threshold 1 - transformation_epsilon)
+class ConvergenceCriteria {
+ public:
+  explicit ConvergenceCriteria(const IcpConfig& config) : config_(config) {}
+
+  // returns the termination after `iterations` iterations whose last increment was `delta` and
+  // whose correspondences had mean squared distance `mse`, or nullopt to go on
+  std::optional<IcpTermination> Check(int iterations, const Pose& delta, double mse) {
+    if (iterations >= config_.max_iterations) return IcpTermination::kMaxIterations;
+    const double cos_angle = 0.5 * (delta.linear().trace() - 1.0);
+    const double translation_sqr = delta.translation().squaredNorm();
+    if (cos_angle >= 1.0 - config_.transformation_epsilon &&
+        translation_sqr <= config_.transformation_epsilon) {
+      return IcpTermination::kTransformEpsilon;
+    }
+    const double change = std::abs(mse - prev_mse_);
+    if (change < 1e-12) return IcpTermination::kAbsoluteMse;
+    if (change / prev_mse_ < config_.euclidean_fitness_epsilon) return IcpTermination::kRelativeMse;
+    prev_mse_ = mse;
+    return std::nullopt;
+  }
+
+ private:
+  const IcpConfig& config_;
+  double prev_mse_ = std::numeric_limits<double>::max();
+};
+
+// exp of a rotation vector
+Eigen::Matrix3d ExpSo3(const Eigen::Vector3d& omega) {
+  const double angle = omega.norm();
+  if (angle < 1e-12) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();
+}
+
+}  // namespace
+
+std::optional<std::string> FastIcpConfig::Validate() const {
+  if (auto error = icp.Validate()) return error;
+  if (metric != "point_to_plane" && metric != "point_to_point") {
+    return "FastIcpConfig::metric must be \"point_to_plane\" or \"point_to_point\", got \"" +
+           metric + "\"";
+  }
+  if (normal_neighbors < 3) return "FastIcpConfig::normal_neighbors must be >= 3";
+  return std::nullopt;
+}
+
+std::vector<Eigen::Vector3d> EstimateNormals(const PointCloud& points, const KdTree& tree, int k) {
+  std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::Zero());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size()), [&](const auto& range) {
+    std::vector<int> indices;
+    std::vector<double> d2;
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      tree.Knn(points[i], k, &indices, &d2);
+      if (indices.size() < 3) continue;
+      // covariance of the neighbourhood; the normal is its least-variance direction
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const int j : indices) mean += points[j];
+      mean /= static_cast<double>(indices.size());
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (const int j : indices) {
+        const Eigen::Vector3d d = points[j] - mean;
+        cov += d * d.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+      solver.computeDirect(cov);
+      normals[i] = solver.eigenvectors().col(0).normalized();
+    }
+  });
+  return normals;
+}
+
+IcpTarget::IcpTarget(const PointCloud& points, const FastIcpConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  for (const Eigen::Vector3d& p : points) {
+    if (p.allFinite()) points_.push_back(p);
+  }
+  tree_ = std::make_shared<const KdTree>(points_);
+  if (config.metric == "point_to_plane") {
+    normals_ = EstimateNormals(points_, *tree_, config.normal_neighbors);
+  }
+}
+
+IcpResult AlignIcpFast(const PointCloud& source,
+                       const IcpTarget& target,
+                       const Pose& guess,
+                       const FastIcpConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  const bool point_to_plane = config.metric == "point_to_plane";
+  if (point_to_plane && target.normals().size() != target.points().size()) {
+    throw std::invalid_argument(
+        "AlignIcpFast: point_to_plane needs an IcpTarget built with normals");
+  }
+  IcpResult result;
+  result.T_target_source = guess;
+  if (source.empty() || target.points().empty()) return result;
+
+  const double max_d2 = config.icp.max_correspondence_m * config.icp.max_correspondence_m;
+  const KdTree& tree = target.tree();
+  const PointCloud& target_points = target.points();
+  const std::vector<Eigen::Vector3d>& normals = target.normals();
+  ConvergenceCriteria criteria(config.icp);
+  Pose T = guess;
+  result.iterations = 0;
+
+  while (true) {
+    // correspondences: nearest target point within the gate, in parallel
+    const Eigen::Matrix3d R = T.linear();
+    const Eigen::Vector3d t = T.translation();
+    const std::vector<Accumulator> partial =
+        ForEachChunk(source.size(), [&](size_t i, Accumulator* acc) {
+          const Eigen::Vector3d p = R * source[i] + t;
+          double d2 = 0.0;
+          const int j = tree.Nearest(p, max_d2, &d2);
+          if (j < 0) return;
+          acc->sum_d2 += d2;
+          ++acc->count;
+          if (point_to_plane) {
+            // linearised residual n . (p + omega x p + dt - q)
+            const Eigen::Vector3d& n = normals[j];
+            Vector6d J;
+            J << p.cross(n), n;
+            const double r = n.dot(p - target_points[j]);
+            acc->JTJ.selfadjointView<Eigen::Upper>().rankUpdate(J);
+            acc->JTr += J * r;
+          } else {
+            acc->moments.Add(p, target_points[j]);
+          }
+        });
+    Accumulator total;
+    for (const Accumulator& a : partial) {
+      total.moments += a.moments;
+      total.JTJ += a.JTJ;
+      total.JTr += a.JTr;
+      total.sum_d2 += a.sum_d2;
+      total.count += a.count;
+    }
+    result.num_correspondences = total.count;
+    if (total.count < kMinCorrespondences) {
+      result.converged = false;
+      result.termination = IcpTermination::kTooFewCorrespondences;
+      break;
+    }
+
+    // increment: closed-form SVD (point-to-point) or one Gauss-Newton step (point-to-plane)
+    Pose delta = Pose::Identity();
+    if (point_to_plane) {
+      const Matrix6d JTJ = total.JTJ.selfadjointView<Eigen::Upper>();
+      const Vector6d x = JTJ.ldlt().solve(-total.JTr);
+      if (x.allFinite()) {
+        delta.linear() = ExpSo3(x.head<3>());
+        delta.translation() = x.tail<3>();
+      }
+    } else {
+      delta = FitRigid(total.moments);
+    }
+    T = delta * T;
+    ++result.iterations;
+
+    // stopping rules of PCL, on this iteration's increment and correspondences
+    const double mse = total.sum_d2 / total.count;
+    if (const auto stop = criteria.Check(result.iterations, delta, mse)) {
+      result.converged = true;
+      result.termination = *stop;
+      break;
+    }
+  }
+  result.T_target_source = T;
+  result.fitness = ComputeFitness(source, tree, T, config.icp.fitness_max_distance_m);
+  return result;
+}
+
+IcpResult AlignIcpFast(const PointCloud& source,
+                       const PointCloud& target,
+                       const Pose& guess,
+                       const FastIcpConfig& config) {
+  return AlignIcpFast(source, IcpTarget(target, config), guess, config);
+}
+
+double ComputeFitness(const PointCloud& source,
+                      const KdTree& target_tree,
+                      const Pose& T_target_source,
+                      double max_distance_m) {
+  const double max_d2 =
+      max_distance_m > 0.0 ? max_distance_m * max_distance_m : std::numeric_limits<double>::max();
+  const std::vector<Accumulator> partial =
+      ForEachChunk(source.size(), [&](size_t i, Accumulator* acc) {
+        double d2 = 0.0;
+        if (target_tree.Nearest(T_target_source * source[i], max_d2, &d2) < 0) return;
+        acc->sum_d2 += d2;
+        ++acc->count;
+      });
+  double sum = 0.0;
+  int count = 0;
+  for (const Accumulator& a : partial) {
+    sum += a.sum_d2;
+    count += a.count;
+  }
+  return count > 0 ? sum / count : -1.0;
+}
+
+}  // namespace rgbdlab::slam

@@ -1,0 +1,85 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/nvp.hpp"
+#include "core/types.hpp"
+#include "slam/registration/icp.hpp"
+#include "slam/search/kd_tree.hpp"
+
+namespace rgbdlab::slam {
+
+/// Parameters of AlignIcpFast().
+struct FastIcpConfig {
+  IcpConfig icp;  ///< Gates and stopping rules, the same as the reference's (3DLM Table B.4).
+  /// Error metric: "point_to_plane" (one Gauss-Newton step per iteration, target normals) or
+  /// "point_to_point" (closed-form SVD per iteration, as PCL).
+  std::string metric = "point_to_plane";
+  /// Neighbours used to estimate each target normal by PCA [1] (ours; 10 on 2 cm voxels spans
+  /// about 4 cm). Only used by point_to_plane. @pre >= 3.
+  int normal_neighbors = 10;
+
+  /// Returns a message naming the first violated precondition, or std::nullopt if valid.
+  std::optional<std::string> Validate() const;
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(RGBDLAB_NVP(icp));
+    a->Visit(RGBDLAB_NVP(metric));
+    a->Visit(RGBDLAB_NVP(normal_neighbors));
+  }
+};
+
+/// The target side of AlignIcpFast(): points, their k-d tree and (for point_to_plane) normals.
+/// Build it once and align many sources against it; immutable, so safe to share across threads.
+class IcpTarget {
+ public:
+  /// Builds the search structure (and normals when config.metric needs them).
+  /// @throws std::exception if the config is invalid.
+  IcpTarget(const PointCloud& points, const FastIcpConfig& config);
+
+  const PointCloud& points() const { return points_; }
+  /// One unit normal per point (zero where too few neighbours); empty for point_to_point.
+  const std::vector<Eigen::Vector3d>& normals() const { return normals_; }
+  const KdTree& tree() const { return *tree_; }
+
+ private:
+  PointCloud points_;
+  std::vector<Eigen::Vector3d> normals_;
+  std::shared_ptr<const KdTree> tree_;
+};
+
+/// Unit surface normals by PCA of the k nearest neighbours (including the point itself); zero
+/// vectors where fewer than 3 neighbours exist. Orientation is arbitrary. Parallel, deterministic.
+std::vector<Eigen::Vector3d> EstimateNormals(const PointCloud& points, const KdTree& tree, int k);
+
+/// rgbdlab's fast ICP: the same correspondences, gates and stopping rules as AlignIcpPcl() (the
+/// PCL reference), in double precision, with the correspondence search and the normal equations
+/// computed in parallel (TBB) and reduced in a fixed chunk order, so the result does not depend
+/// on the thread count.
+/// @param guess initial T_target_source.
+/// @throws std::exception if the config is invalid.
+IcpResult AlignIcpFast(const PointCloud& source,
+                       const IcpTarget& target,
+                       const Pose& guess,
+                       const FastIcpConfig& config = {});
+
+/// Convenience overload that builds the IcpTarget inside the call.
+IcpResult AlignIcpFast(const PointCloud& source,
+                       const PointCloud& target,
+                       const Pose& guess,
+                       const FastIcpConfig& config = {});
+
+/// PCL's getFitnessScore() of `source` moved by T_target_source against `target`: the mean
+/// squared nearest-neighbour distance [m^2] over the points whose nearest target is within
+/// max_distance_m (0: no limit); -1 when no point counts.
+double ComputeFitness(const PointCloud& source,
+                      const KdTree& target_tree,
+                      const Pose& T_target_source,
+                      double max_distance_m = 0.0);
+
+}  // namespace rgbdlab::slam

@@ -1,0 +1,68 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/nvp.hpp"
+#include "core/types.hpp"
+
+namespace rgbdlab::slam {
+
+/// Parameters of AlignFeatures(): ORB matching on RGB, lifted to 3D, with a RANSAC rigid fit
+/// (the RGBDSLAM front end that papers 000 and 003 build on).
+struct FeatureAlignmentConfig {
+  int num_features =
+      1000;  ///< ORB keypoints per image [1] (ours; OpenCV's default is 500). @pre >= 10.
+  /// Lowe's ratio test: keep a match when best < ratio * second best [1] (ours). @pre in (0, 1].
+  /// Ignored when cross_check is set.
+  double ratio = 0.8;
+  bool cross_check = false;  ///< Use mutual best matches instead of the ratio test.
+  double min_depth_m =
+      0.3;  ///< Keypoints with depth outside [min, max] are dropped [m]. @pre >= 0.
+  double max_depth_m = 6.0;  ///< Upper depth limit [m] (3DLM's pass-through). @pre > min_depth_m.
+  int ransac_iterations = 1000;  ///< Hypotheses of 3 matches each [1] (ours). @pre >= 1.
+  /// A match is an inlier when |T p_source - p_target| < this [m] (ours, as RGBDSLAM's 3 cm).
+  /// @pre > 0.
+  double inlier_threshold_m = 0.03;
+  int min_inliers = 12;    ///< Fewer inliers than this is a failure [1] (ours). @pre >= 3.
+  std::uint64_t seed = 0;  ///< Seed of the RANSAC sampling (DESIGN.md determinism rule).
+
+  /// Returns a message naming the first violated precondition, or std::nullopt if valid.
+  std::optional<std::string> Validate() const;
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(RGBDLAB_NVP(num_features));
+    a->Visit(RGBDLAB_NVP(ratio));
+    a->Visit(RGBDLAB_NVP(cross_check));
+    a->Visit(RGBDLAB_NVP(min_depth_m));
+    a->Visit(RGBDLAB_NVP(max_depth_m));
+    a->Visit(RGBDLAB_NVP(ransac_iterations));
+    a->Visit(RGBDLAB_NVP(inlier_threshold_m));
+    a->Visit(RGBDLAB_NVP(min_inliers));
+    a->Visit(RGBDLAB_NVP(seed));
+  }
+};
+
+/// Outcome of AlignFeatures(). A failed alignment is data, not an exception.
+struct FeatureAlignmentResult {
+  Pose T_target_source = Pose::Identity();  ///< Maps source-camera points into the target camera.
+  bool success = false;                     ///< At least min_inliers inliers were found.
+  int keypoints_source = -1;                ///< ORB keypoints with valid depth, source image.
+  int keypoints_target = -1;                ///< ... target image.
+  int matches = -1;                         ///< Matches that passed the ratio (or cross) check.
+  int inliers = -1;                         ///< Inliers of the refined transform.
+  double inlier_rmse_m = -1.0;  ///< RMS 3D distance of the inliers after refinement [m].
+  std::string message;          ///< Why it failed; empty on success.
+};
+
+/// Feature-based initial alignment of two RGB-D frames: ORB keypoints on each RGB image
+/// (OpenCV), brute-force Hamming matching with a ratio test or cross check, keypoints lifted to
+/// 3D with the depth at their pixel (depth registered to RGB: one set of intrinsics), RANSAC over
+/// 3-point rigid fits (seeded), then a least-squares refit on the inliers (twice).
+/// @throws std::exception if the config is invalid or a frame lacks RGB or matching depth.
+FeatureAlignmentResult AlignFeatures(const SensorFrame& source,
+                                     const SensorFrame& target,
+                                     const FeatureAlignmentConfig& config = {});
+
+}  // namespace rgbdlab::slam

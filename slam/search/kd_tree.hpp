@@ -1,0 +1,59 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/types.hpp"
+
+namespace rgbdlab::slam {
+
+/// An exact k-d tree over 3D points for nearest, k-nearest and radius queries.
+///
+/// Built once (median split on the widest axis) and immutable afterwards, so queries may run
+/// from many threads at once. Results are deterministic: equal inputs give equal outputs. The
+/// tree keeps its own copy of the points, reordered for cache locality; indices it returns refer
+/// to the cloud it was built from.
+class KdTree {
+ public:
+  /// Builds the tree. @pre max_leaf_size >= 1. Non-finite points must not be present.
+  explicit KdTree(const PointCloud& points, int max_leaf_size = 10);
+
+  /// Number of points.
+  size_t size() const { return points_.size(); }
+
+  /// Index of the nearest point to q with squared distance <= max_dist_sq [m^2], or -1 when none
+  /// is that close. On success writes its squared distance to *dist_sq (may be null).
+  int Nearest(const Eigen::Vector3d& q, double max_dist_sq, double* dist_sq) const;
+
+  /// The k nearest points to q, by ascending distance (ties by index); fewer when the tree holds
+  /// fewer points. Fills indices and squared distances [m^2]. @pre k >= 1.
+  void Knn(const Eigen::Vector3d& q,
+           int k,
+           std::vector<int>* indices,
+           std::vector<double>* dists_sq) const;
+
+  /// Every point within radius_m of q (inclusive), by ascending distance (ties by index).
+  void Radius(const Eigen::Vector3d& q,
+              double radius_m,
+              std::vector<int>* indices,
+              std::vector<double>* dists_sq) const;
+
+ private:
+  struct Node {
+    int begin = 0;   // first point in tree order
+    int end = 0;     // one past the last point
+    int left = -1;   // child with coordinates <= split; -1 for a leaf
+    int right = -1;  // child with coordinates >= split
+    int dim = 0;     // split axis
+    double split = 0.0;
+  };
+
+  int Build(int begin, int end, int max_leaf_size);
+
+  std::vector<Eigen::Vector3d> points_;  // tree order
+  std::vector<int> indices_;             // tree order -> index in the input cloud
+  std::vector<Node> nodes_;              // nodes_[0] is the root
+};
+
+}  // namespace rgbdlab::slam

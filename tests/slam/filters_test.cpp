@@ -1,0 +1,335 @@
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "core/random.hpp"
+#include "slam/filters/bionic_filter.hpp"
+#include "slam/filters/mls.hpp"
+#include "slam/filters/outlier_removal.hpp"
+#include "slam/filters/pass_through.hpp"
+#include "slam/filters/random_sampling.hpp"
+#include "slam/filters/voxel_grid.hpp"
+#include "slam/search/kd_tree.hpp"
+#include "tests/slam/config_testing.hpp"
+#include "tests/slam/synthetic_clouds.hpp"
+
+namespace rgbdlab::slam {
+namespace {
+
+using testing::RejectsNaming;
+using testing::YamlRoundTrips;
+
+// points with float-representable coordinates, so that PCL (float) and we (double) see the same
+PointCloud FloatCloud(const PointCloud& cloud) {
+  PointCloud out;
+  for (const auto& p : cloud) out.push_back(p.cast<float>().cast<double>());
+  return out;
+}
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const PointCloud& cloud) {
+  auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (const auto& p : cloud)
+    out->push_back(pcl::PointXYZ(p.cast<float>().x(), p.cast<float>().y(), p.cast<float>().z()));
+  return out;
+}
+
+PointCloud UniformBox(int n, double lo, double hi, std::uint64_t seed) {
+  Rng rng(seed);
+  PointCloud cloud;
+  for (int i = 0; i < n; ++i) {
+    cloud.emplace_back(rng.Uniform(lo, hi), rng.Uniform(lo, hi), rng.Uniform(lo, hi));
+  }
+  return FloatCloud(cloud);
+}
+
+// ---- pass-through
+
+TEST(PassThroughConfig, DefaultsAreValid) {
+  const PassThroughConfig c;
+  EXPECT_FALSE(c.Validate());
+  EXPECT_EQ(c.axis, "z");
+  EXPECT_EQ(c.min_m, 0.0);
+  EXPECT_EQ(c.max_m, 6.0);
+}
+
+TEST(PassThroughConfig, RejectsInvalid) {
+  EXPECT_TRUE(RejectsNaming(PassThroughConfig{.axis = "w"}, "PassThroughConfig::axis"));
+  EXPECT_TRUE(RejectsNaming(PassThroughConfig{.min_m = NAN}, "PassThroughConfig::min_m"));
+  EXPECT_TRUE(RejectsNaming(PassThroughConfig{.min_m = 2, .max_m = 1}, "PassThroughConfig::max_m"));
+  EXPECT_THROW(PassThrough({}, PassThroughConfig{.axis = "q"}), std::invalid_argument);
+}
+
+TEST(PassThroughConfig, YamlRoundTrip) {
+  EXPECT_TRUE(YamlRoundTrips(PassThroughConfig{.axis = "y", .min_m = -1.5, .max_m = 2.25}));
+}
+
+TEST(PassThrough, KeepsInclusiveRangeOnZInOrder) {
+  const PointCloud in = {{0, 0, -0.1}, {1, 0, 0}, {0, 2, 3}, {0, 0, 6}, {0, 0, 6.01}, {0, 0, NAN}};
+  const PointCloud out = PassThrough(in);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0], in[1]);
+  EXPECT_EQ(out[1], in[2]);
+  EXPECT_EQ(out[2], in[3]);
+  EXPECT_EQ(PassThrough(in, {.axis = "y", .min_m = 1, .max_m = 5}).size(), 1u);
+}
+
+// ---- voxel grid
+
+TEST(VoxelGridConfig, DefaultsAreValid) {
+  EXPECT_FALSE(VoxelGridConfig{}.Validate());
+  EXPECT_EQ(VoxelGridConfig{}.leaf_size_m, 0.02);
+}
+
+TEST(VoxelGridConfig, RejectsInvalid) {
+  EXPECT_TRUE(RejectsNaming(VoxelGridConfig{.leaf_size_m = 0}, "VoxelGridConfig::leaf_size_m"));
+  EXPECT_TRUE(RejectsNaming(VoxelGridConfig{.leaf_size_m = -1}, "VoxelGridConfig::leaf_size_m"));
+  EXPECT_THROW(VoxelDownsample({}, {.leaf_size_m = 0}), std::invalid_argument);
+}
+
+TEST(VoxelGridConfig, YamlRoundTrip) {
+  EXPECT_TRUE(YamlRoundTrips(VoxelGridConfig{.leaf_size_m = 0.035}));
+}
+
+TEST(VoxelDownsample, OneCentroidPerVoxel) {
+  const PointCloud in = {
+      {0.001, 0.001, 0.001}, {0.019, 0.001, 0.001}, {0.03, 0, 0}, {-0.001, 0, 0}};
+  const PointCloud out = VoxelDownsample(in, {.leaf_size_m = 0.02});
+  ASSERT_EQ(out.size(), 3u);
+  // pcl order: by linear voxel index, x fastest
+  EXPECT_NEAR(out[0].x(), -0.001, 1e-12);
+  EXPECT_NEAR(out[1].x(), 0.010, 1e-12);
+  EXPECT_NEAR(out[2].x(), 0.03, 1e-12);
+}
+
+class VoxelDownsampleOracle : public ::testing::TestWithParam<double> {};
+
+TEST_P(VoxelDownsampleOracle, MatchesPclVoxelGrid) {
+  const double leaf = GetParam();
+  const PointCloud cloud = FloatCloud(testing::RoomCornerCloud(7, 0.0));
+  const PointCloud ours = VoxelDownsample(cloud, {.leaf_size_m = leaf});
+
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  grid.setInputCloud(ToPcl(cloud));
+  grid.setLeafSize(static_cast<float>(leaf), static_cast<float>(leaf), static_cast<float>(leaf));
+  pcl::PointCloud<pcl::PointXYZ> theirs;
+  grid.filter(theirs);
+
+  // float rounding may move a point sitting on a voxel face: allow 0.1 % of the voxels to differ
+  const double n = static_cast<double>(theirs.size());
+  EXPECT_NEAR(static_cast<double>(ours.size()), n, 1e-3 * n);
+  PointCloud theirs_d;
+  for (const auto& p : theirs) theirs_d.emplace_back(p.x, p.y, p.z);
+  const KdTree tree(theirs_d);
+  int matched = 0;
+  for (const auto& p : ours) {
+    if (tree.Nearest(p, 1e-5 * 1e-5, nullptr) >= 0) ++matched;
+  }
+  EXPECT_GE(matched, static_cast<int>(0.998 * static_cast<double>(ours.size())));
+}
+
+INSTANTIATE_TEST_SUITE_P(Leaves, VoxelDownsampleOracle, ::testing::Values(0.02, 0.06));
+
+// ---- statistical outlier removal
+
+TEST(StatisticalOutlierConfig, DefaultsAreValid) {
+  const StatisticalOutlierConfig c;
+  EXPECT_FALSE(c.Validate());
+  EXPECT_EQ(c.mean_k, 50);
+  EXPECT_EQ(c.stddev_mul, 1.0);
+}
+
+TEST(StatisticalOutlierConfig, RejectsInvalid) {
+  EXPECT_TRUE(
+      RejectsNaming(StatisticalOutlierConfig{.mean_k = 0}, "StatisticalOutlierConfig::mean_k"));
+  EXPECT_TRUE(RejectsNaming(StatisticalOutlierConfig{.stddev_mul = INFINITY},
+                            "StatisticalOutlierConfig::stddev_mul"));
+}
+
+TEST(StatisticalOutlierConfig, YamlRoundTrip) {
+  EXPECT_TRUE(YamlRoundTrips(StatisticalOutlierConfig{.mean_k = 12, .stddev_mul = 2.5}));
+}
+
+TEST(RemoveStatisticalOutliers, MatchesPclStatisticalOutlierRemoval) {
+  // a room corner plus scattered outliers
+  PointCloud cloud = testing::RoomCornerCloud(3, 0.03);
+  const PointCloud noise = UniformBox(300, -0.5, 3.0, 11);
+  cloud.insert(cloud.end(), noise.begin(), noise.end());
+  cloud = FloatCloud(cloud);
+  const PointCloud ours = RemoveStatisticalOutliers(cloud);
+
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+  sor.setInputCloud(ToPcl(cloud));
+  sor.setMeanK(50);
+  sor.setStddevMulThresh(1.0);
+  pcl::PointCloud<pcl::PointXYZ> theirs;
+  sor.filter(theirs);
+
+  // single versus double precision can flip points right at the threshold
+  const double n = static_cast<double>(theirs.size());
+  EXPECT_NEAR(static_cast<double>(ours.size()), n, 2e-3 * n);
+  PointCloud theirs_d;
+  for (const auto& p : theirs) theirs_d.emplace_back(p.x, p.y, p.z);
+  const KdTree tree(theirs_d);
+  int matched = 0;
+  for (const auto& p : ours) {
+    if (tree.Nearest(p, 1e-12, nullptr) >= 0) ++matched;
+  }
+  EXPECT_GE(matched, static_cast<int>(0.998 * static_cast<double>(ours.size())));
+  EXPECT_LT(ours.size(), cloud.size() - 150);  // most scattered points are gone
+}
+
+// ---- moving least squares
+
+TEST(MlsConfig, DefaultsAreValid) {
+  EXPECT_FALSE(MlsConfig{}.Validate());
+}
+
+TEST(MlsConfig, RejectsInvalid) {
+  EXPECT_TRUE(RejectsNaming(MlsConfig{.search_radius_m = 0}, "MlsConfig::search_radius_m"));
+  EXPECT_TRUE(RejectsNaming(MlsConfig{.polynomial_order = 7}, "MlsConfig::polynomial_order"));
+}
+
+TEST(MlsConfig, YamlRoundTrip) {
+  EXPECT_TRUE(YamlRoundTrips(
+      MlsConfig{.search_radius_m = 0.6, .polynomial_order = 1, .compute_normals = false}));
+}
+
+TEST(SmoothMls, FlattensANoisyPlaneAndGivesItsNormal) {
+  Rng rng(5);
+  PointCloud plane;
+  for (int i = 0; i < 4000; ++i) {
+    plane.emplace_back(rng.Uniform(0, 1), rng.Uniform(0, 1), 2.0 + rng.Gaussian(0, 0.003));
+  }
+  std::vector<Eigen::Vector3d> normals;
+  const PointCloud out = SmoothMls(plane, {}, &normals);
+  ASSERT_EQ(out.size(), plane.size());
+  ASSERT_EQ(normals.size(), out.size());
+  double before = 0, after = 0;
+  for (size_t i = 0; i < out.size(); ++i) {
+    before += std::pow(plane[i].z() - 2.0, 2);
+    after += std::pow(out[i].z() - 2.0, 2);
+  }
+  EXPECT_LT(std::sqrt(after / out.size()), 0.5 * std::sqrt(before / out.size()));
+  EXPECT_GT(std::abs(normals[out.size() / 2].z()), 0.99);
+}
+
+// ---- random sampling
+
+TEST(RandomSamplingConfig, DefaultsAreValid) {
+  EXPECT_FALSE(RandomSamplingConfig{}.Validate());
+}
+
+TEST(RandomSamplingConfig, RejectsInvalid) {
+  EXPECT_TRUE(RejectsNaming(RandomSamplingConfig{.ratio = 1.5}, "RandomSamplingConfig::ratio"));
+  EXPECT_TRUE(RejectsNaming(RandomSamplingConfig{.ratio = -0.1}, "RandomSamplingConfig::ratio"));
+  EXPECT_TRUE(RejectsNaming(RandomSamplingConfig{.target_count = -2},
+                            "RandomSamplingConfig::target_count"));
+}
+
+TEST(RandomSamplingConfig, YamlRoundTrip) {
+  EXPECT_TRUE(YamlRoundTrips(
+      RandomSamplingConfig{.ratio = 0.25, .target_count = 900, .seed = 1234567890123ull}));
+}
+
+TEST(RandomSample, KeepsExactRatioDeterministicallyInOrder) {
+  const PointCloud cloud = UniformBox(10001, 0, 1, 2);
+  const PointCloud a = RandomSample(cloud, {.ratio = 0.3, .seed = 9});
+  const PointCloud b = RandomSample(cloud, {.ratio = 0.3, .seed = 9});
+  const PointCloud c = RandomSample(cloud, {.ratio = 0.3, .seed = 10});
+  EXPECT_EQ(a.size(), 3000u);  // round(0.3 * 10001)
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  // a subset, in input order
+  size_t j = 0;
+  for (const auto& p : a) {
+    while (j < cloud.size() && cloud[j] != p) ++j;
+    ASSERT_LT(j, cloud.size());
+  }
+  EXPECT_EQ(RandomSample(cloud, {.target_count = 1234}).size(), 1234u);
+  EXPECT_EQ(RandomSample(cloud, {.target_count = 20000}).size(), cloud.size());
+}
+
+TEST(SampleIndices, IsUniform) {
+  // each index is chosen with probability m / n
+  std::vector<int> hits(10, 0);
+  Rng rng(1);
+  for (int trial = 0; trial < 20000; ++trial) {
+    for (const size_t i : SampleIndices(10, 3, &rng)) ++hits[i];
+  }
+  for (const int h : hits) EXPECT_NEAR(h, 6000, 250);
+}
+
+// ---- bionic filter
+
+TEST(BionicFilterConfig, DefaultsAreValid) {
+  const BionicFilterConfig c;
+  EXPECT_FALSE(c.Validate());
+  EXPECT_EQ(c.beta_m, 4.096);
+  EXPECT_EQ(c.a_m, 1.22);
+  EXPECT_EQ(c.b_m, 3.81);
+  EXPECT_EQ(c.num_bands, 3);
+}
+
+TEST(BionicFilterConfig, RejectsInvalid) {
+  EXPECT_TRUE(RejectsNaming(BionicFilterConfig{.beta_m = 0}, "BionicFilterConfig::beta_m"));
+  EXPECT_TRUE(RejectsNaming(BionicFilterConfig{.a_m = -1}, "BionicFilterConfig::a_m"));
+  EXPECT_TRUE(RejectsNaming(BionicFilterConfig{.a_m = 2, .b_m = 1}, "BionicFilterConfig::b_m"));
+  EXPECT_TRUE(RejectsNaming(BionicFilterConfig{.num_bands = 0}, "BionicFilterConfig::num_bands"));
+}
+
+TEST(BionicFilterConfig, YamlRoundTrip) {
+  EXPECT_TRUE(YamlRoundTrips(
+      BionicFilterConfig{.beta_m = 5, .a_m = 1, .b_m = 4, .num_bands = 5, .seed = 3}));
+}
+
+TEST(BionicWeight, IsPaperEquationThree) {
+  EXPECT_EQ(BionicWeight(1.22), 0.0);  // open interval
+  EXPECT_EQ(BionicWeight(3.81), 0.0);
+  EXPECT_EQ(BionicWeight(0.5), 0.0);
+  EXPECT_NEAR(BionicWeight(2.048), 0.75, 1e-12);  // 1 - (1/2)^2
+}
+
+TEST(BionicDepthFilter, KeepsPaperFractionsPerBandAndNothingOutside) {
+  // uniform depth in [0.5, 4.5] with lateral spread
+  Rng rng(17);
+  PointCloud cloud;
+  for (int i = 0; i < 200000; ++i) {
+    cloud.emplace_back(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(0.5, 4.5));
+  }
+  BionicFilterSummary summary;
+  const PointCloud out = BionicDepthFilter(cloud, {}, &summary);
+
+  // band means of a uniform depth are the band centres; h of those (paper 000 eqs. 3-7)
+  const double w = (3.81 - 1.22) / 3.0;
+  const double expected[3] = {0.838, 0.624, 0.321};
+  ASSERT_EQ(summary.bands.size(), 3u);
+  for (int b = 0; b < 3; ++b) {
+    const BionicBand& band = summary.bands[b];
+    const double centre = 1.22 + (b + 0.5) * w;
+    EXPECT_NEAR(band.mean_depth_m, centre, 0.01);
+    EXPECT_NEAR(band.keep_fraction, 1.0 - std::pow(centre / 4.096, 2), 0.003);
+    EXPECT_NEAR(band.keep_fraction, expected[b], 0.004);
+    EXPECT_EQ(band.points_kept, std::lround(band.keep_fraction * band.points_in));
+  }
+  int in_band[3] = {0, 0, 0};
+  for (const auto& p : out) {
+    ASSERT_GT(p.z(), 1.22);
+    ASSERT_LT(p.z(), 3.81);
+    ++in_band[std::min(2, static_cast<int>((p.z() - 1.22) / w))];
+  }
+  for (int b = 0; b < 3; ++b) {
+    EXPECT_EQ(in_band[b], summary.bands[b].points_kept);
+    EXPECT_NEAR(static_cast<double>(in_band[b]) / summary.bands[b].points_in, expected[b], 0.004);
+  }
+  EXPECT_EQ(summary.points_kept, static_cast<int>(out.size()));
+  EXPECT_EQ(out, BionicDepthFilter(cloud));  // deterministic
+}
+
+}  // namespace
+}  // namespace rgbdlab::slam
