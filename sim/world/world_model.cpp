@@ -1,0 +1,201 @@
+#include "sim/world/world_model.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "sim/world/embree_scene.hpp"
+
+namespace rgbdlab::sim {
+namespace {
+
+void CheckMesh(const scenes::SceneObject& object) {
+  const auto& mesh = object.mesh;
+  const int n = static_cast<int>(mesh.vertices.size());
+  for (const auto& t : mesh.triangles) {
+    if (t.minCoeff() < 0 || t.maxCoeff() >= n) {
+      throw std::invalid_argument("WorldModel: object '" + object.name +
+                                  "': triangle index out of range (vertices: " + std::to_string(n) +
+                                  ")");
+    }
+  }
+  if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.vertices.size()) {
+    throw std::invalid_argument("WorldModel: object '" + object.name +
+                                "': uvs must be empty or one per vertex");
+  }
+}
+
+// a triangle geometry of `mesh`, its vertices mapped by T (world for static, identity for dynamic)
+void AttachMesh(const EmbreeDevice& device,
+                RTCScene scene,
+                const scenes::TriangleMesh& mesh,
+                const Eigen::Isometry3f& T) {
+  RTCGeometry geometry = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry,
+                                                               RTC_BUFFER_TYPE_VERTEX,
+                                                               0,
+                                                               RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float),
+                                                               mesh.vertices.size()));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry,
+                                                                 RTC_BUFFER_TYPE_INDEX,
+                                                                 0,
+                                                                 RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(unsigned),
+                                                                 mesh.triangles.size()));
+  device.ThrowIfError("rtcSetNewGeometryBuffer");
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3f p = T * mesh.vertices[i];
+    vertices[3 * i + 0] = p.x();
+    vertices[3 * i + 1] = p.y();
+    vertices[3 * i + 2] = p.z();
+  }
+  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (int k = 0; k < 3; ++k) indices[3 * i + k] = static_cast<unsigned>(mesh.triangles[i][k]);
+  }
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(scene, geometry);
+  rtcReleaseGeometry(geometry);
+  device.ThrowIfError("attaching a triangle mesh");
+}
+
+void AttachInstance(const EmbreeDevice& device,
+                    RTCScene top,
+                    RTCScene instanced,
+                    const Eigen::Isometry3f& T_world_object,
+                    unsigned id) {
+  RTCGeometry instance = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(instance, instanced);
+  const Eigen::Matrix<float, 3, 4> xfm = T_world_object.matrix().topRows<3>();
+  // column-major 3x4: RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR
+  rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm.data());
+  rtcCommitGeometry(instance);
+  rtcAttachGeometryByID(top, instance, id);
+  rtcReleaseGeometry(instance);
+  device.ThrowIfError("attaching an instance");
+}
+
+}  // namespace
+
+WorldModel::WorldModel(scenes::Scene scene)
+    : scene_(std::move(scene)), device_(std::make_unique<EmbreeDevice>()) {
+  static_scene_ = std::make_unique<EmbreeScene>(*device_);
+  rtcSetSceneBuildQuality(static_scene_->get(), RTC_BUILD_QUALITY_HIGH);
+  for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {
+    const scenes::SceneObject& object = scene_.objects[i];
+    CheckMesh(object);
+    if (object.dynamic) {
+      // a sub-scene in the object frame, placed per snapshot
+      auto sub = std::make_unique<EmbreeScene>(*device_);
+      AttachMesh(*device_, sub->get(), object.mesh, Eigen::Isometry3f::Identity());
+      rtcCommitScene(sub->get());
+      device_->ThrowIfError("rtcCommitScene (dynamic object '" + object.name + "')");
+      dynamic_object_index_.push_back(i);
+      dynamic_scenes_.push_back(std::move(sub));
+    } else {
+      AttachMesh(*device_, static_scene_->get(), object.mesh, object.T_world_object.cast<float>());
+      static_object_of_geometry_.push_back(i);
+    }
+  }
+  rtcCommitScene(static_scene_->get());
+  device_->ThrowIfError("rtcCommitScene (static scene)");
+}
+
+WorldModel::~WorldModel() = default;
+
+WorldSnapshot WorldModel::SceneAt(TimestampNs t_ns) const {
+  return WorldSnapshot(*this, t_ns);
+}
+
+WorldSnapshot::WorldSnapshot(const WorldModel& model, TimestampNs t_ns)
+    : model_(&model),
+      t_ns_(t_ns),
+      R_world_object_(model.scene_.objects.size(), Eigen::Matrix3f::Identity()) {
+  if (model.dynamic_scenes_.empty()) return;
+  // a top-level scene: the static scene at id 0, dynamic object k at id k + 1
+  const EmbreeDevice& device = *model.device_;
+  top_ = std::make_unique<EmbreeScene>(device);
+  rtcSetSceneBuildQuality(top_->get(), RTC_BUILD_QUALITY_LOW);
+  AttachInstance(device, top_->get(), model.static_scene_->get(), Eigen::Isometry3f::Identity(), 0);
+  for (size_t k = 0; k < model.dynamic_scenes_.size(); ++k) {
+    const int index = model.dynamic_object_index_[k];
+    const Eigen::Isometry3f T_world_object =
+        scenes::ObjectPoseAt(model.scene_.objects[index], t_ns).cast<float>();
+    R_world_object_[index] = T_world_object.linear();
+    AttachInstance(device,
+                   top_->get(),
+                   model.dynamic_scenes_[k]->get(),
+                   T_world_object,
+                   static_cast<unsigned>(k + 1));
+  }
+  rtcCommitScene(top_->get());
+  device.ThrowIfError("rtcCommitScene (snapshot)");
+}
+
+WorldSnapshot::WorldSnapshot(WorldSnapshot&&) noexcept = default;
+WorldSnapshot& WorldSnapshot::operator=(WorldSnapshot&&) noexcept = default;
+WorldSnapshot::~WorldSnapshot() = default;
+
+const EmbreeScene& WorldSnapshot::embree_scene() const {
+  return top_ ? *top_ : *model_->static_scene_;
+}
+
+Eigen::Vector3f WorldSnapshot::Albedo(int object_index, unsigned prim_id, float u, float v) const {
+  const scenes::SceneObject& object = model_->scene_.objects[object_index];
+  const scenes::Material& material = object.material;
+  if (!material.texture || material.texture->empty() || object.mesh.uvs.empty()) {
+    return material.diffuse_rgb;
+  }
+  // barycentric interpolation of the vertex uvs
+  const Eigen::Vector3i& t = object.mesh.triangles[prim_id];
+  const Eigen::Vector2f uv = (1.0f - u - v) * object.mesh.uvs[t[0]] + u * object.mesh.uvs[t[1]] +
+                             v * object.mesh.uvs[t[2]];
+  const RgbImage& texture = *material.texture;
+  // nearest texel, repeating
+  const auto wrap = [](float x, int n) {
+    const int i = static_cast<int>(std::floor(x * static_cast<float>(n)));
+    const int m = i % n;
+    return m < 0 ? m + n : m;
+  };
+  // OBJ convention (scenes/scene.hpp): v points up, v = 0 is the last image row
+  const int col = wrap(uv.x(), texture.width);
+  const int row = texture.height - 1 - wrap(uv.y(), texture.height);
+  const std::uint8_t* texel =
+      &texture.rgb[3 * (static_cast<size_t>(row) * texture.width + static_cast<size_t>(col))];
+  return Eigen::Vector3f(texel[0], texel[1], texel[2]) / 255.0f;
+}
+
+std::optional<RayHit> WorldSnapshot::CastRay(const Eigen::Vector3d& origin_world,
+                                             const Eigen::Vector3d& direction_world,
+                                             double max_distance_m) const {
+  const Eigen::Vector3f o = origin_world.cast<float>();
+  const Eigen::Vector3f d = direction_world.normalized().cast<float>();
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rayhit{};
+  rayhit.ray.org_x = o.x();
+  rayhit.ray.org_y = o.y();
+  rayhit.ray.org_z = o.z();
+  rayhit.ray.dir_x = d.x();
+  rayhit.ray.dir_y = d.y();
+  rayhit.ray.dir_z = d.z();
+  rayhit.ray.tnear = 0.0f;
+  rayhit.ray.tfar = static_cast<float>(max_distance_m);
+  rayhit.ray.mask = static_cast<unsigned>(-1);
+  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(embree_scene().get(), &context, &rayhit);
+  const int index = ObjectIndex(rayhit.hit.instID[0], rayhit.hit.geomID);
+  if (index < 0) return std::nullopt;
+  RayHit hit;
+  hit.distance_m = rayhit.ray.tfar;
+  hit.object_id = model_->scene_.objects[index].id;
+  Eigen::Vector3f n =
+      NormalWorld(index, Eigen::Vector3f(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z));
+  if (n.dot(d) > 0.0f) n = -n;
+  hit.normal_world = n.cast<double>();
+  return hit;
+}
+
+}  // namespace rgbdlab::sim

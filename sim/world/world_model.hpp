@@ -1,0 +1,119 @@
+#pragma once
+
+/// The ray-casting model of a scene (immutable) and its geometry at one instant (mutable state).
+///
+/// `WorldModel` is built once from a `scenes::Scene`: all static objects go, in world coordinates,
+/// into one Embree scene (one geometry per object); each dynamic object gets its own sub-scene in
+/// its object frame. `WorldModel::SceneAt(t)` returns a `WorldSnapshot`: the static scene alone
+/// when nothing moves, otherwise a small top-level scene that instances the static scene and the
+/// dynamic sub-scenes at their poses at time t (MuJoCo's mjModel / mjData split).
+///
+/// Sensors trace the snapshot's Embree scene directly (sim/world/embree_scene.hpp, from `.cpp`
+/// files only) and resolve hits to objects, normals and albedo through the snapshot.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/types.hpp"
+#include "scenes/scene.hpp"
+
+namespace rgbdlab::sim {
+
+class EmbreeDevice;
+class EmbreeScene;
+class WorldSnapshot;
+
+/// Embree's "no geometry" id (RTC_INVALID_GEOMETRY_ID), repeated here to keep Embree out.
+inline constexpr unsigned kNoGeometryId = static_cast<unsigned>(-1);
+
+/// One ray's hit in scene terms (WorldSnapshot::CastRay).
+struct RayHit {
+  double distance_m = 0.0;                ///< Along the unit ray direction [m].
+  std::uint16_t object_id = 0;            ///< `SceneObject::id` of the surface.
+  Eigen::Vector3d normal_world{0, 0, 1};  ///< Unit geometric normal, facing the ray origin.
+};
+
+/// Immutable geometry of a scene for ray casting. Not copyable or movable: snapshots refer to it.
+class WorldModel {
+ public:
+  /// Builds the Embree scenes.
+  /// @throws std::invalid_argument if a mesh index is out of range or uvs do not match vertices.
+  /// @throws std::runtime_error if Embree fails.
+  explicit WorldModel(scenes::Scene scene);
+  ~WorldModel();
+
+  WorldModel(const WorldModel&) = delete;
+  WorldModel& operator=(const WorldModel&) = delete;
+
+  const scenes::Scene& scene() const { return scene_; }
+
+  /// The geometry at time `t_ns`, dynamic objects placed by `scenes::ObjectPoseAt`.
+  /// @throws std::runtime_error if Embree fails.
+  WorldSnapshot SceneAt(TimestampNs t_ns) const;
+
+ private:
+  friend class WorldSnapshot;
+
+  scenes::Scene scene_;
+  std::unique_ptr<EmbreeDevice> device_;
+  std::unique_ptr<EmbreeScene> static_scene_;
+  std::vector<int> static_object_of_geometry_;  ///< Static geomID -> index into scene_.objects.
+  std::vector<int> dynamic_object_index_;       ///< Dynamic slot -> index into scene_.objects.
+  std::vector<std::unique_ptr<EmbreeScene>> dynamic_scenes_;  ///< Per dynamic slot.
+};
+
+/// The world's geometry at one instant. Cheap to make; holds the poses of dynamic objects.
+class WorldSnapshot {
+ public:
+  WorldSnapshot(WorldSnapshot&&) noexcept;
+  WorldSnapshot& operator=(WorldSnapshot&&) noexcept;
+  ~WorldSnapshot();
+
+  TimestampNs t_ns() const { return t_ns_; }
+  const WorldModel& model() const { return *model_; }
+
+  /// The Embree scene to trace; its definition is in sim/world/embree_scene.hpp.
+  const EmbreeScene& embree_scene() const;
+
+  /// Index into `model().scene().objects` of a hit given Embree's `instID[0]` and `geomID`;
+  /// -1 when the ray hit nothing.
+  int ObjectIndex(unsigned inst_id, unsigned geom_id) const {
+    if (geom_id == kNoGeometryId) return -1;
+    if (inst_id == kNoGeometryId || inst_id == 0) {
+      return model_->static_object_of_geometry_[geom_id];
+    }
+    return model_->dynamic_object_index_[inst_id - 1];
+  }
+
+  /// Unit normal in the world frame from Embree's unnormalised `Ng` (which is in the object
+  /// frame for dynamic objects).
+  Eigen::Vector3f NormalWorld(int object_index, const Eigen::Vector3f& Ng) const {
+    return (R_world_object_[object_index] * Ng).normalized();
+  }
+
+  /// Diffuse albedo in [0, 1] at a hit: the texture at the interpolated uv (nearest texel,
+  /// repeating, in the OBJ convention of scenes::TriangleMesh: v up, (0, 0) the bottom-left
+  /// corner), else the material's colour. `u`, `v` are Embree's barycentrics of triangle `prim_id`.
+  Eigen::Vector3f Albedo(int object_index, unsigned prim_id, float u, float v) const;
+
+  /// Casts one ray (for tests and tools; sensors use packets). `direction_world` need not be unit.
+  /// @returns std::nullopt when nothing is hit within `max_distance_m`.
+  std::optional<RayHit> CastRay(const Eigen::Vector3d& origin_world,
+                                const Eigen::Vector3d& direction_world,
+                                double max_distance_m = 1e3) const;
+
+ private:
+  friend class WorldModel;
+  WorldSnapshot(const WorldModel& model, TimestampNs t_ns);
+
+  const WorldModel* model_;
+  TimestampNs t_ns_;
+  std::unique_ptr<EmbreeScene> top_;             ///< Null when nothing moves.
+  std::vector<Eigen::Matrix3f> R_world_object_;  ///< Per object; identity for static ones.
+};
+
+}  // namespace rgbdlab::sim

@@ -1,0 +1,60 @@
+#include "sim/sensors/kinect_noise.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+namespace rgbdlab::sim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TEST(AxialSigma, MatchesNguyenBelowSixtyDegrees) {
+  const KinectNoiseConfig noise;
+  // sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 ([Nguyen] eq. (1))
+  EXPECT_NEAR(AxialSigmaM(noise, 1.0, 0.0), 0.0012 + 0.0019 * 0.36, 1e-12);
+  EXPECT_NEAR(AxialSigmaM(noise, 2.0, 30 * kDeg), 0.0012 + 0.0019 * 2.56, 1e-12);
+  EXPECT_NEAR(AxialSigmaM(noise, 3.0, 60 * kDeg), 0.0012 + 0.0019 * 6.76, 1e-12);
+}
+
+TEST(AxialSigma, AddsTheAngleTermBeyondSixtyDegrees) {
+  const KinectNoiseConfig noise;
+  const double theta = 75 * kDeg;
+  const double r = theta / (std::numbers::pi / 2 - theta);
+  EXPECT_NEAR(AxialSigmaM(noise, 2.0, theta),
+              0.0012 + 0.0019 * 2.56 + 0.0001 / std::sqrt(2.0) * r * r,
+              1e-12);
+}
+
+TEST(LateralSigma, MatchesNguyen) {
+  const KinectNoiseConfig noise;
+  EXPECT_NEAR(LateralSigmaPx(noise, 0.0), 0.8, 1e-12);
+  const double theta = 45 * kDeg;
+  EXPECT_NEAR(LateralSigmaPx(noise, theta), 0.8 + 0.035 * 1.0, 1e-12);
+}
+
+TEST(InverseDepthSigma, IsSigmaZOverZSquared) {
+  EXPECT_DOUBLE_EQ(InverseDepthSigma(0.004, 2.0), 0.001);
+}
+
+TEST(QuantiseInverseDepth, ReportsWholeMillimetresOnTheRawGrid) {
+  const KinectQuantisationConfig q;
+  const double z = QuantiseInverseDepth(q, 1.0 / 2.0);
+  EXPECT_DOUBLE_EQ(z * 1000.0, std::round(z * 1000.0));
+  EXPECT_NEAR(z, 2.0, 0.5 * q.step_inv_m * 4.0 + 5e-4);
+  // adjacent raw values differ by step_inv_m in 1/Z
+  const long raw = RawDisparity(q, 0.5);
+  const double z0 = 1.0 / (q.offset_inv_m - raw * q.step_inv_m);
+  const double z1 = 1.0 / (q.offset_inv_m - (raw + 1) * q.step_inv_m);
+  EXPECT_NEAR(z1 - z0, q.step_inv_m * 4.0, 0.02 * q.step_inv_m * 4.0);
+}
+
+TEST(QuantiseInverseDepth, ReturnsZeroOffTheGrid) {
+  const KinectQuantisationConfig q;
+  EXPECT_EQ(QuantiseInverseDepth(q, 10.0), 0.0);   // 0.1 m: raw < 0
+  EXPECT_EQ(QuantiseInverseDepth(q, -10.0), 0.0);  // beyond raw_invalid
+}
+
+}  // namespace
+}  // namespace rgbdlab::sim
