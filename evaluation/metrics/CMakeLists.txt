@@ -1,4 +1,4 @@
-# evaluation metrics: ATE, RPE (TUM benchmark semantics)
+# evaluation metrics: ATE, RPE (TUM benchmark semantics), map scores (Embree closest point)
 rgbdlab_add_library(evaluation_metrics
   SOURCES
     error_stats.cpp
@@ -6,4 +6,6 @@ rgbdlab_add_library(evaluation_metrics
     ate.cpp
     rpe.cpp
     metrics_json.cpp
-  DEPS rgbdlab::core nlohmann_json::nlohmann_json)
+    map_score.cpp
+  DEPS rgbdlab::core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS embree TBB::tbb)

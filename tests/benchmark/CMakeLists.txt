@@ -1,1 +1,2 @@
 # one Google Benchmark binary per file: rgbdlab_add_benchmark(NAME DEPS ...)
+rgbdlab_add_benchmark(evaluation_benchmark DEPS rgbdlab::evaluation_metrics)

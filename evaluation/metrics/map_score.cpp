@@ -1,0 +1,492 @@
+#include "evaluation/metrics/map_score.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+namespace rgbdlab::eval {
+
+bool SurfaceMesh::IsDynamic(size_t t) const {
+  const int id = object_ids.empty() ? 0 : object_ids[t];
+  return std::find(dynamic_object_ids.begin(), dynamic_object_ids.end(), id) !=
+         dynamic_object_ids.end();
+}
+
+std::optional<std::string> SurfaceSamplingConfig::Validate() const {
+  if (!(spacing_m > 0.0) || !std::isfinite(spacing_m)) {
+    return "SurfaceSamplingConfig::spacing_m must be > 0";
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> ObservationConfig::Validate() const {
+  if (!(max_depth_difference_m > 0.0)) {
+    return "ObservationConfig::max_depth_difference_m must be > 0";
+  }
+  if (!(min_range_m >= 0.0)) return "ObservationConfig::min_range_m must be >= 0";
+  if (!(max_range_m > min_range_m)) return "ObservationConfig::max_range_m must be > min_range_m";
+  return std::nullopt;
+}
+
+std::optional<std::string> MapScoreConfig::Validate() const {
+  if (!(tau_m > 0.0) || !std::isfinite(tau_m)) return "MapScoreConfig::tau_m must be > 0";
+  return std::nullopt;
+}
+
+namespace {
+
+void CheckMesh(const SurfaceMesh& mesh) {
+  if (!mesh.object_ids.empty() && mesh.object_ids.size() != mesh.triangles.size()) {
+    throw std::invalid_argument("SurfaceMesh: " + std::to_string(mesh.object_ids.size()) +
+                                " object ids for " + std::to_string(mesh.triangles.size()) +
+                                " triangles");
+  }
+  const int n = static_cast<int>(mesh.vertices.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.triangles[t][k];
+      if (v < 0 || v >= n) {
+        throw std::invalid_argument("SurfaceMesh: triangle " + std::to_string(t) +
+                                    " has vertex index " + std::to_string(v) + " outside [0, " +
+                                    std::to_string(n) + ")");
+      }
+    }
+  }
+}
+
+// ---- closest point on the surface with Embree ----
+
+struct EmbreeDeviceDeleter {
+  void operator()(RTCDevice device) const { rtcReleaseDevice(device); }
+};
+struct EmbreeSceneDeleter {
+  void operator()(RTCScene scene) const { rtcReleaseScene(scene); }
+};
+using EmbreeDevicePtr = std::unique_ptr<RTCDeviceTy, EmbreeDeviceDeleter>;
+using EmbreeScenePtr = std::unique_ptr<RTCSceneTy, EmbreeSceneDeleter>;
+
+void ThrowIfEmbreeFailed(RTCDevice device, const char* what) {
+  const RTCError error = rtcGetDeviceError(device);
+  if (error != RTC_ERROR_NONE) {
+    throw std::runtime_error(std::string("ScoreMap: Embree failed to ") + what + " (error " +
+                             std::to_string(static_cast<int>(error)) + ")");
+  }
+}
+
+// closest point to p on triangle abc (Ericson, Real-Time Collision Detection, 5.1.5)
+Eigen::Vector3f ClosestPointOnTriangle(const Eigen::Vector3f& p,
+                                       const Eigen::Vector3f& a,
+                                       const Eigen::Vector3f& b,
+                                       const Eigen::Vector3f& c) {
+  const Eigen::Vector3f ab = b - a;
+  const Eigen::Vector3f ac = c - a;
+  const Eigen::Vector3f ap = p - a;
+  const float d1 = ab.dot(ap);
+  const float d2 = ac.dot(ap);
+  if (d1 <= 0.0f && d2 <= 0.0f) return a;
+  const Eigen::Vector3f bp = p - b;
+  const float d3 = ab.dot(bp);
+  const float d4 = ac.dot(bp);
+  if (d3 >= 0.0f && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0f && d1 >= 0.0f && d3 <= 0.0f) return a + (d1 / (d1 - d3)) * ab;
+  const Eigen::Vector3f cp = p - c;
+  const float d5 = ab.dot(cp);
+  const float d6 = ac.dot(cp);
+  if (d6 >= 0.0f && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0f && d2 >= 0.0f && d6 <= 0.0f) return a + (d2 / (d2 - d6)) * ac;
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0.0f && (d4 - d3) >= 0.0f && (d5 - d6) >= 0.0f) {
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  }
+  const float denom = 1.0f / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+struct ClosestQuery {
+  const SurfaceMesh* mesh = nullptr;
+  float distance_m = std::numeric_limits<float>::infinity();
+  int triangle = -1;
+};
+
+// Embree's per-primitive callback: shrinks the query radius to the closest triangle so far
+bool ClosestPointCallback(RTCPointQueryFunctionArguments* args) {
+  auto* query = static_cast<ClosestQuery*>(args->userPtr);
+  const SurfaceMesh& mesh = *query->mesh;
+  const Eigen::Vector3i& tri = mesh.triangles[args->primID];
+  const Eigen::Vector3f p(args->query->x, args->query->y, args->query->z);
+  const Eigen::Vector3f q = ClosestPointOnTriangle(
+      p, mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
+  const float d = (q - p).norm();
+  if (d >= args->query->radius) return false;
+  args->query->radius = d;
+  query->distance_m = d;
+  query->triangle = static_cast<int>(args->primID);
+  return true;
+}
+
+// ---- map points near a sample: a hash grid of cell size tau ----
+
+class PointGrid {
+ public:
+  PointGrid(const PointCloud& points, double cell_m) : points_(points), inv_cell_(1.0 / cell_m) {
+    // sort point indices by cell, then index the cells' ranges in an open-addressing table
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(points.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size()), [&](const auto& r) {
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        keyed[i] = {Key(Cell(points[i])), static_cast<std::uint32_t>(i)};
+      }
+    });
+    tbb::parallel_sort(keyed.begin(), keyed.end());
+    order_.resize(points.size());
+    for (size_t i = 0; i < keyed.size(); ++i) order_[i] = keyed[i].second;
+    size_t capacity = 16;
+    while (capacity < 2 * keyed.size()) capacity *= 2;
+    mask_ = capacity - 1;
+    slots_.assign(capacity, Slot{kEmpty, 0, 0});
+    for (size_t begin = 0; begin < keyed.size();) {
+      size_t end = begin;
+      while (end < keyed.size() && keyed[end].first == keyed[begin].first) ++end;
+      size_t h = Hash(keyed[begin].first) & mask_;
+      while (slots_[h].key != kEmpty) h = (h + 1) & mask_;
+      slots_[h] = {
+          keyed[begin].first, static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(end)};
+      begin = end;
+    }
+  }
+
+  // whether any point lies within `radius_m` (<= the cell size) of p
+  bool AnyWithin(const Eigen::Vector3d& p, double radius_m) const {
+    const double r2 = radius_m * radius_m;
+    const Eigen::Vector3i c = Cell(p);
+    // the point's own cell first: that is where a match usually is
+    if (AnyInCell(c, p, r2)) return true;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          if (AnyInCell(c + Eigen::Vector3i(dx, dy, dz), p, r2)) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = std::numeric_limits<std::uint64_t>::max();
+  struct Slot {
+    std::uint64_t key;
+    std::uint32_t begin;
+    std::uint32_t end;
+  };
+
+  Eigen::Vector3i Cell(const Eigen::Vector3d& p) const {
+    return (p * inv_cell_).array().floor().cast<int>();
+  }
+  // 21 bits per axis: +-2^20 cells, 52 km at 5 cm
+  static std::uint64_t Key(const Eigen::Vector3i& c) {
+    constexpr std::uint64_t kMask = (1u << 21) - 1;
+    return ((static_cast<std::uint64_t>(c.x() + (1 << 20)) & kMask) << 42) |
+           ((static_cast<std::uint64_t>(c.y() + (1 << 20)) & kMask) << 21) |
+           (static_cast<std::uint64_t>(c.z() + (1 << 20)) & kMask);
+  }
+  static std::uint64_t Hash(std::uint64_t key) {
+    key ^= key >> 33;
+    key *= 0xff51afd7ed558ccdULL;
+    key ^= key >> 33;
+    return key;
+  }
+  bool AnyInCell(const Eigen::Vector3i& c, const Eigen::Vector3d& p, double r2) const {
+    const std::uint64_t key = Key(c);
+    for (size_t h = Hash(key) & mask_; slots_[h].key != kEmpty; h = (h + 1) & mask_) {
+      if (slots_[h].key != key) continue;
+      for (std::uint32_t i = slots_[h].begin; i < slots_[h].end; ++i) {
+        if ((points_[order_[i]] - p).squaredNorm() <= r2) return true;
+      }
+      return false;
+    }
+    return false;
+  }
+
+  const PointCloud& points_;
+  double inv_cell_;
+  std::vector<std::uint32_t> order_;
+  std::vector<Slot> slots_;
+  size_t mask_ = 0;
+};
+
+double Median(std::vector<float> values) {
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  const double upper = values[mid];
+  if (values.size() % 2 == 1) return upper;
+  const double lower = *std::max_element(values.begin(), values.begin() + mid);
+  return 0.5 * (lower + upper);
+}
+
+}  // namespace
+
+SurfaceSamples SampleSurface(const SurfaceMesh& mesh, const SurfaceSamplingConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  CheckMesh(mesh);
+  const double h = config.spacing_m;
+  SurfaceSamples samples;
+  // reserve what the area asks for, so that millions of samples are not copied as they grow
+  double area = 0.0;
+  for (const Eigen::Vector3i& tri : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.vertices[tri[0]].cast<double>();
+    area += 0.5 * (mesh.vertices[tri[1]].cast<double>() - a)
+                      .cross(mesh.vertices[tri[2]].cast<double>() - a)
+                      .norm();
+  }
+  const size_t expected = static_cast<size_t>(std::min(1.05 * area / (h * h), 1e9)) + 16;
+  samples.points_world.reserve(expected);
+  samples.triangle_ids.reserve(expected);
+  double carry = 0.0;  // area of lattice-less triangles not yet paid with a centroid, in cells
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (!config.include_dynamic && mesh.IsDynamic(t)) continue;
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    Eigen::Vector3d v[3];
+    for (int k = 0; k < 3; ++k) v[k] = mesh.vertices[tri[k]].cast<double>();
+
+    // lay the lattice along the longest edge v[k] -> v[k+1], apex v[k+2]
+    int k = 0;
+    double longest = -1.0;
+    for (int e = 0; e < 3; ++e) {
+      const double length = (v[(e + 1) % 3] - v[e]).norm();
+      if (length > longest) {
+        longest = length;
+        k = e;
+      }
+    }
+    const Eigen::Vector3d& origin = v[k];
+    const Eigen::Vector3d base = v[(k + 1) % 3] - origin;
+    const Eigen::Vector3d apex = v[(k + 2) % 3] - origin;
+    const double length = base.norm();
+    if (!(length > 0.0)) continue;
+    const Eigen::Vector3d u = base / length;
+    const double s = apex.dot(u);  // in [0, length], as the base is the longest edge
+    const Eigen::Vector3d up = apex - s * u;
+    const double height = up.norm();
+    if (!(height > 1e-12 * length)) continue;
+    const Eigen::Vector3d w = up / height;
+
+    // rows y = (j + 0.5) h below the apex; in row y the triangle spans x in [y s / H, L - y (L - s)
+    // / H]
+    const size_t before = samples.points_world.size();
+    for (int j = 0; (j + 0.5) * h < height; ++j) {
+      const double y = (j + 0.5) * h;
+      const double x_min = y * s / height;
+      const double x_max = length - y * (length - s) / height;
+      const int i_first = static_cast<int>(std::ceil(x_min / h - 0.5));
+      for (int i = std::max(i_first, 0); (i + 0.5) * h <= x_max; ++i) {
+        samples.points_world.push_back(origin + (i + 0.5) * h * u + y * w);
+        samples.triangle_ids.push_back(static_cast<int>(t));
+      }
+    }
+    if (samples.points_world.size() == before) {
+      // too small for the lattice: pay its area with centroids
+      carry += 0.5 * length * height / (h * h);
+      if (carry >= 1.0) {
+        carry -= 1.0;
+        samples.points_world.push_back((v[0] + v[1] + v[2]) / 3.0);
+        samples.triangle_ids.push_back(static_cast<int>(t));
+      }
+    }
+  }
+  return samples;
+}
+
+void MarkObservedInView(const PointCloud& samples_world,
+                        const DepthImage& truth_depth,
+                        const CameraIntrinsics& K,
+                        const Pose& T_world_camera,
+                        const ObservationConfig& config,
+                        std::vector<std::uint8_t>* observed) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  if (truth_depth.width != K.width || truth_depth.height != K.height ||
+      truth_depth.depth_m.size() != static_cast<size_t>(K.width) * K.height) {
+    throw std::invalid_argument("MarkObservedInView: depth image is " +
+                                std::to_string(truth_depth.width) + "x" +
+                                std::to_string(truth_depth.height) + " but the intrinsics are " +
+                                std::to_string(K.width) + "x" + std::to_string(K.height));
+  }
+  if (observed->empty()) observed->assign(samples_world.size(), 0);
+  if (observed->size() != samples_world.size()) {
+    throw std::invalid_argument("MarkObservedInView: observed has " +
+                                std::to_string(observed->size()) + " entries for " +
+                                std::to_string(samples_world.size()) + " samples");
+  }
+  const Pose T_camera_world = T_world_camera.inverse();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, samples_world.size()), [&](const auto& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      if ((*observed)[i] != 0) continue;
+      const Eigen::Vector3d p = T_camera_world * samples_world[i];
+      const double z = p.z();
+      if (!(z > config.min_range_m) || z > config.max_range_m || z <= 0.0) continue;
+      // nearest pixel centre (pixel centres at integer coordinates)
+      const long u = std::lround(K.fx * p.x() / z + K.cx);
+      const long v = std::lround(K.fy * p.y() / z + K.cy);
+      if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
+      const float depth = truth_depth.at(static_cast<int>(u), static_cast<int>(v));
+      if (depth > 0.0f && std::abs(depth - z) < config.max_depth_difference_m) (*observed)[i] = 1;
+    }
+  });
+}
+
+void MarkObservedWhere(const PointCloud& samples_world,
+                       const std::function<bool(const Eigen::Vector3d&)>& seen,
+                       std::vector<std::uint8_t>* observed) {
+  if (observed->empty()) observed->assign(samples_world.size(), 0);
+  if (observed->size() != samples_world.size()) {
+    throw std::invalid_argument("MarkObservedWhere: observed has " +
+                                std::to_string(observed->size()) + " entries for " +
+                                std::to_string(samples_world.size()) + " samples");
+  }
+  for (size_t i = 0; i < samples_world.size(); ++i) {
+    if (seen(samples_world[i])) (*observed)[i] = 1;
+  }
+}
+
+PointCloud SelectObserved(const PointCloud& samples_world,
+                          const std::vector<std::uint8_t>& observed) {
+  if (observed.size() != samples_world.size()) {
+    throw std::invalid_argument("SelectObserved: observed has " + std::to_string(observed.size()) +
+                                " entries for " + std::to_string(samples_world.size()) +
+                                " samples");
+  }
+  PointCloud out;
+  for (size_t i = 0; i < samples_world.size(); ++i) {
+    if (observed[i] != 0) out.push_back(samples_world[i]);
+  }
+  return out;
+}
+
+MapScore ScoreMap(const SurfaceMesh& mesh,
+                  const PointCloud& observed_samples_world,
+                  const PointCloud& map_points_world,
+                  const MapScoreConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  CheckMesh(mesh);
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  MapScore score;
+  score.tau_m = config.tau_m;
+  score.points = static_cast<int>(map_points_world.size());
+  score.observed_samples = static_cast<int>(observed_samples_world.size());
+
+  // accuracy and precision: each map point's closest point on the true surface
+  std::vector<std::uint8_t> precise(map_points_world.size(), 0);
+  std::vector<std::uint8_t> ghost(map_points_world.size(), 0);
+  score.distances_m.assign(map_points_world.size(), std::numeric_limits<float>::infinity());
+  if (!map_points_world.empty() && !mesh.triangles.empty()) {
+    std::vector<std::uint8_t> dynamic(mesh.triangles.size());
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) dynamic[t] = mesh.IsDynamic(t) ? 1 : 0;
+
+    EmbreeDevicePtr device(rtcNewDevice(nullptr));
+    if (!device) throw std::runtime_error("ScoreMap: Embree could not create a device");
+    EmbreeScenePtr scene(rtcNewScene(device.get()));
+    RTCGeometry geometry = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry,
+                                                                 RTC_BUFFER_TYPE_VERTEX,
+                                                                 0,
+                                                                 RTC_FORMAT_FLOAT3,
+                                                                 3 * sizeof(float),
+                                                                 mesh.vertices.size()));
+    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry,
+                                                                   RTC_BUFFER_TYPE_INDEX,
+                                                                   0,
+                                                                   RTC_FORMAT_UINT3,
+                                                                   3 * sizeof(unsigned),
+                                                                   mesh.triangles.size()));
+    ThrowIfEmbreeFailed(device.get(), "allocate the mesh buffers");
+    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+      for (int k = 0; k < 3; ++k) vertices[3 * i + k] = mesh.vertices[i][k];
+    }
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+      for (int k = 0; k < 3; ++k) indices[3 * t + k] = static_cast<unsigned>(mesh.triangles[t][k]);
+    }
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene.get(), geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(scene.get());
+    ThrowIfEmbreeFailed(device.get(), "build the scene");
+
+    const float tau = static_cast<float>(config.tau_m);
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, map_points_world.size(), 1024), [&](const auto& r) {
+          RTCPointQueryContext context;
+          rtcInitPointQueryContext(&context);
+          for (size_t i = r.begin(); i < r.end(); ++i) {
+            const Eigen::Vector3d& p = map_points_world[i];
+            RTCPointQuery query;
+            query.x = static_cast<float>(p.x());
+            query.y = static_cast<float>(p.y());
+            query.z = static_cast<float>(p.z());
+            query.time = 0.0f;
+            query.radius = std::numeric_limits<float>::infinity();
+            ClosestQuery closest;
+            closest.mesh = &mesh;
+            rtcPointQuery(scene.get(), &query, &context, ClosestPointCallback, &closest);
+            score.distances_m[i] = closest.distance_m;
+            const bool on_dynamic = closest.triangle >= 0 && dynamic[closest.triangle];
+            ghost[i] = on_dynamic ? 1 : 0;
+            precise[i] = !on_dynamic && closest.distance_m <= tau ? 1 : 0;
+          }
+        });
+    ThrowIfEmbreeFailed(device.get(), "run the closest-point queries");
+  }
+  size_t precise_count = 0;
+  double distance_sum = 0.0;
+  for (size_t i = 0; i < map_points_world.size(); ++i) {
+    precise_count += precise[i];
+    score.ghost_points += ghost[i];
+    distance_sum += score.distances_m[i];
+  }
+  if (map_points_world.empty()) {
+    score.precision = score.accuracy_mean_m = score.accuracy_median_m = kNan;
+  } else {
+    score.precision = static_cast<double>(precise_count) / static_cast<double>(score.points);
+    score.accuracy_mean_m = distance_sum / static_cast<double>(score.points);
+    score.accuracy_median_m = Median(score.distances_m);
+  }
+
+  // recall: observed samples with a map point within tau
+  if (observed_samples_world.empty()) {
+    score.recall = kNan;
+  } else if (map_points_world.empty()) {
+    score.recall = 0.0;
+  } else {
+    const PointGrid grid(map_points_world, config.tau_m);
+    std::vector<std::uint8_t> matched(observed_samples_world.size(), 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, observed_samples_world.size(), 4096),
+                      [&](const auto& r) {
+                        for (size_t i = r.begin(); i < r.end(); ++i) {
+                          matched[i] = grid.AnyWithin(observed_samples_world[i], config.tau_m);
+                        }
+                      });
+    size_t matched_count = 0;
+    for (const std::uint8_t m : matched) matched_count += m;
+    score.recall =
+        static_cast<double>(matched_count) / static_cast<double>(observed_samples_world.size());
+  }
+
+  // F-score
+  if (std::isnan(score.precision) || std::isnan(score.recall)) {
+    score.fscore = kNan;
+  } else if (score.precision + score.recall == 0.0) {
+    score.fscore = 0.0;
+  } else {
+    score.fscore = 2.0 * score.precision * score.recall / (score.precision + score.recall);
+  }
+  return score;
+}
+
+}  // namespace rgbdlab::eval
