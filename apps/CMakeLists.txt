@@ -2,8 +2,12 @@
 add_executable(rgbdlab
   main.cpp
   args.cpp
+  preview.cpp
+  simulate.cpp
   ate.cpp
   rpe.cpp
 )
-target_link_libraries(rgbdlab PRIVATE rgbdlab::core rgbdlab::evaluation_metrics)
+target_link_libraries(rgbdlab PRIVATE
+  rgbdlab::core rgbdlab::sim rgbdlab::evaluation_metrics opencv_imgproc opencv_imgcodecs)
+target_compile_definitions(rgbdlab PRIVATE RGBDLAB_VERSION="${PROJECT_VERSION}")
 rgbdlab_target_defaults(rgbdlab)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -14,7 +15,7 @@
 #include "core/config_io.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/ply_io.hpp"
-#include "sim/robot/robot_rig.hpp"
+#include "sim/robot/speed_stats.hpp"
 #include "sim/simulator.hpp"
 
 namespace rgbdlab::apps {
@@ -36,6 +37,26 @@ std::string ObjectsYaml(const scenes::Scene& scene) {
             "\", dynamic: " + (o.dynamic ? "true" : "false") + "}\n";
   }
   return text;
+}
+
+// v_max of the speed statistics: the robot's limit, or none for kinematic rigs
+double MaxLinearMps(const sim::ScenarioConfig& scenario) {
+  return scenario.rig.type == "robot" ? scenario.robot.max_linear_mps
+                                      : std::numeric_limits<double>::quiet_NaN();
+}
+
+// 3DLM Tables 5.10 and 5.13 at the kept frames; a statistic that has no value is null
+nlohmann::ordered_json SpeedJson(const sim::SpeedStats& s) {
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; };
+  nlohmann::ordered_json j;
+  j["samples"] = s.samples;
+  j["linear_mean_mps"] = number(s.linear_mean_mps);
+  j["linear_std_mps"] = number(s.linear_std_mps);
+  j["linear_above_half_max_pct"] = number(s.linear_above_half_max_pct);
+  j["angular_mean_dps"] = number(s.angular_mean_dps);
+  j["angular_std_dps"] = number(s.angular_std_dps);
+  j["angular_above_10dps_pct"] = number(s.angular_above_10dps_pct);
+  return j;
 }
 
 // frames shown in preview.png: spread over the run, or every 30th when the length is unknown
@@ -112,9 +133,7 @@ int SimulateMain(const CommandArgs& argv) {
   meta["frames"] = done;
   meta["duration_s"] = NsToSeconds(simulator.FrameTimeNs(static_cast<int>(done - 1)));
   meta["wall_time_s"] = progress.elapsed_s();
-  const sim::SpeedStatistics speed = sim::ComputeSpeedStatistics(
-      simulator.body_speeds(), scenario.rig.type == "robot" ? scenario.robot.max_linear_mps : 0.0);
-  meta["speed"] = ToJson(speed);
+  meta["speed"] = SpeedJson(sim::ComputeSpeedStats(simulator.body_speeds(), MaxLinearMps(scenario)));
   writer.WriteFile("meta.json", meta.dump(2) + "\n");
   if (!preview.empty()) WritePreview(writer.staging_path() + "/preview.png", preview);
   writer.Finish();

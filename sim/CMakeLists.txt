@@ -5,3 +5,9 @@ add_subdirectory(sensors)
 
 # kinematic rigs (no physics)
 rgbdlab_add_library(sim_rigs SOURCES rigs.cpp DEPS rgbdlab::core)
+add_subdirectory(robot)
+
+# the simulator: scenario + rig or robot + Kinect, stepped on an integer clock
+rgbdlab_add_library(sim
+  SOURCES scenario.cpp simulator.cpp
+  DEPS rgbdlab::sim_rigs rgbdlab::sim_world rgbdlab::sim_sensors rgbdlab::sim_robot rgbdlab::scenes)
