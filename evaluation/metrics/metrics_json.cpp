@@ -51,4 +51,18 @@ nlohmann::json RpeToJson(const RpeResult& rpe, const RpeConfig& config) {
   };
 }
 
+nlohmann::json MapScoreToJson(const MapScore& map) {
+  return {
+      {"tau_m", map.tau_m},
+      {"accuracy_mean_m", NumberOrNull(map.accuracy_mean_m)},
+      {"accuracy_median_m", NumberOrNull(map.accuracy_median_m)},
+      {"precision", NumberOrNull(map.precision)},
+      {"recall", NumberOrNull(map.recall)},
+      {"fscore", NumberOrNull(map.fscore)},
+      {"points", map.points},
+      {"ghost_points", map.ghost_points},
+      {"observed_samples", map.observed_samples},
+  };
+}
+
 }  // namespace rgbdlab::eval

@@ -6,6 +6,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "evaluation/metrics/ate.hpp"
+#include "evaluation/metrics/map_score.hpp"
 #include "evaluation/metrics/rpe.hpp"
 
 namespace rgbdlab::eval {
@@ -16,5 +17,9 @@ nlohmann::json AteToJson(const AteResult& ate);
 /// The "rpe" object: delta, unit, trans_rmse_m, rot_rmse_deg, pairs, and the other statistics as
 /// trans_{mean,median,std,min,max}_m and rot_{mean,median,std,min,max}_deg.
 nlohmann::json RpeToJson(const RpeResult& rpe, const RpeConfig& config);
+
+/// The "map" object: tau_m, accuracy_mean_m, accuracy_median_m, precision, recall, fscore, points,
+/// and ghost_points, observed_samples. metrics.json's top-level "integrity" is its recall.
+nlohmann::json MapScoreToJson(const MapScore& map);
 
 }  // namespace rgbdlab::eval

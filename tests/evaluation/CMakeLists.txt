@@ -1,5 +1,6 @@
 rgbdlab_add_test(ate_test DEPS rgbdlab::evaluation_metrics)
 rgbdlab_add_test(rpe_test DEPS rgbdlab::evaluation_metrics)
+rgbdlab_add_test(metrics_json_test DEPS rgbdlab::evaluation_metrics)
 # the ate and rpe subcommands, linked in directly so they are tested without the whole binary
 rgbdlab_add_test(trajectory_commands_test DEPS rgbdlab::evaluation_metrics)
 target_sources(trajectory_commands_test PRIVATE
