@@ -1,0 +1,162 @@
+// End-to-end tests of `rgbdlab simulate`: the real binary on the shipped scenarios.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/io/dataset.hpp"
+#include "core/io/file_io.hpp"
+#include "core/io/image_io.hpp"
+#include "core/io/ply_io.hpp"
+#include "core/io/trajectory_io.hpp"
+
+namespace rgbdlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code = 0;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult RunRgbdlab(const std::string& args) {
+  const std::string command = std::string(RGBDLAB_BINARY) + " " + args + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "rgbdlab_simulate_test" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// every file of a folder by relative path, with its bytes
+std::map<std::string, std::string> ReadTree(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (e.is_regular_file()) {
+      files[fs::relative(e.path(), root).string()] = io::ReadTextFile(e.path().string());
+    }
+  }
+  return files;
+}
+
+TEST(Simulate, WritesTheDatasetLayoutOfTheInterface) {
+  const fs::path out = TempDir("layout") / "pair";
+  const CommandResult r = RunRgbdlab("simulate scenes/scenarios/lab_desk_pair.yaml -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"rgb.txt", "depth.txt", "groundtruth.txt", "groundtruth_base.txt",
+                        "calibration.yaml", "scene.ply", "objects.yaml", "scenario.yaml",
+                        "meta.json", "preview.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  // the dataset reads back as two registered 640x480 frames with their truth
+  io::DatasetReader reader(out.string());
+  ASSERT_EQ(reader.size_hint(), 2u);
+  EXPECT_TRUE(reader.calibration().depth_registered);
+  const auto frame = reader.Next();
+  ASSERT_TRUE(frame.has_value());
+  EXPECT_EQ(frame->depth.width, 640);
+  EXPECT_EQ(frame->rgb.height, 480);
+  const Trajectory truth = io::ReadTumTrajectory((out / "groundtruth.txt").string());
+  ASSERT_EQ(truth.size(), 2u);
+  // the two poses are 8 degrees apart in yaw, as the scenario says
+  const Pose relative = truth.T_parent_body[0].inverse() * truth.T_parent_body[1];
+  EXPECT_NEAR(Eigen::AngleAxisd(relative.linear()).angle() * 180.0 / 3.14159265358979, 8.0, 1e-6);
+  // the scene surface holds the static triangles with their ids
+  const io::PlyMesh scene = io::ReadPly((out / "scene.ply").string());
+  EXPECT_GT(scene.triangles.size(), 100u);
+  EXPECT_EQ(scene.face_ids.size(), scene.triangles.size());
+  const auto meta = nlohmann::json::parse(io::ReadTextFile((out / "meta.json").string()));
+  EXPECT_EQ(meta["frames"], 2);
+  EXPECT_EQ(meta["seed"], 1);
+}
+
+TEST(Simulate, IsByteIdenticalAtOneAndTwoThreadsAndRerunsFromItsScenarioCopy) {
+  const fs::path dir = TempDir("determinism");
+  const std::string args = "simulate scenes/scenarios/lab_turntable_45.yaml --frames 6 -o ";
+  ASSERT_EQ(RunRgbdlab(args + (dir / "t1").string() + " --threads 1").exit_code, 0);
+  ASSERT_EQ(RunRgbdlab(args + (dir / "t2").string() + " --threads 2").exit_code, 0);
+  // scenario.yaml has every default filled in: re-running it gives the same bytes
+  ASSERT_EQ(RunRgbdlab("simulate " + (dir / "t1/scenario.yaml").string() + " -o " +
+                (dir / "again").string())
+                .exit_code,
+            0);
+  auto a = ReadTree(dir / "t1");
+  auto b = ReadTree(dir / "t2");
+  auto c = ReadTree(dir / "again");
+  ASSERT_GT(a.size(), 20u);
+  // meta.json records the wall time, and the re-run names its own scenario path
+  for (auto* tree : {&a, &b, &c}) {
+    tree->erase("meta.json");
+  }
+  c.erase("scenario.yaml");
+  a.erase("scenario.yaml");
+  b.erase("scenario.yaml");
+  EXPECT_TRUE(a == b) << "datasets differ between 1 and 2 threads";
+  EXPECT_TRUE(a == c) << "re-running scenario.yaml gives different bytes";
+}
+
+TEST(Simulate, BadScenariosAreOneLineErrorsNamingFileAndKey) {
+  const fs::path dir = TempDir("bad");
+  auto write = [&](const std::string& name, const std::string& text) {
+    const std::string path = (dir / name).string();
+    io::WriteFileAtomic(path, text);
+    return path;
+  };
+  const std::string scene = fs::absolute("scenes/lab_desk.yaml").string();
+  const std::string pose = "rig: {type: static, poses: [{xyz: [0.75, 0, 0.95]}]}\n";
+  struct Case {
+    std::string file;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {write("unknown.yaml", "scene: " + scene + "\n" + pose + "sensor: {acquisition_hzz: 2}\n"),
+       "sensor.acquisition_hzz"},
+      {write("nan.yaml", "scene: " + scene + "\n" + pose + "sensor: {max_depth_m: .nan}\n"),
+       "sensor.max_depth_m"},
+      {write("missing.yaml", "scene: no_such_scene.yaml\n" + pose), "no_such_scene.yaml"},
+      {write("rate.yaml", "scene: " + scene + "\n" + pose + "sensor: {acquisition_hz: 7}\n"),
+       "acquisition_hz"},
+      {write("rig.yaml", "scene: " + scene + "\nrig: {type: crane}\n"), "type"},
+  };
+  for (const Case& c : cases) {
+    const fs::path out = dir / "out";
+    const CommandResult r = RunRgbdlab("simulate " + c.file + " -o " + out.string());
+    EXPECT_NE(r.exit_code, 0) << c.file;
+    EXPECT_THAT(r.output, testing::HasSubstr(c.expected)) << c.file;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << "a failed run must not leave a dataset";
+  }
+  // a wrong --set key is reported the same way
+  const CommandResult r =
+      RunRgbdlab("simulate scenes/scenarios/lab_desk_pair.yaml -o " + (dir / "o").string() +
+          " --set sensor.noise.axial_sigma=1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, testing::HasSubstr("sensor.noise.axial_sigma"));
+}
+
+TEST(Simulate, HelpExplainsTheCommand) {
+  const CommandResult r = RunRgbdlab("simulate --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.output, testing::HasSubstr("--set"));
+  EXPECT_THAT(r.output, testing::HasSubstr("-o"));
+}
+
+}  // namespace
+}  // namespace rgbdlab
