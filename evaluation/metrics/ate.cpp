@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include <Eigen/SVD>
@@ -135,8 +136,8 @@ AteResult ComputeAte(const Trajectory& gt, const Trajectory& est, const AteConfi
   AteResult result;
   result.alignment = config.alignment;
   if (pairs.size() < 2) {
-    result.error_m = ComputeErrorStats({});
-    result.error_m.n = static_cast<int>(pairs.size());
+    result.error_m = result.rot_error_deg = ComputeErrorStats({});
+    result.error_m.n = result.rot_error_deg.n = static_cast<int>(pairs.size());
     result.message = "only " + std::to_string(pairs.size()) +
                      " pose pairs have stamps closer than max_difference " +
                      std::to_string(config.max_difference_s) + " s (need at least 2)";
@@ -169,6 +170,16 @@ AteResult ComputeAte(const Trajectory& gt, const Trajectory& est, const AteConfi
     result.errors_m.push_back((aligned - data[i]).norm());
   }
   result.error_m = ComputeErrorStats(result.errors_m);
+
+  // rotational errors: the angle of R_gt^T R_align R_est
+  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+  result.rot_errors_deg.reserve(pairs.size());
+  for (const PosePair& p : pairs) {
+    const Eigen::Matrix3d R_error = gt.T_parent_body[p.gt].linear().transpose() * alignment.R *
+                                    est.T_parent_body[p.est].linear();
+    result.rot_errors_deg.push_back(Eigen::AngleAxisd(R_error).angle() * kDegPerRad);
+  }
+  result.rot_error_deg = ComputeErrorStats(result.rot_errors_deg);
   return result;
 }
 

@@ -45,6 +45,10 @@ struct AteResult {
   std::vector<TimestampNs> gt_stamps_ns;   ///< Matched truth stamps, in increasing order.
   std::vector<TimestampNs> est_stamps_ns;  ///< The estimate stamp paired with each.
   std::vector<double> errors_m;            ///< Translational error of each pair [m].
+  /// Statistics of the rotation angle between each aligned estimate orientation and the truth's
+  /// [deg] (evo's APE angle_deg; evaluate_ate.py reports none).
+  ErrorStats rot_error_deg;
+  std::vector<double> rot_errors_deg;  ///< Rotational error of each pair [deg].
   std::string message;  ///< Empty on success, otherwise why nothing could be computed.
 
   int pairs() const { return static_cast<int>(errors_m.size()); }

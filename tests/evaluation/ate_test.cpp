@@ -9,6 +9,7 @@
 
 #include "core/config_io.hpp"
 #include "core/io/trajectory_io.hpp"
+#include "evaluation/metrics/script_stamps.hpp"
 #include "tests/evaluation/eval_ref.hpp"
 
 namespace rgbdlab::eval {
@@ -225,6 +226,64 @@ TEST(AteReference, Kitti00MatchesEvoApe) {
   const AteResult unaligned = ComputeAte(gt, est, none);
   ASSERT_TRUE(unaligned.ok());
   ExpectStatsMatch(unaligned.error_m, expected["evo_ape_not_aligned"]);
+}
+
+// evo's associate_trajectories, for the cross-check below: each pose of the shorter trajectory
+// (here the estimate) takes the truth pose with the nearest float64 stamp (the first on a tie, as
+// np.argmin), kept when at most max_diff_s away; a truth pose may be taken twice. The pairs are
+// restamped 0, 1, 2 ... s so that ComputeAte pairs them one to one.
+std::pair<Trajectory, Trajectory> AssociateLikeEvo(const Trajectory& gt,
+                                                   const Trajectory& est,
+                                                   double max_diff_s) {
+  std::vector<double> gt_s(gt.size());
+  for (size_t i = 0; i < gt.size(); ++i) gt_s[i] = ScriptSeconds(gt.stamps_ns[i]);
+  Trajectory gt_matched;
+  Trajectory est_matched;
+  for (size_t j = 0; j < est.size(); ++j) {
+    const double t = ScriptSeconds(est.stamps_ns[j]);
+    const size_t hi = std::lower_bound(gt_s.begin(), gt_s.end(), t) - gt_s.begin();
+    size_t best = hi < gt_s.size() ? hi : gt_s.size() - 1;
+    if (hi > 0 && std::abs(gt_s[hi - 1] - t) <= std::abs(gt_s[best] - t)) best = hi - 1;
+    if (std::abs(gt_s[best] - t) > max_diff_s) continue;
+    const TimestampNs stamp_ns = static_cast<TimestampNs>(gt_matched.size()) * 1'000'000'000;
+    gt_matched.Append(stamp_ns, gt.T_parent_body[best]);
+    est_matched.Append(stamp_ns, est.T_parent_body[j]);
+  }
+  return {gt_matched, est_matched};
+}
+
+// evo_ape on fr2/desk: the alignment and error part of ComputeAte reproduce evo's numbers once
+// the stamps are associated evo's way
+TEST(AteReference, Fr2DeskMatchesEvoApeWithEvoAssociation) {
+  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const nlohmann::json expected = LoadExpected(dir)["tum_fr2_desk_ORB"];
+  const Trajectory gt = io::ReadTumTrajectory(dir + "/tum/fr2_desk_groundtruth.txt");
+  const Trajectory est = io::ReadTumTrajectory(dir + "/tum/fr2_desk_ORB.txt");
+  for (const std::string max_diff : {"0.01", "0.02"}) {
+    SCOPED_TRACE("t_max_diff " + max_diff);
+    const std::string prefix = "evo_t_max_diff_" + max_diff + "_ape_";
+    const auto [gt_matched, est_matched] = AssociateLikeEvo(gt, est, std::stod(max_diff));
+    const AteResult none = ComputeAte(gt_matched, est_matched, {.alignment = "none"});
+    ExpectStatsMatch(none.error_m, expected[prefix + "not_aligned"]);
+    const AteResult se3 = ComputeAte(gt_matched, est_matched, {.alignment = "se3"});
+    ExpectStatsMatch(se3.error_m, expected[prefix + "align_se3"]);
+    ExpectStatsMatch(se3.rot_error_deg, expected[prefix + "align_se3_angle_deg"]);
+    const AteResult sim3 = ComputeAte(gt_matched, est_matched, {.alignment = "sim3"});
+    ExpectStatsMatch(sim3.error_m, expected[prefix + "align_sim3"]);
+    EXPECT_TRUE(MatchesPrinted(sim3.scale, expected[prefix + "align_sim3"]["scale"], 6));
+  }
+}
+
+TEST(Ate, RotationalErrorOfAKnownTilt) {
+  // the estimate's orientations are all tilted by 2 deg about their own x axis; positions agree
+  const Trajectory gt = MakeWigglyTrajectory(100);
+  Trajectory est = gt;
+  for (Pose& p : est.T_parent_body)
+    p = p * Eigen::AngleAxisd(2.0 * M_PI / 180.0, Eigen::Vector3d::UnitX());
+  const AteResult ate = ComputeAte(gt, est);
+  EXPECT_LT(ate.error_m.max, 1e-9);
+  EXPECT_NEAR(ate.rot_error_deg.min, 2.0, 1e-9);
+  EXPECT_NEAR(ate.rot_error_deg.max, 2.0, 1e-9);
 }
 
 }  // namespace
