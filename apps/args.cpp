@@ -62,7 +62,8 @@ std::optional<Args> ParseArgs(const std::vector<std::string>& argv,
   for (size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
     if (a == "-h" || a == "--help") return std::nullopt;
-    if (a.size() > 1 && a[0] == '-' && !(a.size() > 1 && std::isdigit(static_cast<unsigned char>(a[1])))) {
+    if (a.size() > 1 && a[0] == '-' &&
+        !(a.size() > 1 && std::isdigit(static_cast<unsigned char>(a[1])))) {
       std::string name = a;
       std::optional<std::string> inline_value;
       if (const size_t eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos) {
@@ -73,7 +74,8 @@ std::optional<Args> ParseArgs(const std::vector<std::string>& argv,
       for (const auto& o : options) {
         if (o.name == name || (!o.alias.empty() && o.alias == name)) spec = &o;
       }
-      if (spec == nullptr) throw std::invalid_argument("unknown option '" + name + "' (see --help)");
+      if (spec == nullptr)
+        throw std::invalid_argument("unknown option '" + name + "' (see --help)");
       if (!spec->takes_value) {
         args.values[spec->name].push_back("true");
         continue;
@@ -91,12 +93,12 @@ std::optional<Args> ParseArgs(const std::vector<std::string>& argv,
   }
   const int n = static_cast<int>(args.positionals.size());
   if (n < min_positionals || n > max_positionals) {
-    throw std::invalid_argument("expected " +
-                                (min_positionals == max_positionals
-                                     ? std::to_string(min_positionals)
-                                     : std::to_string(min_positionals) + " to " +
-                                           std::to_string(max_positionals)) +
-                                " positional arguments, got " + std::to_string(n) + " (see --help)");
+    throw std::invalid_argument(
+        "expected " +
+        (min_positionals == max_positionals
+             ? std::to_string(min_positionals)
+             : std::to_string(min_positionals) + " to " + std::to_string(max_positionals)) +
+        " positional arguments, got " + std::to_string(n) + " (see --help)");
   }
   return args;
 }

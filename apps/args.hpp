@@ -12,11 +12,11 @@ namespace rgbdlab::apps {
 
 /// One option a subcommand accepts.
 struct OptionSpec {
-  std::string name;        ///< "--frames", or "-o" with alias "--output".
-  std::string alias;       ///< Optional second spelling.
+  std::string name;   ///< "--frames", or "-o" with alias "--output".
+  std::string alias;  ///< Optional second spelling.
   bool takes_value = true;
-  bool repeated = false;   ///< Like --set: every occurrence kept.
-  std::string help;        ///< One line for --help.
+  bool repeated = false;  ///< Like --set: every occurrence kept.
+  std::string help;       ///< One line for --help.
 };
 
 /// Parsed arguments.

@@ -16,7 +16,9 @@ struct Command {
 };
 
 constexpr Command kCommands[] = {
-    {"simulate", "run a scenario and write a TUM dataset folder with truth", rgbdlab::apps::SimulateMain},
+    {"simulate",
+     "run a scenario and write a TUM dataset folder with truth",
+     rgbdlab::apps::SimulateMain},
     {"ate", "absolute trajectory error, as TUM evaluate_ate.py", rgbdlab::apps::AteMain},
     {"rpe", "relative pose error, as TUM evaluate_rpe.py --fixed_delta", rgbdlab::apps::RpeMain},
 };

@@ -44,7 +44,8 @@ cv::Mat LabelTile(const LabelImage& labels, int width, int height) {
       if (id == 0) continue;
       // a fixed, well-spread colour per id
       const std::uint32_t h = id * 2654435761u;
-      out.at<cv::Vec3b>(v, u) = cv::Vec3b(64 + (h & 0xBF), 64 + ((h >> 8) & 0xBF), 64 + ((h >> 16) & 0xBF));
+      out.at<cv::Vec3b>(v, u) =
+          cv::Vec3b(64 + (h & 0xBF), 64 + ((h >> 8) & 0xBF), 64 + ((h >> 16) & 0xBF));
     }
   }
   return out;
@@ -57,7 +58,8 @@ void WritePreview(const std::string& path, const std::vector<Frame>& frames, dou
   for (const Frame& f : frames) {
     const int w = f.sensors.depth.width;
     const int h = f.sensors.depth.height;
-    std::vector<cv::Mat> tiles = {RgbTile(f.sensors.rgb), DepthTile(f.sensors.depth, max_depth_m),
+    std::vector<cv::Mat> tiles = {RgbTile(f.sensors.rgb),
+                                  DepthTile(f.sensors.depth, max_depth_m),
                                   LabelTile(f.truth.labels, w, h)};
     for (cv::Mat& t : tiles) cv::resize(t, t, cv::Size(w / 2, h / 2), 0, 0, cv::INTER_AREA);
     const std::string caption = "frame " + std::to_string(f.sensors.index) +

@@ -14,7 +14,9 @@ class Progress {
  public:
   /// `total` = 0 when unknown. Draws on stderr only when stderr is a terminal.
   Progress(std::string what, long total)
-      : what_(std::move(what)), total_(total), enabled_(::isatty(STDERR_FILENO) != 0),
+      : what_(std::move(what)),
+        total_(total),
+        enabled_(::isatty(STDERR_FILENO) != 0),
         start_(std::chrono::steady_clock::now()) {}
 
   /// Records that `done` items are complete; redraws at most 10 times a second.
@@ -27,7 +29,12 @@ class Progress {
     const double rate = elapsed_s > 0 ? done / elapsed_s : 0.0;
     if (total_ > 0) {
       const double left_s = rate > 0 ? (total_ - done) / rate : 0.0;
-      std::fprintf(stderr, "\r%s %ld/%ld  %.1f/s  %.0f s left   ", what_.c_str(), done, total_, rate,
+      std::fprintf(stderr,
+                   "\r%s %ld/%ld  %.1f/s  %.0f s left   ",
+                   what_.c_str(),
+                   done,
+                   total_,
+                   rate,
                    left_s);
     } else {
       std::fprintf(stderr, "\r%s %ld  %.1f/s   ", what_.c_str(), done, rate);

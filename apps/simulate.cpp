@@ -47,7 +47,9 @@ double MaxLinearMps(const sim::ScenarioConfig& scenario) {
 
 // 3DLM Tables 5.10 and 5.13 at the kept frames; a statistic that has no value is null
 nlohmann::ordered_json SpeedJson(const sim::SpeedStats& s) {
-  auto number = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; };
+  auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr;
+  };
   nlohmann::ordered_json j;
   j["samples"] = s.samples;
   j["linear_mean_mps"] = number(s.linear_mean_mps);
@@ -63,9 +65,9 @@ nlohmann::ordered_json SpeedJson(const sim::SpeedStats& s) {
 std::vector<long> PreviewIndices(long expected, int count) {
   std::vector<long> indices;
   for (int i = 0; i < count; ++i) {
-    indices.push_back(expected > 1 ? std::lround(static_cast<double>(i) * (expected - 1) /
-                                                 std::max(count - 1, 1))
-                                   : 30L * i);
+    indices.push_back(
+        expected > 1 ? std::lround(static_cast<double>(i) * (expected - 1) / std::max(count - 1, 1))
+                     : 30L * i);
   }
   return indices;
 }
@@ -77,13 +79,15 @@ int SimulateMain(const CommandArgs& argv) {
       "rgbdlab simulate SCENARIO.yaml -o DATASET [--frames N] [--seed S] [--set key=value]...";
   const auto args = ParseArgs(argv, kOptions, 1, 1);
   if (!args) {
-    std::printf("%s", FormatHelp(synopsis,
-                                 "Runs the scenario (scene, rig or robot, Kinect v1 emulator) and writes\n"
-                                 "the dataset folder of INTERFACE.md: TUM rgb/ depth/ lists, groundtruth,\n"
-                                 "odometry and localizer poses, truth depth and labels, scene.ply,\n"
-                                 "objects.yaml, the filled-in scenario.yaml, meta.json and preview.png.",
-                                 kOptions)
-                          .c_str());
+    std::printf(
+        "%s",
+        FormatHelp(synopsis,
+                   "Runs the scenario (scene, rig or robot, Kinect v1 emulator) and writes\n"
+                   "the dataset folder of INTERFACE.md: TUM rgb/ depth/ lists, groundtruth,\n"
+                   "odometry and localizer poses, truth depth and labels, scene.ply,\n"
+                   "objects.yaml, the filled-in scenario.yaml, meta.json and preview.png.",
+                   kOptions)
+            .c_str());
     return 0;
   }
   const auto output = args->Get("-o");
@@ -124,8 +128,9 @@ int SimulateMain(const CommandArgs& argv) {
   ply.face_ids = ids;
   io::WritePlyMesh(writer.staging_path() + "/scene.ply", ply);
   writer.WriteFile("objects.yaml", ObjectsYaml(simulator.scene()));
-  writer.WriteFile("scenario.yaml", "# " + scenario_path + " with every default filled in\n" +
-                                        SaveYaml(simulator.config()));
+  writer.WriteFile(
+      "scenario.yaml",
+      "# " + scenario_path + " with every default filled in\n" + SaveYaml(simulator.config()));
   nlohmann::ordered_json meta;
   meta["rgbdlab_version"] = RGBDLAB_VERSION;
   meta["scenario"] = scenario_path;
@@ -133,7 +138,8 @@ int SimulateMain(const CommandArgs& argv) {
   meta["frames"] = done;
   meta["duration_s"] = NsToSeconds(simulator.FrameTimeNs(static_cast<int>(done - 1)));
   meta["wall_time_s"] = progress.elapsed_s();
-  meta["speed"] = SpeedJson(sim::ComputeSpeedStats(simulator.body_speeds(), MaxLinearMps(scenario)));
+  meta["speed"] =
+      SpeedJson(sim::ComputeSpeedStats(simulator.body_speeds(), MaxLinearMps(scenario)));
   writer.WriteFile("meta.json", meta.dump(2) + "\n");
   if (!preview.empty()) WritePreview(writer.staging_path() + "/preview.png", preview);
   writer.Finish();

@@ -6,11 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define RGBDLAB_CHECK(cond, message)                                                   \
-  do {                                                                                 \
-    if (!(cond)) {                                                                     \
-      std::fprintf(stderr, "%s:%d: check failed: %s: %s\n", __FILE__, __LINE__, #cond, \
-                   message);                                                           \
-      std::abort();                                                                    \
-    }                                                                                  \
+#define RGBDLAB_CHECK(cond, message)                                                             \
+  do {                                                                                           \
+    if (!(cond)) {                                                                               \
+      std::fprintf(stderr, "%s:%d: check failed: %s: %s\n", __FILE__, __LINE__, #cond, message); \
+      std::abort();                                                                              \
+    }                                                                                            \
   } while (false)

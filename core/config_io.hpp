@@ -33,8 +33,10 @@ namespace config_io_detail {
 template <typename T, typename = void>
 struct HasSerialize : std::false_type {};
 template <typename T>
-struct HasSerialize<T, std::void_t<decltype(std::declval<T&>().Serialize(
-                           static_cast<YamlReader*>(nullptr)))>> : std::true_type {};
+struct HasSerialize<
+    T,
+    std::void_t<decltype(std::declval<T&>().Serialize(static_cast<YamlReader*>(nullptr)))>>
+    : std::true_type {};
 template <typename T>
 struct IsVector : std::false_type {};
 template <typename T, typename A>
@@ -107,7 +109,9 @@ class YamlReader {
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
 
  private:
-  std::string Join(const std::string& name) const { return key_.empty() ? name : key_ + "." + name; }
+  std::string Join(const std::string& name) const {
+    return key_.empty() ? name : key_ + "." + name;
+  }
   double ReadDouble(const YAML::Node& node, const std::string& key) const;
   void ReadFixedList(const YAML::Node& node, const std::string& key, double* out, int n) const;
   void ReadPose(const YAML::Node& node, const std::string& key, Eigen::Isometry3d* pose) const;

@@ -14,4 +14,7 @@ struct NameValue {
 
 }  // namespace rgbdlab
 
-#define RGBDLAB_NVP(field) ::rgbdlab::NameValue<decltype(field)>{#field, &(field)}
+#define RGBDLAB_NVP(field)                \
+  ::rgbdlab::NameValue<decltype(field)> { \
+#field, &(field)                      \
+  }

@@ -4,7 +4,9 @@
 
 namespace rgbdlab {
 
-TimestampNs SecondsToNs(double seconds) { return std::llround(seconds * 1e9); }
+TimestampNs SecondsToNs(double seconds) {
+  return std::llround(seconds * 1e9);
+}
 
 std::optional<std::string> CameraIntrinsics::Validate() const {
   if (width < 1 || height < 1) return "CameraIntrinsics::width and height must be >= 1";

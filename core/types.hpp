@@ -28,7 +28,9 @@ using PointCloud = std::vector<Eigen::Vector3d>;
 /// Converts seconds to nanoseconds, rounding to the nearest nanosecond.
 TimestampNs SecondsToNs(double seconds);
 /// Converts nanoseconds to seconds.
-inline double NsToSeconds(TimestampNs ns) { return static_cast<double>(ns) * 1e-9; }
+inline double NsToSeconds(TimestampNs ns) {
+  return static_cast<double>(ns) * 1e-9;
+}
 
 /// Pinhole intrinsics of a camera without distortion [px].
 struct CameraIntrinsics {
@@ -80,11 +82,11 @@ struct LabelImage {
 
 /// What the robot's sensors deliver: everything SLAM may see, nothing else.
 struct SensorFrame {
-  std::uint64_t index = 0;           ///< Monotonic, starts at 0.
-  TimestampNs stamp_ns = 0;          ///< Capture time.
-  CameraIntrinsics intrinsics;       ///< Of the camera that `depth` is expressed in.
-  DepthImage depth;                  ///< Registered to `rgb` when the dataset says so.
-  RgbImage rgb;                      ///< Empty when the rig has no colour camera.
+  std::uint64_t index = 0;                   ///< Monotonic, starts at 0.
+  TimestampNs stamp_ns = 0;                  ///< Capture time.
+  CameraIntrinsics intrinsics;               ///< Of the camera that `depth` is expressed in.
+  DepthImage depth;                          ///< Registered to `rgb` when the dataset says so.
+  RgbImage rgb;                              ///< Empty when the rig has no colour camera.
   Pose T_body_camera = Pose::Identity();     ///< Known extrinsic calibration.
   std::optional<Pose> T_odom_body;           ///< Wheel odometry, when a robot drives.
   std::optional<Pose> T_map_body_localizer;  ///< Localizer pose prior, when enabled.

@@ -20,7 +20,7 @@ Pose OpticalFromBody();
 
 /// One timed pose of a `trajectory` rig's inline waypoints.
 struct TimedPose {
-  double t_s = 0.0;                  ///< Time since the start [s]. @pre increasing.
+  double t_s = 0.0;  ///< Time since the start [s]. @pre increasing.
   Pose T_world_body = Pose::Identity();
 
   template <typename Archive>
@@ -85,7 +85,8 @@ double TurntableYawRad(const TurntableConfig& config, double t_s);
 /// Duration of a turntable run [s].
 double TurntableDurationS(const TurntableConfig& config);
 
-/// Interpolates a trajectory at time t (clamped to its ends): linear in position, slerp in rotation.
+/// Interpolates a trajectory at time t (clamped to its ends): linear in position, slerp in
+/// rotation.
 Pose InterpolatePose(const Trajectory& trajectory, TimestampNs t_ns);
 
 }  // namespace rgbdlab::sim

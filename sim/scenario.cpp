@@ -38,7 +38,8 @@ ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::stri
     if (p->empty()) return;
     const fs::path resolved = fs::path(*p).is_absolute() ? fs::path(*p) : base / *p;
     if (!fs::exists(resolved)) {
-      throw std::invalid_argument(path + ": key '" + key + "': file not found: " + resolved.string());
+      throw std::invalid_argument(path + ": key '" + key +
+                                  "': file not found: " + resolved.string());
     }
     *p = fs::weakly_canonical(resolved).string();
   };

@@ -30,12 +30,12 @@ struct SensorSetup {
 
 /// A whole scenario file.
 struct ScenarioConfig {
-  std::string scene;        ///< Scene YAML, relative to the scenario file (or absolute).
-  std::uint64_t seed = 1;   ///< Seeds every random draw of the run.
-  int frames = 0;           ///< Frames to keep; 0 = as many as the rig's motion lasts. @pre >= 0.
+  std::string scene;       ///< Scene YAML, relative to the scenario file (or absolute).
+  std::uint64_t seed = 1;  ///< Seeds every random draw of the run.
+  int frames = 0;          ///< Frames to keep; 0 = as many as the rig's motion lasts. @pre >= 0.
   SensorSetup sensor;
   RigConfig rig;
-  RobotConfig robot;        ///< Used when rig.type is robot.
+  RobotConfig robot;  ///< Used when rig.type is robot.
 
   std::optional<std::string> Validate() const;
   template <typename Archive>
@@ -52,6 +52,7 @@ struct ScenarioConfig {
 /// Loads a scenario with `key=value` overrides applied first, and makes the relative paths in it
 /// (scene, rig.file) absolute so the filled-in copy can be re-run from anywhere.
 /// @throws std::exception naming the file and key for unknown keys, bad values or missing files.
-ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+ScenarioConfig LoadScenario(const std::string& path,
+                            const std::vector<std::string>& overrides = {});
 
 }  // namespace rgbdlab::sim

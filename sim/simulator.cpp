@@ -48,13 +48,13 @@ Simulator::Simulator(ScenarioConfig config, int threads) : config_(std::move(con
   } else {  // robot
     std::vector<std::uint16_t> ids;
     const scenes::TriangleMesh surface = scenes::StaticSurfaceWorld(scene_, &ids);
-    robot_ = std::make_unique<RobotRig>(config_.robot, surface.vertices, surface.triangles,
-                                        config_.seed);
+    robot_ = std::make_unique<RobotRig>(
+        config_.robot, surface.vertices, surface.triangles, config_.seed);
     expected_frames_ = 0;
   }
   if (config_.frames > 0) {
-    expected_frames_ = expected_frames_ > 0 ? std::min(expected_frames_, config_.frames)
-                                            : config_.frames;
+    expected_frames_ =
+        expected_frames_ > 0 ? std::min(expected_frames_, config_.frames) : config_.frames;
   }
 }
 

@@ -51,8 +51,8 @@ class Simulator {
   std::unique_ptr<WorldModel> world_;
   std::unique_ptr<KinectSensor> kinect_;
   std::unique_ptr<RobotRig> robot_;
-  Trajectory rig_path_;      // trajectory rig: the body poses to interpolate
-  int stride_ = 1;           // sensor frames per kept frame
+  Trajectory rig_path_;  // trajectory rig: the body poses to interpolate
+  int stride_ = 1;       // sensor frames per kept frame
   int expected_frames_ = 0;
   int next_ = 0;
   std::vector<Eigen::Vector2d> body_speeds_;

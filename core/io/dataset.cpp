@@ -84,7 +84,8 @@ void DatasetWriter::Write(const Frame& frame) {
   depth_lines_.push_back(stamp + " " + depth_file);
   truth_camera_.Append(frame.sensors.stamp_ns, frame.truth.T_world_camera);
   truth_base_.Append(frame.sensors.stamp_ns, frame.truth.T_world_body);
-  if (frame.sensors.T_odom_body) odometry_.Append(frame.sensors.stamp_ns, *frame.sensors.T_odom_body);
+  if (frame.sensors.T_odom_body)
+    odometry_.Append(frame.sensors.stamp_ns, *frame.sensors.T_odom_body);
   if (frame.sensors.T_map_body_localizer) {
     localizer_.Append(frame.sensors.stamp_ns, *frame.sensors.T_map_body_localizer);
   }
@@ -108,7 +109,8 @@ void DatasetWriter::Finish() {
   if (!localizer_.empty()) {
     WriteFile("localizer.txt", FormatTumTrajectory(localizer_, "robot base from the localizer"));
   }
-  WriteFile("calibration.yaml", "# rgbdlab dataset calibration (INTERFACE.md)\n" + SaveYaml(calibration_));
+  WriteFile("calibration.yaml",
+            "# rgbdlab dataset calibration (INTERFACE.md)\n" + SaveYaml(calibration_));
 
   // swap the staging folder into place; an old dataset is removed only once the new one is whole
   std::error_code ec;
@@ -116,7 +118,8 @@ void DatasetWriter::Finish() {
   const bool had_old = fs::exists(path_);
   if (had_old) {
     fs::rename(path_, old, ec);
-    if (ec) throw std::runtime_error(path_ + ": cannot move the existing dataset aside: " + ec.message());
+    if (ec)
+      throw std::runtime_error(path_ + ": cannot move the existing dataset aside: " + ec.message());
   }
   fs::rename(staging_, path_, ec);
   if (ec) {
@@ -190,7 +193,8 @@ DatasetReader::DatasetReader(std::string folder) : folder_(std::move(folder)) {
     calibration_ = {};
     ReadConfig(LoadYamlFile(calibration.string()), calibration.string(), &calibration_);
   }
-  if (fs::exists(root / "odometry.txt")) odometry_ = ReadTumTrajectory((root / "odometry.txt").string());
+  if (fs::exists(root / "odometry.txt"))
+    odometry_ = ReadTumTrajectory((root / "odometry.txt").string());
   if (fs::exists(root / "localizer.txt")) {
     localizer_ = ReadTumTrajectory((root / "localizer.txt").string());
   }
@@ -206,7 +210,8 @@ std::optional<SensorFrame> DatasetReader::Next() {
   frame.intrinsics = calibration_.depth_intrinsics();
   frame.T_body_camera = calibration_.T_base_camera;
   frame.depth = ReadDepthPng((root / d.file).string(), calibration_.depth_scale);
-  if (frame.depth.width != frame.intrinsics.width || frame.depth.height != frame.intrinsics.height) {
+  if (frame.depth.width != frame.intrinsics.width ||
+      frame.depth.height != frame.intrinsics.height) {
     throw std::runtime_error((root / d.file).string() + ": image size does not match calibration");
   }
   if (!rgb_.empty()) {

@@ -17,9 +17,9 @@ struct DatasetCalibration {
   CameraIntrinsics ir_intrinsics{640, 480, 594.21, 591.04, 339.31, 242.74};
   /// Intrinsics of the RGB camera.
   CameraIntrinsics rgb_intrinsics{640, 480, 529.22, 525.56, 328.94, 267.48};
-  double depth_scale = 5000.0;   ///< PNG value per metre (TUM). @pre > 0.
-  bool depth_registered = true;  ///< Depth PNGs re-projected into the RGB camera (TUM default).
-  Pose T_rgb_ir = Pose::Identity();       ///< Takes IR-camera points into the RGB camera.
+  double depth_scale = 5000.0;       ///< PNG value per metre (TUM). @pre > 0.
+  bool depth_registered = true;      ///< Depth PNGs re-projected into the RGB camera (TUM default).
+  Pose T_rgb_ir = Pose::Identity();  ///< Takes IR-camera points into the RGB camera.
   Pose T_base_camera = Pose::Identity();  ///< Pose of the depth PNGs' camera on the body.
 
   /// Intrinsics of the camera that the depth PNGs are expressed in.

@@ -15,7 +15,8 @@ inline constexpr double kTumDepthScale = 5000.0;
 
 /// Encodes images to PNG bytes (deterministic for the same pixels).
 std::vector<unsigned char> EncodeRgbPng(const RgbImage& image);
-std::vector<unsigned char> EncodeDepthPng(const DepthImage& image, double depth_scale = kTumDepthScale);
+std::vector<unsigned char> EncodeDepthPng(const DepthImage& image,
+                                          double depth_scale = kTumDepthScale);
 std::vector<unsigned char> EncodeLabelPng(const LabelImage& image);
 
 /// Reads PNGs. @throws std::exception naming the path if the file is missing, truncated or of the

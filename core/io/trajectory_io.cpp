@@ -45,7 +45,10 @@ std::string FormatNsAsSeconds(TimestampNs ns) {
   const bool negative = ns < 0;
   const std::uint64_t abs_ns = negative ? static_cast<std::uint64_t>(-ns) : ns;
   char buffer[48];
-  std::snprintf(buffer, sizeof(buffer), "%s%llu.%09llu", negative ? "-" : "",
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "%s%llu.%09llu",
+                negative ? "-" : "",
                 static_cast<unsigned long long>(abs_ns / 1'000'000'000),
                 static_cast<unsigned long long>(abs_ns % 1'000'000'000));
   std::string text(buffer);
@@ -100,9 +103,10 @@ Trajectory ReadTumTrajectory(const std::string& path) {
   Trajectory trajectory;
   ForEachDataLine(path, [&](const std::vector<std::string>& f, int line) {
     if (f.size() != 8) {
-      FailAt(path, line,
-             "expected 8 columns 'timestamp tx ty tz qx qy qz qw', got " +
-                 std::to_string(f.size()));
+      FailAt(
+          path,
+          line,
+          "expected 8 columns 'timestamp tx ty tz qx qy qz qw', got " + std::to_string(f.size()));
     }
     TimestampNs stamp_ns = 0;
     if (!ParseSecondsToNs(f[0], &stamp_ns)) {
@@ -113,8 +117,10 @@ Trajectory ReadTumTrajectory(const std::string& path) {
     const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
     if (q.norm() < 1e-6) FailAt(path, line, "quaternion has zero length");
     if (!trajectory.empty() && stamp_ns < trajectory.stamps_ns.back()) {
-      FailAt(path, line, "timestamps must not decrease (" + f[0] + " after " +
-                             FormatNsAsSeconds(trajectory.stamps_ns.back()) + ")");
+      FailAt(path,
+             line,
+             "timestamps must not decrease (" + f[0] + " after " +
+                 FormatNsAsSeconds(trajectory.stamps_ns.back()) + ")");
     }
     Pose pose = Pose::Identity();
     pose.linear() = q.normalized().toRotationMatrix();
@@ -155,8 +161,16 @@ std::string FormatTumTrajectory(const Trajectory& trajectory, const std::string&
     Eigen::Quaterniond q(T.linear());
     if (q.w() < 0) q.coeffs() *= -1.0;
     const Eigen::Vector3d t = T.translation();
-    std::snprintf(buffer, sizeof(buffer), " %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", t.x(), t.y(),
-                  t.z(), q.x(), q.y(), q.z(), q.w());
+    std::snprintf(buffer,
+                  sizeof(buffer),
+                  " %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n",
+                  t.x(),
+                  t.y(),
+                  t.z(),
+                  q.x(),
+                  q.y(),
+                  q.z(),
+                  q.w());
     out += FormatNsAsSeconds(trajectory.stamps_ns[i]) + buffer;
   }
   return out;

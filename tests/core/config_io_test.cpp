@@ -1,9 +1,9 @@
 #include "core/config_io.hpp"
 
+#include <numbers>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <numbers>
 
 #include "core/types.hpp"
 

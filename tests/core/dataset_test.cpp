@@ -1,9 +1,9 @@
 #include "core/io/dataset.hpp"
 
+#include <filesystem>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <filesystem>
 
 #include "core/io/file_io.hpp"
 #include "core/io/image_io.hpp"
@@ -52,8 +52,12 @@ TEST(Dataset, WriteThenReadGivesTheSameSensorFrames) {
     for (int i = 0; i < 3; ++i) writer.Write(MakeFrame(i));
     writer.Finish();
   }
-  for (const char* f : {"rgb.txt", "depth.txt", "groundtruth.txt", "groundtruth_base.txt",
-                        "odometry.txt", "calibration.yaml"}) {
+  for (const char* f : {"rgb.txt",
+                        "depth.txt",
+                        "groundtruth.txt",
+                        "groundtruth_base.txt",
+                        "odometry.txt",
+                        "calibration.yaml"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   }
   DatasetReader reader(dir.string());

@@ -1,10 +1,10 @@
 #include "core/io/trajectory_io.hpp"
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "core/io/file_io.hpp"
 
@@ -50,8 +50,8 @@ TEST(TumTrajectory, RoundTripKeepsStampsAndPoses) {
 TEST(TumTrajectory, MalformedLinesNameFileAndLine) {
   const std::string seven = TempFile("seven.txt", "# header\n1.0 0 0 0 0 0 1\n");
   EXPECT_THAT([&] { ReadTumTrajectory(seven); },
-              testing::ThrowsMessage<std::invalid_argument>(
-                  testing::AllOf(testing::HasSubstr("seven.txt:2"), testing::HasSubstr("8 columns"))));
+              testing::ThrowsMessage<std::invalid_argument>(testing::AllOf(
+                  testing::HasSubstr("seven.txt:2"), testing::HasSubstr("8 columns"))));
   const std::string nan = TempFile("nan.txt", "1.0 0 nan 0 0 0 0 1\n");
   EXPECT_THAT([&] { ReadTumTrajectory(nan); },
               testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("nan.txt:1")));

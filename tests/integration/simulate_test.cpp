@@ -1,14 +1,13 @@
 // End-to-end tests of `rgbdlab simulate`: the real binary on the shipped scenarios.
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "core/io/dataset.hpp"
@@ -58,11 +57,19 @@ std::map<std::string, std::string> ReadTree(const fs::path& root) {
 
 TEST(Simulate, WritesTheDatasetLayoutOfTheInterface) {
   const fs::path out = TempDir("layout") / "pair";
-  const CommandResult r = RunRgbdlab("simulate scenes/scenarios/lab_desk_pair.yaml -o " + out.string());
+  const CommandResult r =
+      RunRgbdlab("simulate scenes/scenarios/lab_desk_pair.yaml -o " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* f : {"rgb.txt", "depth.txt", "groundtruth.txt", "groundtruth_base.txt",
-                        "calibration.yaml", "scene.ply", "objects.yaml", "scenario.yaml",
-                        "meta.json", "preview.png"}) {
+  for (const char* f : {"rgb.txt",
+                        "depth.txt",
+                        "groundtruth.txt",
+                        "groundtruth_base.txt",
+                        "calibration.yaml",
+                        "scene.ply",
+                        "objects.yaml",
+                        "scenario.yaml",
+                        "meta.json",
+                        "preview.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   // the dataset reads back as two registered 640x480 frames with their truth
@@ -94,7 +101,7 @@ TEST(Simulate, IsByteIdenticalAtOneAndTwoThreadsAndRerunsFromItsScenarioCopy) {
   ASSERT_EQ(RunRgbdlab(args + (dir / "t2").string() + " --threads 2").exit_code, 0);
   // scenario.yaml has every default filled in: re-running it gives the same bytes
   ASSERT_EQ(RunRgbdlab("simulate " + (dir / "t1/scenario.yaml").string() + " -o " +
-                (dir / "again").string())
+                       (dir / "again").string())
                 .exit_code,
             0);
   auto a = ReadTree(dir / "t1");
@@ -144,9 +151,8 @@ TEST(Simulate, BadScenariosAreOneLineErrorsNamingFileAndKey) {
     EXPECT_FALSE(fs::exists(out)) << "a failed run must not leave a dataset";
   }
   // a wrong --set key is reported the same way
-  const CommandResult r =
-      RunRgbdlab("simulate scenes/scenarios/lab_desk_pair.yaml -o " + (dir / "o").string() +
-          " --set sensor.noise.axial_sigma=1");
+  const CommandResult r = RunRgbdlab("simulate scenes/scenarios/lab_desk_pair.yaml -o " +
+                                     (dir / "o").string() + " --set sensor.noise.axial_sigma=1");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, testing::HasSubstr("sensor.noise.axial_sigma"));
 }

@@ -1,8 +1,8 @@
 #include "sim/rigs.hpp"
 
-#include <gtest/gtest.h>
-
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "core/config_io.hpp"
 
@@ -67,7 +67,8 @@ TEST(RigConfig, YamlRoundTrip) {
 TEST(InterpolatePose, IsLinearAndSlerpsBetweenStamps) {
   Trajectory t;
   t.Append(0, Pose::Identity());
-  t.Append(1'000'000'000, Eigen::Translation3d(2, 0, 0) * Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()));
+  t.Append(1'000'000'000,
+           Eigen::Translation3d(2, 0, 0) * Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()));
   const Pose mid = InterpolatePose(t, 250'000'000);
   EXPECT_NEAR(mid.translation().x(), 0.5, 1e-12);
   EXPECT_NEAR(Eigen::AngleAxisd(mid.linear()).angle(), 0.25, 1e-12);
