@@ -1,1 +1,5 @@
+rgbdlab_add_test(robot_config_test DEPS rgbdlab::sim_robot)
+rgbdlab_add_test(kinematics_test DEPS rgbdlab::sim_robot)
+rgbdlab_add_test(path_follower_test DEPS rgbdlab::sim_robot)
+rgbdlab_add_test(speed_stats_test DEPS rgbdlab::sim_robot)
 rgbdlab_add_test(robot_rig_test DEPS rgbdlab::sim_robot)
