@@ -23,7 +23,7 @@ include(Dependencies)
 include(CompilerOptions)
 
 add_subdirectory(core)
-# add_subdirectory(scenes)
+add_subdirectory(scenes)
 add_subdirectory(sim)
 add_subdirectory(slam)
 add_subdirectory(evaluation)

@@ -1,1 +1,9 @@
-rgbdlab_add_library(scenes SOURCES scene.cpp DEPS rgbdlab::core)
+rgbdlab_add_library(scenes
+  SOURCES
+    scene.cpp
+    primitives.cpp
+    textures.cpp
+    mesh_io.cpp
+    builders/humanoid.cpp
+    builders/furniture.cpp
+  DEPS rgbdlab::core)

@@ -1,0 +1,1 @@
+rgbdlab_add_test(scene_test DEPS rgbdlab::scenes)
