@@ -1,7 +1,7 @@
 # lab_desk.yaml -- the 3.3 m x 6.1 m laboratory of paper 000 (bionic depth filter), experiments I
 # and II: a Kinect on a 90 cm high desk turns in yaw (a few degrees in exp. I, a 90 deg sweep in
 # exp. II) and looks down the lab at desks, chairs, shelves, a cabinet, posters, a whiteboard, a
-# door and a pot plant in the far corner.
+# door and a pot plant in the far left corner.
 #
 # Coordinates: world frame, metres, z up, floor at z = 0. The lab runs along +x from x = 0 (the
 # wall behind the Kinect) to x = 6.1, between walls at y = -1.65 and y = +1.65 (left = +y);
@@ -207,12 +207,37 @@ objects:
     pose: {xyz: [5.88, -0.45, 1.29]}
     material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 31
+    name: shelf_low
+    type: shelf
+    size_m: [0.35, 0.6, 1.2]
+    shelves: 2
+    pose: {xyz: [5.3, 1.475, 0], rpy_deg: [0, 0, -90]}
+    material: *wood
+  - id: 32
+    name: files_1
+    type: box
+    size_m: [0.45, 0.25, 0.3]
+    pose: {xyz: [5.3, 1.46, 0.19]}
+    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+  - id: 33
+    name: files_2
+    type: box
+    size_m: [0.35, 0.25, 0.3]
+    pose: {xyz: [5.27, 1.46, 0.58]}
+    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+  - id: 34
+    name: files_3
+    type: box
+    size_m: [0.25, 0.25, 0.3]
+    pose: {xyz: [5.24, 1.46, 0.97]}
+    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+  - id: 35
     name: cabinet
     type: box
     size_m: [0.5, 0.9, 1.2]
     pose: {xyz: [5.85, 0.55, 0.6]}
     material: {color: [0.6, 0.62, 0.65], texture: {generator: door, cells: 2, color_a: [0.6, 0.62, 0.65], color_b: [0.3, 0.3, 0.32]}, texture_fit: true}
-  - id: 32
+  - id: 36
     name: box_on_cabinet
     type: box
     size_m: [0.4, 0.5, 0.3]
@@ -220,7 +245,7 @@ objects:
     material: {color: [0.7, 0.55, 0.35], texture: {generator: speckle, cells: 20, color_a: [0.7, 0.55, 0.35], contrast: 0.8}, texture_scale_m: 0.5}
 
   # ---- the pot plant in the far left corner ----
-  - id: 33
+  - id: 37
     name: plant_pot
     type: cylinder
     radius_m: 0.2
@@ -228,7 +253,7 @@ objects:
     segments: 24
     pose: {xyz: [5.8, 1.35, 0.2]}
     material: {color: [0.65, 0.35, 0.2], texture: {generator: noise, cells: 8, contrast: 0.5}, texture_scale_m: 0.5}
-  - id: 34
+  - id: 38
     name: plant
     type: plant
     height_m: 1.4
@@ -236,67 +261,67 @@ objects:
     material: {color: [0.2, 0.5, 0.15], texture: {generator: noise, cells: 24, color_a: [0.25, 0.55, 0.18], color_b: [0.08, 0.25, 0.06], contrast: 0.9}, texture_scale_m: 0.3}
 
   # ---- wall fittings: door, whiteboard, posters, a waste bin ----
-  - id: 35
+  - id: 39
     name: door_frame
     type: door_frame
     size_m: [0.9, 0.19, 2.05]
     pose: {xyz: [1.6, -1.725, 0]}
     material: {color: [0.35, 0.3, 0.25], texture: {generator: wood, seed: 8}, texture_scale_m: 1}
-  - id: 36
+  - id: 40
     name: door
     type: box
     size_m: [0.9, 0.03, 2.05]
     pose: {xyz: [1.6, -1.65, 1.025]}
     material: {color: [0.55, 0.38, 0.24], texture: {generator: door}, texture_fit: true}
-  - id: 37
+  - id: 41
     name: whiteboard
     type: box
     size_m: [1.8, 0.03, 1.1]
     pose: {xyz: [4.6, -1.635, 1.55]}
     material: {color: [0.95, 0.95, 0.95], texture: {generator: speckle, cells: 30, color_a: [0.95, 0.95, 0.95], color_b: [0.1, 0.2, 0.6], contrast: 1.0}, texture_scale_m: 0.7}
-  - id: 38
+  - id: 42
     name: poster_1
     type: plane
     size_m: [0.6, 0.8]
     pose: {xyz: [6.095, 1, 1.6], rpy_deg: [90, 0, -90]}
     material: {texture: {generator: poster, cells: 10}, texture_fit: true}
-  - id: 39
+  - id: 43
     name: poster_2
     type: plane
     size_m: [0.9, 0.45]
     pose: {xyz: [6.095, -0.6, 2.25], rpy_deg: [90, 0, -90]}
     material: {texture: {generator: poster, cells: 10}, texture_fit: true}
-  - id: 40
+  - id: 44
     name: poster_3
     type: plane
     size_m: [0.6, 0.85]
     pose: {xyz: [1.6, 1.645, 1.5], rpy_deg: [90, 0, 0]}
     material: {texture: {generator: poster, cells: 10}, texture_fit: true}
-  - id: 41
+  - id: 45
     name: poster_4
     type: plane
     size_m: [0.8, 0.6]
     pose: {xyz: [3.4, 1.645, 1.65], rpy_deg: [90, 0, 0]}
     material: {texture: {generator: poster, cells: 10}, texture_fit: true}
-  - id: 42
+  - id: 46
     name: poster_5
     type: plane
     size_m: [0.5, 0.7]
     pose: {xyz: [5.3, 1.645, 1.5], rpy_deg: [90, 0, 0]}
     material: {texture: {generator: poster, cells: 10}, texture_fit: true}
-  - id: 43
+  - id: 47
     name: poster_6
     type: plane
     size_m: [0.6, 0.85]
     pose: {xyz: [2.6, -1.645, 1.6], rpy_deg: [90, 0, 180]}
     material: {texture: {generator: poster, cells: 10}, texture_fit: true}
-  - id: 44
+  - id: 48
     name: poster_7
     type: plane
     size_m: [0.6, 0.85]
     pose: {xyz: [0.005, 0.9, 1.6], rpy_deg: [90, 0, 90]}
     material: {texture: {generator: poster, cells: 10}, texture_fit: true}
-  - id: 45
+  - id: 49
     name: waste_bin
     type: cylinder
     radius_m: 0.15

@@ -11,6 +11,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/config_io.hpp"
 #include "core/io/file_io.hpp"
 #include "core/io/ply_io.hpp"
 #include "scenes/builders/furniture.hpp"
@@ -321,6 +322,122 @@ TEST(Scene, ReadmeExampleParses) {
   EXPECT_NEAR(SurfaceArea(scene.objects[2].mesh), 0.5, kAreaTolM2);
   EXPECT_TRUE(scene.objects[3].dynamic);
   EXPECT_DOUBLE_EQ(PathDurationS(scene.objects[3]), 6.0);
+}
+
+TEST(Scene, LoadingIsDeterministic) {
+  const Scene a = ParseScene(kTwoBoxes, "inline.yaml");
+  const Scene b = ParseScene(kTwoBoxes, "inline.yaml");
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (size_t i = 0; i < a.objects.size(); ++i) {
+    EXPECT_EQ(a.objects[i].mesh.vertices, b.objects[i].mesh.vertices);
+    EXPECT_EQ(a.objects[i].mesh.uvs, b.objects[i].mesh.uvs);
+    if (a.objects[i].material.texture) {
+      EXPECT_EQ(a.objects[i].material.texture->rgb, b.objects[i].material.texture->rgb);
+    }
+  }
+}
+
+TEST(Scene, SharesIdenticalTexturesAndSeedsTheRestByObjectId) {
+  const Scene scene = ParseScene(R"(
+objects:
+  - {id: 1, name: a, type: box, size_m: [1, 1, 1], material: &m {texture: {generator: noise, size_px: 32, seed: 4}}}
+  - {id: 2, name: b, type: box, size_m: [1, 1, 1], material: *m}
+  - {id: 3, name: c, type: plane, size_m: [1, 1], material: &p {texture: {generator: poster, size_px: 32}}}
+  - {id: 4, name: d, type: plane, size_m: [1, 1], material: *p}
+)",
+                                 "inline.yaml");
+  EXPECT_EQ(scene.objects[0].material.texture, scene.objects[1].material.texture);
+  ASSERT_TRUE(scene.objects[2].material.texture && scene.objects[3].material.texture);
+  EXPECT_NE(scene.objects[2].material.texture->rgb, scene.objects[3].material.texture->rgb);
+}
+
+TEST(Scene, MaterialColourTintsAnUncolouredTexture) {
+  const Scene scene = ParseScene(R"(
+objects:
+  - {id: 1, name: a, type: box, size_m: [1, 1, 1],
+     material: {color: [1, 0, 0], texture: {generator: noise, size_px: 16}}}
+)",
+                                 "inline.yaml");
+  const RgbImage& texture = *scene.objects[0].material.texture;
+  for (size_t i = 0; i < texture.rgb.size(); i += 3) {
+    ASSERT_EQ(texture.rgb[i + 1], 0);
+    ASSERT_EQ(texture.rgb[i + 2], 0);
+  }
+}
+
+TEST(Scene, TextureFileLoadsRelativeToTheSceneFile) {
+  const TempDir dir;
+  const std::string ppm = dir.File("images/stripes.ppm");
+  std::string bytes = "P6\n2 1\n255\n";
+  bytes += std::string("\xff\x00\x00\x00\x00\xff", 6);
+  io::WriteFileAtomic(ppm, bytes);
+  io::WriteFileAtomic(dir.File("scene.yaml"), R"(
+objects:
+  - {id: 1, name: a, type: box, size_m: [1, 1, 1], material: {texture: {file: images/stripes.ppm}}}
+)");
+  const Scene scene = LoadScene(dir.File("scene.yaml"));
+  const RgbImage& texture = *scene.objects[0].material.texture;
+  EXPECT_EQ(texture.width, 2);
+  EXPECT_EQ(texture.height, 1);
+  EXPECT_EQ(texture.rgb, (std::vector<std::uint8_t>{255, 0, 0, 0, 0, 255}));
+}
+
+TEST(TextureSpec, DefaultsAreValidOnceAGeneratorIsNamed) {
+  TextureSpec spec;
+  EXPECT_TRUE(spec.Validate().has_value());  // neither generator nor file
+  spec.generator = "tiles";
+  EXPECT_FALSE(spec.Validate().has_value());
+}
+
+TEST(TextureSpec, RejectsInvalid) {
+  const auto invalid = [](auto change) {
+    TextureSpec spec;
+    spec.generator = "noise";
+    change(&spec);
+    return spec.Validate().has_value();
+  };
+  EXPECT_TRUE(invalid([](TextureSpec* s) { s->file = "a.png"; }));
+  EXPECT_TRUE(invalid([](TextureSpec* s) { s->generator = "marble"; }));
+  EXPECT_TRUE(invalid([](TextureSpec* s) { s->size_px = 8; }));
+  EXPECT_TRUE(invalid([](TextureSpec* s) { s->cells = 0; }));
+  EXPECT_TRUE(invalid([](TextureSpec* s) { s->seed = -2; }));
+  EXPECT_TRUE(invalid([](TextureSpec* s) { s->color_a = Eigen::Vector3d(2, 0, 0); }));
+  EXPECT_TRUE(invalid([](TextureSpec* s) { s->color_b = Eigen::Vector3d(-1, 0, 0); }));
+  EXPECT_TRUE(invalid([](TextureSpec* s) { s->contrast = 1.5; }));
+}
+
+TEST(TextureSpec, YamlRoundTrip) {
+  TextureSpec spec;
+  spec.generator = "brick";
+  spec.seed = 9;
+  spec.cells = 12;
+  spec.color_a = Eigen::Vector3d(0.5, 0.25, 0.125);
+  spec.contrast = 0.75;
+  TextureSpec back;
+  ReadConfig(ParseYaml(SaveYaml(spec), "saved.yaml"), "saved.yaml", &back);
+  EXPECT_EQ(back.generator, "brick");
+  EXPECT_EQ(back.seed, 9);
+  EXPECT_EQ(back.cells, 12);
+  EXPECT_EQ(back.color_a, spec.color_a);
+  EXPECT_EQ(back.color_b, spec.color_b);
+  EXPECT_EQ(back.contrast, 0.75);
+}
+
+TEST(HumanoidConfig, DefaultsAreValidAndInvalidIsRejected) {
+  EXPECT_FALSE(HumanoidConfig{}.Validate().has_value());
+  EXPECT_TRUE(HumanoidConfig{.height_m = 0.1}.Validate().has_value());
+  EXPECT_TRUE(HumanoidConfig{.stride_deg = 120}.Validate().has_value());
+  EXPECT_TRUE(HumanoidConfig{.segments = 2}.Validate().has_value());
+  EXPECT_TRUE(HumanoidConfig{.texture_scale_m = 0}.Validate().has_value());
+}
+
+TEST(HumanoidConfig, YamlRoundTrip) {
+  const HumanoidConfig config{.height_m = 1.6, .stride_deg = 20, .segments = 8};
+  HumanoidConfig back;
+  ReadConfig(ParseYaml(SaveYaml(config), "saved.yaml"), "saved.yaml", &back);
+  EXPECT_EQ(back.height_m, 1.6);
+  EXPECT_EQ(back.stride_deg, 20);
+  EXPECT_EQ(back.segments, 8);
 }
 
 // ---- errors name the file and the key ----
