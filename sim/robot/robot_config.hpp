@@ -169,7 +169,7 @@ struct OdometryConfig {
   double baseline_error = 0.0;
   /// [m / sqrt(m)] per-wheel random-walk noise: the std of a wheel's distance error grows with
   /// the square root of the distance it rolled (assumed). @pre >= 0.
-  double wheel_noise_m_per_sqrt_m = 0.005;
+  double wheel_noise_m_per_sqrt_m = 0.002;
   int seed_stream = 11;  ///< Stream id mixed with the run seed (DeriveSeed). @pre >= 0.
 
   std::optional<std::string> Validate() const;

@@ -38,14 +38,16 @@ inline CorridorMesh MakeCorridor(float length_m = 30.0f, float half_width_m = 1.
   return m;
 }
 
-/// The A-B-C-D path of 3DLM Fig. 5.1 as in scenes/scenarios/corridor_3dlm.yaml: A-B straight,
-/// B-C an arc to the left, C-D a half turn on the spot, D-B an arc back, B-A straight (29.9 m).
+/// The A-B-C-D path of 3DLM Fig. 5.1 as in scenes/scenarios/corridor_3dlm.yaml (31.4 m): A-B
+/// straight along y = -0.2, B-C straight on and a left arc to C facing the side room (+y), C-D a
+/// quarter turn on the spot to face -x, D-B a gentle S back to y = -0.2, B-A straight.
 inline std::vector<Waypoint> Corridor3dlmPath() {
-  return {Waypoint{.x_m = 1.0, .y_m = 0.0},
-          Waypoint{.x_m = 15.66, .y_m = 0.0, .turn = "arc", .arc_radius_m = 0.6},
-          Waypoint{.x_m = 15.66, .y_m = 0.6, .use_yaw = true, .yaw_deg = -90.0},
-          Waypoint{.x_m = 15.66, .y_m = 0.0, .turn = "arc", .arc_radius_m = 0.6},
-          Waypoint{.x_m = 1.0, .y_m = 0.0}};
+  return {Waypoint{.x_m = 6.5, .y_m = -0.2},
+          Waypoint{.x_m = 22.0, .y_m = -0.2, .turn = "arc", .arc_radius_m = 0.5},
+          Waypoint{.x_m = 22.0, .y_m = 0.3, .use_yaw = true, .yaw_deg = 180.0},
+          Waypoint{.x_m = 21.0, .y_m = 0.3, .turn = "arc", .arc_radius_m = 1.0},
+          Waypoint{.x_m = 20.0, .y_m = -0.2, .turn = "arc", .arc_radius_m = 1.0},
+          Waypoint{.x_m = 6.5, .y_m = -0.2}};
 }
 
 }  // namespace rgbdlab::sim::testing

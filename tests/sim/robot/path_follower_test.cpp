@@ -60,8 +60,8 @@ TEST(ReferencePath, ArcFilletIsTangentAndRespectsTheTurnRate) {
 
 TEST(ReferencePath, CorridorPathIsAbout30m) {
   const ReferencePath ref(testing::Corridor3dlmPath(), Limits(0.1, 20));
-  EXPECT_NEAR(ref.length_m(), 30.0, 0.1);
-  EXPECT_NEAR(ref.goal().x_m, 1.0, 1e-9);
+  EXPECT_NEAR(ref.length_m(), 31.4, 0.1);
+  EXPECT_NEAR(ref.goal().x_m, 6.5, 1e-9);
   EXPECT_NEAR(std::abs(ref.goal().yaw_rad), std::numbers::pi, 1e-9);
 }
 

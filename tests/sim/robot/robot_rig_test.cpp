@@ -89,8 +89,8 @@ TEST_P(StraightSpeed, MatchesConfiguredMaximumOnSegmentAB) {
   double sum = 0.0;
   for (size_t i = 0; i < run.t_s.size(); ++i) {
     const double x = run.truth[i].translation().x();
-    if (x > 14.5) break;  // reached B
-    if (x < 2.0 || x > 14.0) continue;
+    if (x > 20.0) break;  // reached B
+    if (x < 7.5 || x > 19.0) continue;
     EXPECT_NEAR(run.speed[i][0], v_max, kSpeedTolFrac * v_max) << "t = " << run.t_s[i];
     sum += run.speed[i][0];
     ++n;
