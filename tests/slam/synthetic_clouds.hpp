@@ -97,9 +97,27 @@ inline PointCloud RoomCornerCloud(std::uint64_t seed,
   return SamplePatches(RoomCornerPatches(), 1.0e4, noise_m, leaf_m, seed);
 }
 
-/// The corridor sampled densely and voxelised at leaf_m (about 30 000 points at 2 cm).
+/// Points inside the frustum of a camera at `eye` looking along +x (z up), with the Kinect v1's
+/// field of view (57 x 43 degrees) and 4 m range.
+inline PointCloud InKinectView(const PointCloud& cloud, const Eigen::Vector3d& eye) {
+  const double tan_h = std::tan(28.5 * std::numbers::pi / 180.0);
+  const double tan_v = std::tan(21.5 * std::numbers::pi / 180.0);
+  PointCloud out;
+  for (const auto& p : cloud) {
+    const Eigen::Vector3d d = p - eye;
+    if (d.x() > 0.3 && d.x() < 4.0 && std::abs(d.y()) < tan_h * d.x() &&
+        std::abs(d.z()) < tan_v * d.x()) {
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+/// The corridor sampled densely, voxelised at leaf_m and cut to what a Kinect 0.4 m into the
+/// corridor sees (about 30 000 points at 2 cm).
 inline PointCloud CorridorCloud(std::uint64_t seed, double leaf_m = 0.02, double noise_m = 0.001) {
-  return SamplePatches(CorridorPatches(), 1.0e4, noise_m, leaf_m, seed);
+  return InKinectView(SamplePatches(CorridorPatches(), 1.0e4, noise_m, leaf_m, seed),
+                      Eigen::Vector3d(0.4, 0.0, 0.9));
 }
 
 /// Centroid of a cloud.
