@@ -157,6 +157,26 @@ TEST(Simulate, BadScenariosAreOneLineErrorsNamingFileAndKey) {
   EXPECT_THAT(r.output, testing::HasSubstr("sensor.noise.axial_sigma"));
 }
 
+TEST(Simulate, TrajectoryRigFollowsATumFileRelativeToTheScenario) {
+  const fs::path dir = TempDir("trajectory");
+  // the body moves 0.3 m along x in 1 s, starting at a non-zero stamp
+  io::WriteFileAtomic((dir / "path.txt").string(),
+                      "100.0 0.8 0 0.95 0 0 0 1\n101.0 1.1 0 0.95 0 0 0 1\n");
+  io::WriteFileAtomic((dir / "scenario.yaml").string(),
+                      "scene: " + fs::absolute("scenes/lab_desk.yaml").string() +
+                          "\nsensor: {acquisition_hz: 10}\nrig: {type: trajectory, file: path.txt}\n");
+  const CommandResult r = RunRgbdlab("simulate " + (dir / "scenario.yaml").string() + " -o " +
+                                     (dir / "out").string() + " --preview-frames 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Trajectory base = io::ReadTumTrajectory((dir / "out/groundtruth_base.txt").string());
+  ASSERT_EQ(base.size(), 11u);  // 1 s at 10 Hz, both ends
+  for (size_t i = 0; i < base.size(); ++i) {
+    EXPECT_EQ(base.stamps_ns[i], static_cast<TimestampNs>(i) * 100'000'000);
+    EXPECT_NEAR(base.T_parent_body[i].translation().x(), 0.8 + 0.03 * i, 1e-9);
+  }
+  EXPECT_FALSE(fs::exists(dir / "out/preview.png"));
+}
+
 TEST(Simulate, HelpExplainsTheCommand) {
   const CommandResult r = RunRgbdlab("simulate --help");
   EXPECT_EQ(r.exit_code, 0);
