@@ -57,8 +57,8 @@ struct AteResult {
 
 /// One associated pose pair: indices into the truth and the estimate.
 struct PosePair {
-  size_t gt = 0;
-  size_t est = 0;
+  size_t gt = 0;   ///< Index into the truth trajectory.
+  size_t est = 0;  ///< Index into the estimate trajectory.
 };
 
 /// Associates stamps as associate.py does: all pairs with |t_gt - (t_est + offset_s)| <

@@ -169,5 +169,18 @@ TEST(RpeCommand, Fr2DeskPrintsTheScriptsLines) {
   EXPECT_TRUE(eval::testing::MatchesPrinted(json["rpe"]["rot_rmse_deg"], 0.266378, 6));
 }
 
+TEST(AteCommand, Kitti00MatchesEvoApe) {
+  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const std::string gt = dir + "/kitti/KITTI_00_gt.txt";
+  const std::string est = dir + "/kitti/KITTI_00_ORB.txt";
+  const std::string text = RunCommand(AteMain, {gt, est, "--format", "kitti"});
+  EXPECT_THAT(text, HasSubstr("compared_pose_pairs 4541 pairs\n"));
+  EXPECT_THAT(text, HasSubstr("absolute_translational_error.rmse 1.303450 m\n"));
+  EXPECT_THAT(RunCommand(AteMain, {gt, est, "--format", "kitti", "--no-align"}),
+              HasSubstr("absolute_translational_error.rmse 7.790289 m\n"));
+  // a KITTI file read as TUM is a clear error
+  EXPECT_THAT(ErrorOf(AteMain, {gt, est}), HasSubstr(gt + ":1: expected 8 columns"));
+}
+
 }  // namespace
 }  // namespace rgbdlab::apps
