@@ -257,6 +257,29 @@ TEST(RobotRig, OmniCirclesARoomAtTheConfiguredSpeed) {
   EXPECT_LT(PlanarError(run.truth.back(), run.odom.back()), 0.5);
 }
 
+TEST(RobotRig, SteersOnTheLocalizerWhenAskedTo) {
+  // the real robot navigates on its own estimate: truth then deviates by the localizer error
+  const auto mesh = testing::MakeCorridor();
+  RobotConfig c = P3dx(0.2, 40.0, testing::Corridor3dlmPath());
+  c.follower.feedback = "estimate";
+  const RunLog run = Drive(c, mesh);
+  ASSERT_TRUE(run.summary.path_completed);
+  EXPECT_EQ(run.summary.wall_contact_ticks, 0);
+  EXPECT_LT(PlanarError(run.truth.back(), ToPose(ReferencePath(c.path, LimitsOf(c)).goal())), 0.2);
+}
+
+TEST(RobotRig, HasNoLocalizerPoseWhenDisabled) {
+  const auto mesh = testing::MakeCorridor();
+  RobotConfig c = P3dx(0.2, 40.0, {Waypoint{.x_m = 1.0}, Waypoint{.x_m = 2.0}});
+  c.localizer.enabled = false;
+  RobotRig rig(c, mesh.vertices, mesh.triangles, 1);
+  rig.StepTo(SecondsToNs(2.0));
+  EXPECT_FALSE(rig.T_map_body_localizer().has_value());
+  EXPECT_EQ(rig.now_ns(), SecondsToNs(2.0));  // 480 whole ticks of 1/240 s
+  rig.StepTo(SecondsToNs(1.0));               // the past is ignored
+  EXPECT_EQ(rig.now_ns(), SecondsToNs(2.0));
+}
+
 TEST(RobotRig, ReportsTheKinectMountWithTilt) {
   RobotConfig c;
   c.kinect_tilt_deg = 6.0;  // one notch of the Kinect's tilt (3DLM sec. 4.2.2)
