@@ -420,6 +420,7 @@ MapScore ScoreMap(const SurfaceMesh& mesh,
     ThrowIfEmbreeFailed(device.get(), "build the scene");
 
     const float tau = static_cast<float>(config.tau_m);
+    const float first_radius = 4.0f * tau;
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, map_points_world.size(), 1024), [&](const auto& r) {
           RTCPointQueryContext context;
@@ -431,10 +432,16 @@ MapScore ScoreMap(const SurfaceMesh& mesh,
             query.y = static_cast<float>(p.y());
             query.z = static_cast<float>(p.z());
             query.time = 0.0f;
-            query.radius = std::numeric_limits<float>::infinity();
+            // search near the point first, where a good map's surface is; only points with
+            // nothing within that radius search the whole scene
+            query.radius = first_radius;
             ClosestQuery closest;
             closest.mesh = &mesh;
             rtcPointQuery(scene.get(), &query, &context, ClosestPointCallback, &closest);
+            if (closest.triangle < 0) {
+              query.radius = std::numeric_limits<float>::infinity();
+              rtcPointQuery(scene.get(), &query, &context, ClosestPointCallback, &closest);
+            }
             score.distances_m[i] = closest.distance_m;
             const bool on_dynamic = closest.triangle >= 0 && dynamic[closest.triangle];
             ghost[i] = on_dynamic ? 1 : 0;

@@ -123,6 +123,11 @@ TEST(MapScoreConfig, YamlRoundTrip) {
   EXPECT_EQ(read_o.max_depth_difference_m, o.max_depth_difference_m);
   EXPECT_EQ(read_o.min_range_m, o.min_range_m);
   EXPECT_EQ(read_o.max_range_m, o.max_range_m);
+  const SurfaceSamplingConfig sampling{.spacing_m = 0.02, .include_dynamic = true};
+  SurfaceSamplingConfig read_s;
+  ReadConfig(ParseYaml(SaveYaml(sampling), "test"), "test", &read_s);
+  EXPECT_EQ(read_s.spacing_m, sampling.spacing_m);
+  EXPECT_EQ(read_s.include_dynamic, sampling.include_dynamic);
 }
 
 TEST(SampleSurface, IsUniformAtTheSpacingAndDeterministic) {
