@@ -175,7 +175,7 @@ objects:
     type: plane
     size_m: [0.3, 0.3]
     pose: {xyz: [5.5, 1.096, 1.6], rpy_deg: [90, 0, 0]}
-    material: {color: [0.85, 0.1, 0.08], texture: {generator: poster, cells: 3}, texture_fit: true}
+    material: {color: [0.85, 0.1, 0.08], texture: {generator: poster, size_px: 256, cells: 3}, texture_fit: true}
   - id: 25
     name: fire_hose_cabinet
     type: box
@@ -243,7 +243,7 @@ objects:
     type: box
     size_m: [1, 0.08, 0.6]
     pose: {xyz: [1.8, -1.06, 0.45]}
-    material: &radiator {color: [0.92, 0.92, 0.9], texture: {generator: tiles, seed: 6, cells: 24, contrast: 0.2}, texture_scale_m: 1}
+    material: &radiator {color: [0.92, 0.92, 0.9], texture: {generator: tiles, seed: 6, size_px: 256, cells: 24, contrast: 0.2}, texture_scale_m: 1}
   - id: 36
     name: radiator_2
     type: box
@@ -439,7 +439,7 @@ objects:
     type: chair
     size_m: [0.45, 0.45, 0.9]
     pose: {xyz: [20.5, 5, 0], rpy_deg: [0, 0, 90]}
-    material: &chair {color: [0.2, 0.25, 0.45], texture: {generator: carpet, seed: 10, cells: 16}, texture_scale_m: 0.5}
+    material: &chair {color: [0.2, 0.25, 0.45], texture: {generator: carpet, seed: 10, size_px: 256, cells: 16}, texture_scale_m: 0.5}
   - id: 68
     name: room_chair_2
     type: chair
@@ -458,25 +458,25 @@ objects:
     type: box
     size_m: [0.25, 0.9, 0.28]
     pose: {xyz: [18.72, 4, 0.18]}
-    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 71
     name: room_books_2
     type: box
     size_m: [0.25, 0.8, 0.28]
     pose: {xyz: [18.72, 4.05, 0.55]}
-    material: {color: [0.7, 0.2, 0.15], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.7, 0.2, 0.15], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 72
     name: room_books_3
     type: box
     size_m: [0.25, 0.7, 0.28]
     pose: {xyz: [18.72, 4.1, 0.92]}
-    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 73
     name: room_books_4
     type: box
     size_m: [0.25, 0.6, 0.28]
     pose: {xyz: [18.72, 4.15, 1.29]}
-    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 74
     name: room_cabinet
     type: box
@@ -496,13 +496,13 @@ objects:
     height_m: 0.4
     segments: 24
     pose: {xyz: [25.15, 5.9, 0.2]}
-    material: {color: [0.65, 0.35, 0.2], texture: {generator: noise, cells: 8, contrast: 0.5}, texture_scale_m: 0.5}
+    material: {color: [0.65, 0.35, 0.2], texture: {generator: noise, seed: 11, size_px: 128, cells: 8, contrast: 0.5}, texture_scale_m: 0.5}
   - id: 77
     name: room_plant
     type: plant
     height_m: 1.3
     pose: {xyz: [25.15, 5.9, 0.3]}
-    material: {color: [0.2, 0.5, 0.15], texture: {generator: noise, cells: 24, color_a: [0.25, 0.55, 0.18], color_b: [0.08, 0.25, 0.06], contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.5, 0.15], texture: {generator: noise, seed: 13, size_px: 256, cells: 24, color_a: [0.25, 0.55, 0.18], color_b: [0.08, 0.25, 0.06], contrast: 0.9}, texture_scale_m: 0.3}
   - id: 78
     name: room_poster_1
     type: plane

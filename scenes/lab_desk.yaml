@@ -76,7 +76,7 @@ objects:
     type: box
     size_m: [0.55, 0.05, 0.36]
     pose: {xyz: [2.6, 1.45, 0.98]}
-    material: &plastic {color: [0.12, 0.12, 0.14], texture: {generator: noise, seed: 6, cells: 16, contrast: 0.5}, texture_scale_m: 0.3}
+    material: &plastic {color: [0.12, 0.12, 0.14], texture: {generator: noise, seed: 6, size_px: 128, cells: 16, contrast: 0.5}, texture_scale_m: 0.3}
   - id: 10
     name: monitor_stand_1
     type: box
@@ -88,7 +88,7 @@ objects:
     type: box
     size_m: [0.2, 0.45, 0.45]
     pose: {xyz: [3.05, 1.3, 0.225]}
-    material: {color: [0.75, 0.75, 0.78], texture: {generator: noise, cells: 12, contrast: 0.4}, texture_scale_m: 0.5}
+    material: {color: [0.75, 0.75, 0.78], texture: {generator: noise, seed: 8, size_px: 128, cells: 12, contrast: 0.4}, texture_scale_m: 0.5}
   - id: 12
     name: keyboard_1
     type: box
@@ -118,7 +118,7 @@ objects:
     type: box
     size_m: [0.2, 0.45, 0.45]
     pose: {xyz: [4.75, 1.3, 0.225]}
-    material: {color: [0.75, 0.75, 0.78], texture: {generator: noise, cells: 12, contrast: 0.4}, texture_scale_m: 0.5}
+    material: {color: [0.75, 0.75, 0.78], texture: {generator: noise, seed: 8, size_px: 128, cells: 12, contrast: 0.4}, texture_scale_m: 0.5}
   - id: 17
     name: keyboard_2
     type: box
@@ -148,7 +148,7 @@ objects:
     type: box
     size_m: [0.2, 0.45, 0.45]
     pose: {xyz: [3.65, -1.3, 0.225]}
-    material: {color: [0.75, 0.75, 0.78], texture: {generator: noise, cells: 12, contrast: 0.4}, texture_scale_m: 0.5}
+    material: {color: [0.75, 0.75, 0.78], texture: {generator: noise, seed: 8, size_px: 128, cells: 12, contrast: 0.4}, texture_scale_m: 0.5}
   - id: 22
     name: keyboard_3
     type: box
@@ -160,7 +160,7 @@ objects:
     type: chair
     size_m: [0.45, 0.45, 0.9]
     pose: {xyz: [2.6, 0.5, 0], rpy_deg: [0, 0, 90]}
-    material: &chair {color: [0.2, 0.25, 0.45], texture: {generator: carpet, seed: 7, cells: 16}, texture_scale_m: 0.5}
+    material: &chair {color: [0.2, 0.25, 0.45], texture: {generator: carpet, seed: 7, size_px: 256, cells: 16}, texture_scale_m: 0.5}
   - id: 24
     name: chair_2
     type: chair
@@ -187,25 +187,25 @@ objects:
     type: box
     size_m: [0.25, 0.9, 0.28]
     pose: {xyz: [5.88, -0.6, 0.18]}
-    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 28
     name: books_2
     type: box
     size_m: [0.25, 0.75, 0.28]
     pose: {xyz: [5.88, -0.55, 0.55]}
-    material: {color: [0.7, 0.2, 0.15], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.7, 0.2, 0.15], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 29
     name: books_3
     type: box
     size_m: [0.25, 0.6, 0.28]
     pose: {xyz: [5.88, -0.5, 0.92]}
-    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 30
     name: books_4
     type: box
     size_m: [0.25, 0.45, 0.28]
     pose: {xyz: [5.88, -0.45, 1.29]}
-    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 31
     name: shelf_low
     type: shelf
@@ -218,19 +218,19 @@ objects:
     type: box
     size_m: [0.45, 0.25, 0.3]
     pose: {xyz: [5.3, 1.46, 0.19]}
-    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 33
     name: files_2
     type: box
     size_m: [0.35, 0.25, 0.3]
     pose: {xyz: [5.27, 1.46, 0.58]}
-    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 34
     name: files_3
     type: box
     size_m: [0.25, 0.25, 0.3]
     pose: {xyz: [5.24, 1.46, 0.97]}
-    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 35
     name: cabinet
     type: box
@@ -242,7 +242,7 @@ objects:
     type: box
     size_m: [0.4, 0.5, 0.3]
     pose: {xyz: [5.85, 0.5, 1.35]}
-    material: {color: [0.7, 0.55, 0.35], texture: {generator: speckle, cells: 20, color_a: [0.7, 0.55, 0.35], contrast: 0.8}, texture_scale_m: 0.5}
+    material: {color: [0.7, 0.55, 0.35], texture: {generator: speckle, seed: 14, size_px: 256, cells: 20, color_a: [0.7, 0.55, 0.35], contrast: 0.8}, texture_scale_m: 0.5}
 
   # ---- the pot plant in the far left corner ----
   - id: 37
@@ -252,13 +252,13 @@ objects:
     height_m: 0.4
     segments: 24
     pose: {xyz: [5.8, 1.35, 0.2]}
-    material: {color: [0.65, 0.35, 0.2], texture: {generator: noise, cells: 8, contrast: 0.5}, texture_scale_m: 0.5}
+    material: {color: [0.65, 0.35, 0.2], texture: {generator: noise, seed: 11, size_px: 128, cells: 8, contrast: 0.5}, texture_scale_m: 0.5}
   - id: 38
     name: plant
     type: plant
     height_m: 1.4
     pose: {xyz: [5.8, 1.35, 0.3]}
-    material: {color: [0.2, 0.5, 0.15], texture: {generator: noise, cells: 24, color_a: [0.25, 0.55, 0.18], color_b: [0.08, 0.25, 0.06], contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.5, 0.15], texture: {generator: noise, seed: 13, size_px: 256, cells: 24, color_a: [0.25, 0.55, 0.18], color_b: [0.08, 0.25, 0.06], contrast: 0.9}, texture_scale_m: 0.3}
 
   # ---- wall fittings: door, whiteboard, posters, a waste bin ----
   - id: 39
@@ -328,4 +328,4 @@ objects:
     height_m: 0.35
     segments: 20
     pose: {xyz: [5, -1.35, 0.175]}
-    material: {color: [0.3, 0.35, 0.3], texture: {generator: noise, cells: 8}, texture_scale_m: 0.3}
+    material: {color: [0.3, 0.35, 0.3], texture: {generator: noise, seed: 12, size_px: 128, cells: 8}, texture_scale_m: 0.3}

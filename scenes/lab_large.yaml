@@ -86,19 +86,19 @@ objects:
     type: box
     size_m: [0.55, 0.05, 0.36]
     pose: {xyz: [-1.6, 0.15, 0.98]}
-    material: &plastic {color: [0.12, 0.12, 0.14], texture: {generator: noise, seed: 7, cells: 16, contrast: 0.5}, texture_scale_m: 0.3}
+    material: &plastic {color: [0.12, 0.12, 0.14], texture: {generator: noise, seed: 7, size_px: 128, cells: 16, contrast: 0.5}, texture_scale_m: 0.3}
   - id: 12
     name: island_computer_1
     type: box
     size_m: [0.2, 0.45, 0.45]
     pose: {xyz: [-1.15, 0.4, 0.225]}
-    material: &grey {color: [0.75, 0.75, 0.78], texture: {generator: noise, seed: 8, cells: 12, contrast: 0.4}, texture_scale_m: 0.5}
+    material: &grey {color: [0.75, 0.75, 0.78], texture: {generator: noise, seed: 8, size_px: 128, cells: 12, contrast: 0.4}, texture_scale_m: 0.5}
   - id: 13
     name: island_chair_1
     type: chair
     size_m: [0.45, 0.45, 0.9]
     pose: {xyz: [-1.7, 1.1, 0], rpy_deg: [0, 0, -90]}
-    material: &chair {color: [0.2, 0.25, 0.45], texture: {generator: carpet, seed: 9, cells: 16}, texture_scale_m: 0.5}
+    material: &chair {color: [0.2, 0.25, 0.45], texture: {generator: carpet, seed: 9, size_px: 256, cells: 16}, texture_scale_m: 0.5}
   - id: 14
     name: island_desk_2
     type: desk
@@ -233,25 +233,25 @@ objects:
     type: box
     size_m: [0.9, 0.25, 0.28]
     pose: {xyz: [-3.6, 2.78, 0.18]}
-    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 36
     name: books_1_2
     type: box
     size_m: [0.75, 0.25, 0.28]
     pose: {xyz: [-3.6, 2.78, 0.55]}
-    material: {color: [0.7, 0.2, 0.15], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.7, 0.2, 0.15], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 37
     name: books_1_3
     type: box
     size_m: [0.6, 0.25, 0.28]
     pose: {xyz: [-3.6, 2.78, 0.92]}
-    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 38
     name: books_1_4
     type: box
     size_m: [0.45, 0.25, 0.28]
     pose: {xyz: [-3.6, 2.78, 1.29]}
-    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 39
     name: shelf_2
     type: shelf
@@ -264,25 +264,25 @@ objects:
     type: box
     size_m: [0.75, 0.25, 0.28]
     pose: {xyz: [-2.2, 2.78, 0.18]}
-    material: {color: [0.7, 0.2, 0.15], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.7, 0.2, 0.15], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 41
     name: books_2_2
     type: box
     size_m: [0.6, 0.25, 0.28]
     pose: {xyz: [-2.2, 2.78, 0.55]}
-    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 42
     name: books_2_3
     type: box
     size_m: [0.45, 0.25, 0.28]
     pose: {xyz: [-2.2, 2.78, 0.92]}
-    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 43
     name: books_2_4
     type: box
     size_m: [0.9, 0.25, 0.28]
     pose: {xyz: [-2.2, 2.78, 1.29]}
-    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 44
     name: cabinet_1
     type: box
@@ -300,7 +300,7 @@ objects:
     type: box
     size_m: [1.2, 0.08, 0.6]
     pose: {xyz: [2.2, 2.96, 0.45]}
-    material: &radiator {color: [0.92, 0.92, 0.9], texture: {generator: tiles, seed: 10, cells: 24, contrast: 0.2}, texture_scale_m: 1}
+    material: &radiator {color: [0.92, 0.92, 0.9], texture: {generator: tiles, seed: 10, size_px: 256, cells: 24, contrast: 0.2}, texture_scale_m: 1}
   - id: 47
     name: radiator_2
     type: box
@@ -313,13 +313,13 @@ objects:
     radius_m: 0.2
     height_m: 0.4
     pose: {xyz: [4.95, 2.7, 0.2]}
-    material: &pot {color: [0.65, 0.35, 0.2], texture: {generator: noise, cells: 8, contrast: 0.5}, texture_scale_m: 0.5}
+    material: &pot {color: [0.65, 0.35, 0.2], texture: {generator: noise, seed: 11, size_px: 128, cells: 8, contrast: 0.5}, texture_scale_m: 0.5}
   - id: 49
     name: plant_1
     type: plant
     height_m: 1.4
     pose: {xyz: [4.95, 2.7, 0.3]}
-    material: &leaves {color: [0.2, 0.5, 0.15], texture: {generator: noise, cells: 24, color_a: [0.25, 0.55, 0.18], color_b: [0.08, 0.25, 0.06], contrast: 0.9}, texture_scale_m: 0.3}
+    material: &leaves {color: [0.2, 0.5, 0.15], texture: {generator: noise, seed: 13, size_px: 256, cells: 24, color_a: [0.25, 0.55, 0.18], color_b: [0.08, 0.25, 0.06], contrast: 0.9}, texture_scale_m: 0.3}
   - id: 50
     name: plant_pot_2
     type: cylinder
@@ -396,13 +396,13 @@ objects:
     height_m: 0.35
     segments: 20
     pose: {xyz: [-2.2, -2.75, 0.175]}
-    material: {color: [0.3, 0.35, 0.3], texture: {generator: noise, cells: 8}, texture_scale_m: 0.3}
+    material: {color: [0.3, 0.35, 0.3], texture: {generator: noise, seed: 12, size_px: 128, cells: 8}, texture_scale_m: 0.3}
   - id: 62
     name: box_1
     type: box
     size_m: [0.5, 0.4, 0.35]
     pose: {xyz: [4.2, -2.75, 0.175]}
-    material: &cardboard {color: [0.7, 0.55, 0.35], texture: {generator: speckle, cells: 20, color_a: [0.7, 0.55, 0.35], contrast: 0.8}, texture_scale_m: 0.5}
+    material: &cardboard {color: [0.7, 0.55, 0.35], texture: {generator: speckle, seed: 14, size_px: 256, cells: 20, color_a: [0.7, 0.55, 0.35], contrast: 0.8}, texture_scale_m: 0.5}
   - id: 63
     name: box_2
     type: box

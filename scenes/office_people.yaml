@@ -66,13 +66,13 @@ objects:
     type: box
     size_m: [0.55, 0.05, 0.36]
     pose: {xyz: [-1.5, 2.8, 0.98]}
-    material: &plastic {color: [0.12, 0.12, 0.14], texture: {generator: noise, seed: 6, cells: 16, contrast: 0.5}, texture_scale_m: 0.3}
+    material: &plastic {color: [0.12, 0.12, 0.14], texture: {generator: noise, seed: 6, size_px: 128, cells: 16, contrast: 0.5}, texture_scale_m: 0.3}
   - id: 9
     name: chair_1
     type: chair
     size_m: [0.45, 0.45, 0.9]
     pose: {xyz: [-1.4, 2.05, 0], rpy_deg: [0, 0, 90]}
-    material: &chair {color: [0.2, 0.25, 0.45], texture: {generator: carpet, seed: 7, cells: 16}, texture_scale_m: 0.5}
+    material: &chair {color: [0.2, 0.25, 0.45], texture: {generator: carpet, seed: 7, size_px: 256, cells: 16}, texture_scale_m: 0.5}
   - id: 10
     name: desk_2
     type: desk
@@ -121,25 +121,25 @@ objects:
     type: box
     size_m: [0.25, 1.2, 0.28]
     pose: {xyz: [3.78, 0.5, 0.18]}
-    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.3, 0.6], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 18
     name: books_2
     type: box
     size_m: [0.25, 1.05, 0.28]
     pose: {xyz: [3.78, 0.5, 0.55]}
-    material: {color: [0.7, 0.2, 0.15], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.7, 0.2, 0.15], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 19
     name: books_3
     type: box
     size_m: [0.25, 0.9, 0.28]
     pose: {xyz: [3.78, 0.5, 0.92]}
-    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.5, 0.3], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 20
     name: books_4
     type: box
     size_m: [0.25, 0.75, 0.28]
     pose: {xyz: [3.78, 0.5, 1.29]}
-    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.8, 0.7, 0.2], texture: {generator: noise, size_px: 128, cells: 32, contrast: 0.9}, texture_scale_m: 0.3}
   - id: 21
     name: cabinet
     type: box
@@ -170,13 +170,13 @@ objects:
     radius_m: 0.2
     height_m: 0.4
     pose: {xyz: [3.7, 2.7, 0.2]}
-    material: {color: [0.65, 0.35, 0.2], texture: {generator: noise, cells: 8, contrast: 0.5}, texture_scale_m: 0.5}
+    material: {color: [0.65, 0.35, 0.2], texture: {generator: noise, seed: 11, size_px: 128, cells: 8, contrast: 0.5}, texture_scale_m: 0.5}
   - id: 26
     name: plant
     type: plant
     height_m: 1.4
     pose: {xyz: [3.7, 2.7, 0.3]}
-    material: {color: [0.2, 0.5, 0.15], texture: {generator: noise, cells: 24, color_a: [0.25, 0.55, 0.18], color_b: [0.08, 0.25, 0.06], contrast: 0.9}, texture_scale_m: 0.3}
+    material: {color: [0.2, 0.5, 0.15], texture: {generator: noise, seed: 13, size_px: 256, cells: 24, color_a: [0.25, 0.55, 0.18], color_b: [0.08, 0.25, 0.06], contrast: 0.9}, texture_scale_m: 0.3}
   - id: 27
     name: whiteboard
     type: box
@@ -257,7 +257,7 @@ objects:
       - {t_s: 12.2, pose: {xyz: [-1.5, 1.2, 0], rpy_deg: [0, 0, 270]}}
       - {t_s: 14.6, pose: {xyz: [-1.5, -1.2, 0], rpy_deg: [0, 0, 270]}}
       - {t_s: 15.2, pose: {xyz: [-1.5, -1.2, 0], rpy_deg: [0, 0, 360]}}
-    material: {color: [0.25, 0.3, 0.55], texture: {generator: noise, cells: 16, contrast: 0.7}, texture_scale_m: 0.4}
+    material: {color: [0.25, 0.3, 0.55], texture: {generator: noise, size_px: 256, cells: 16, contrast: 0.7}, texture_scale_m: 0.4}
   - id: 102
     name: person_2
     type: humanoid
@@ -272,7 +272,7 @@ objects:
       - {t_s: 13.7, pose: {xyz: [3, 0.3, 0], rpy_deg: [0, 0, 0]}}
       - {t_s: 14.3, pose: {xyz: [3, 0.3, 0], rpy_deg: [0, 0, -90]}}
       - {t_s: 14.9, pose: {xyz: [3, 0.3, 0], rpy_deg: [0, 0, -180]}}
-    material: {color: [0.6, 0.25, 0.2], texture: {generator: noise, cells: 16, contrast: 0.7}, texture_scale_m: 0.4}
+    material: {color: [0.6, 0.25, 0.2], texture: {generator: noise, size_px: 256, cells: 16, contrast: 0.7}, texture_scale_m: 0.4}
   - id: 103
     name: person_3
     type: humanoid
@@ -287,4 +287,4 @@ objects:
       - {t_s: 8.511, pose: {xyz: [-1, 1.6, 0], rpy_deg: [0, 0, -226.848]}}
       - {t_s: 9.111, pose: {xyz: [-1, 1.6, 0], rpy_deg: [0, 0, -316.848]}}
       - {t_s: 9.711, pose: {xyz: [-1, 1.6, 0], rpy_deg: [0, 0, -406.848]}}
-    material: {color: [0.2, 0.45, 0.25], texture: {generator: noise, cells: 16, contrast: 0.7}, texture_scale_m: 0.4}
+    material: {color: [0.2, 0.45, 0.25], texture: {generator: noise, size_px: 256, cells: 16, contrast: 0.7}, texture_scale_m: 0.4}

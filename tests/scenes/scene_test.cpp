@@ -742,6 +742,23 @@ TEST(Ply, TruncatedOrMalformedFileIsAnErrorNamingTheFile) {
   EXPECT_THAT(ErrorOf([&] { io::ReadPly(dir.File("index.ply")); }), HasSubstr("out of range"));
 }
 
+TEST(Ply, EveryTruncationOfABinaryFileIsAnError) {
+  const TempDir dir;
+  io::PlyMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  mesh.colors = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}};
+  mesh.triangles = {{0, 1, 2}};
+  mesh.face_ids = {42};
+  io::WritePlyMesh(dir.File("tri.ply"), mesh);
+  const std::string bytes = io::ReadTextFile(dir.File("tri.ply"));
+  EXPECT_EQ(io::ReadPly(dir.File("tri.ply")).face_ids, std::vector<std::uint16_t>{42});
+  for (size_t length = 0; length < bytes.size(); ++length) {
+    io::WriteFileAtomic(dir.File("cut.ply"), bytes.substr(0, length));
+    EXPECT_THAT(ErrorOf([&] { io::ReadPly(dir.File("cut.ply")); }), HasSubstr("cut.ply"))
+        << "length " << length;
+  }
+}
+
 TEST(Obj, ParsesFacesWithTextureCoordinatesAndNegativeIndices) {
   const TriangleMesh mesh = ParseObj(R"(# a quad
 v 0 0 0
