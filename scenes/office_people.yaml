@@ -9,6 +9,9 @@
 # +x sees the whole room and all three walkers. The people (ids 101-103, dynamic: true) walk
 # looping paths at about 1 m/s in the middle of the room, x = -2..3, |y| < 1.6; each path ends
 # with its first pose, so the loop is seamless.
+#
+# The framed portrait on the +y wall is an image that a Debian package installs
+# (python-matplotlib-data, a dependency of python3-matplotlib in ci/setup.sh).
 
 name: office_people
 light_dir: [0.3, 0.2, -1]
@@ -239,6 +242,20 @@ objects:
     size_m: [0.6, 0.85]
     pose: {xyz: [3.995, 2.2, 1.6], rpy_deg: [90, 0, -90]}
     material: {texture: {generator: poster, cells: 10}, texture_fit: true}
+
+  # ---- a framed portrait from an image file that Debian installs (python-matplotlib-data) ----
+  - id: 37
+    name: portrait_frame
+    type: box
+    size_m: [0.62, 0.03, 0.74]
+    pose: {xyz: [-0.55, 2.985, 1.55]}
+    material: {color: [0.25, 0.18, 0.1], texture: {generator: wood, seed: 15, size_px: 256}, texture_scale_m: 0.5}
+  - id: 38
+    name: portrait
+    type: plane
+    size_m: [0.5, 0.62]
+    pose: {xyz: [-0.55, 2.969, 1.55], rpy_deg: [90, 0, 0]}
+    material: {texture: {file: /usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg}, texture_fit: true}
 
   # ---- people: humanoid meshes walking looping paths (poses of the soles-centre, facing +x) ----
   - id: 101
