@@ -1,2 +1,3 @@
 # evaluation libraries
 add_subdirectory(metrics)
+add_subdirectory(sweep)

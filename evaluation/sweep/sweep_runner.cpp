@@ -1,0 +1,245 @@
+#include "evaluation/sweep/sweep_runner.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "core/io/file_io.hpp"
+#include "evaluation/sweep/local_backend.hpp"
+#include "evaluation/sweep/results_store.hpp"
+
+namespace rgbdlab::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr size_t kLogTailBytes = 4096;
+
+std::string ShellQuote(const std::string& arg) {
+  if (!arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                            "0123456789_-./=:+,@") == std::string::npos) {
+    return arg;
+  }
+  std::string out = "'";
+  for (char c : arg) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string JoinCommand(const std::vector<std::string>& argv) {
+  std::string line;
+  for (size_t i = 0; i < argv.size(); ++i) {
+    if (i > 0) line += ' ';
+    line += ShellQuote(argv[i]);
+  }
+  return line;
+}
+
+// the last non-empty line of a log: where a failing command says why
+std::string LastLogLine(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = size > static_cast<std::streamoff>(kLogTailBytes)
+                                  ? size - static_cast<std::streamoff>(kLogTailBytes)
+                                  : 0;
+  in.seekg(from);
+  std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (auto& c : tail) {
+    if (c == '\r') c = '\n';
+  }
+  while (!tail.empty() && (tail.back() == '\n' || tail.back() == ' ')) tail.pop_back();
+  const size_t nl = tail.rfind('\n');
+  std::string line = nl == std::string::npos ? tail : tail.substr(nl + 1);
+  if (!line.empty() && line[0] == '#' && nl == std::string::npos && from == 0) return "";
+  return line;
+}
+
+std::string DefaultProgram() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot resolve /proc/self/exe: " + ec.message());
+  return self.string();
+}
+
+nlohmann::json CommandsJson(const std::vector<SweepPoint>& points,
+                            const std::vector<std::vector<std::string>>& argvs) {
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t i = 0; i < points.size(); ++i) {
+    // argv[0] (the binary's path) may differ between invocations without changing the run
+    j[points[i].run_id] = std::vector<std::string>(argvs[i].begin() + 1, argvs[i].end());
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string RunMetricsPath(const std::string& run_output_dir) {
+  return (fs::path(run_output_dir) / "metrics.json").string();
+}
+
+std::string RunDir(const std::string& sweep_dir, const std::string& run_id) {
+  return (fs::path(sweep_dir) / "runs" / run_id).string();
+}
+
+SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (options.sweep_dir.empty()) throw std::invalid_argument("SweepOptions::sweep_dir is empty");
+  if (options.jobs < 1) throw std::invalid_argument("SweepOptions::jobs must be >= 1");
+  const std::vector<SweepPoint> points = ExpandSweep(spec);
+  const std::string program = options.program.empty() ? DefaultProgram() : options.program;
+  auto command = options.command;
+  if (!command) {
+    command = [&program](const SweepPoint& p, const std::string& out) {
+      return RunCommandLine(p, program, out);
+    };
+  }
+  std::vector<std::vector<std::string>> argvs;
+  for (const auto& p : points) {
+    argvs.push_back(
+        command(p, (fs::path(RunDir(options.sweep_dir, p.run_id)) / kRunOutputName).string()));
+    if (argvs.back().empty()) throw std::invalid_argument("SweepOptions::command returned no argv");
+  }
+
+  // the folder, the database, and what is already done
+  std::error_code ec;
+  fs::create_directories(fs::path(options.sweep_dir) / "runs", ec);
+  if (ec) throw std::runtime_error(options.sweep_dir + ": cannot create folder: " + ec.message());
+  std::vector<std::string> param_keys;
+  for (const auto& axis : spec.matrix) param_keys.push_back(axis.key);
+  const std::string db_path = (fs::path(options.sweep_dir) / "results.sqlite").string();
+  const std::string csv_path = (fs::path(options.sweep_dir) / "results.csv").string();
+  ResultsStore store(db_path, param_keys);
+  const auto recorded = store.RecordedRuns();
+  if (!recorded.empty() && !options.resume) {
+    throw std::invalid_argument(db_path + " already holds " + std::to_string(recorded.size()) +
+                                " runs: pass --resume to finish the sweep, or use a new folder");
+  }
+  const nlohmann::json commands = CommandsJson(points, argvs);
+  if (options.resume) {
+    // a recorded run whose command changed would be a row that no longer matches the spec
+    try {
+      const std::string meta_path = (fs::path(options.sweep_dir) / "commands.json").string();
+      if (fs::exists(meta_path)) {
+        const nlohmann::json old = nlohmann::json::parse(io::ReadTextFile(meta_path));
+        for (const auto& [id, status] : recorded) {
+          if (old.contains(id) && commands.contains(id) && old[id] != commands[id]) {
+            throw std::invalid_argument(
+                options.sweep_dir + ": run " + id +
+                " was recorded with a different command line (the sweep file changed); use a "
+                "new folder");
+          }
+        }
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(options.sweep_dir + "/commands.json: " + e.what());
+    }
+  }
+  io::WriteFileAtomic((fs::path(options.sweep_dir) / "commands.json").string(),
+                      commands.dump(1) + "\n");
+  if (!spec.source_path.empty()) {
+    io::WriteFileAtomic((fs::path(options.sweep_dir) / "sweep.yaml").string(),
+                        io::ReadTextFile(spec.source_path));
+  }
+  store.SetMeta("name", spec.name);
+  store.SetMeta("source", spec.source_path);
+  store.SetMeta("matrix_keys", nlohmann::json(param_keys).dump());
+  store.SetMeta("points", std::to_string(points.size()));
+
+  // the jobs: points without a row (or with a failed one, when retrying)
+  SweepSummary summary;
+  summary.points = static_cast<int>(points.size());
+  std::vector<size_t> todo;
+  std::vector<ProcessJob> jobs;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const auto it = recorded.find(points[i].run_id);
+    const bool redo = it != recorded.end() && options.retry_failed && it->second != kStatusOk;
+    if (it != recorded.end() && !redo) {
+      ++summary.skipped;
+      continue;
+    }
+    // a run folder without a row is what an interrupted run left: start it afresh
+    const fs::path run_dir = RunDir(options.sweep_dir, points[i].run_id);
+    fs::remove_all(run_dir, ec);
+    fs::create_directories(run_dir, ec);
+    if (ec) throw std::runtime_error(run_dir.string() + ": cannot create folder: " + ec.message());
+    ProcessJob job;
+    job.argv = argvs[i];
+    job.log_path = (run_dir / "log.txt").string();
+    job.log_header = "# " + JoinCommand(argvs[i]) + "\n";
+    job.timeout_s = points[i].timeout_s;
+    jobs.push_back(std::move(job));
+    todo.push_back(i);
+  }
+
+  // run them; each finished one becomes a row, and the csv follows the database
+  io::WriteFileAtomic(csv_path, store.ToCsv());
+  SweepProgress progress;
+  progress.total = static_cast<int>(jobs.size());
+  LocalBackendConfig backend;
+  backend.jobs = options.jobs;
+  backend.kill_grace_s = options.kill_grace_s;
+  backend.stop_requested = options.stop_requested;
+  const bool finished = RunLocal(jobs, backend, [&](size_t j, const ProcessOutcome& outcome) {
+    const SweepPoint& p = points[todo[j]];
+    RunRecord record;
+    record.run_id = p.run_id;
+    record.run_index = p.index;
+    record.scenario = p.scenario;
+    record.pipeline = p.pipeline;
+    record.seed = p.seed;
+    record.params = p.params;
+    record.wall_s = outcome.wall_s;
+
+    // metrics.json, when the run wrote one
+    const std::string metrics_path =
+        RunMetricsPath((fs::path(RunDir(options.sweep_dir, p.run_id)) / kRunOutputName).string());
+    std::string metrics_error;
+    if (fs::exists(metrics_path)) {
+      try {
+        record.metrics = FlattenMetrics(nlohmann::json::parse(io::ReadTextFile(metrics_path)));
+      } catch (const std::exception& e) {
+        metrics_error = metrics_path + " does not parse: " + e.what();
+      }
+    } else {
+      metrics_error = "no " + metrics_path;
+    }
+
+    const std::string reason = LastLogLine(jobs[j].log_path);
+    if (outcome.status == ProcessStatus::kTimedOut) {
+      record.status = kStatusTimeout;
+      record.message = DescribeOutcome(outcome, p.timeout_s);
+    } else if (outcome.status == ProcessStatus::kExited && outcome.exit_code == 0 &&
+               metrics_error.empty()) {
+      record.status = kStatusOk;
+    } else {
+      record.status = kStatusFailed;
+      record.message = DescribeOutcome(outcome, p.timeout_s);
+      if (outcome.status == ProcessStatus::kExited && outcome.exit_code == 0) {
+        record.message += ", but " + metrics_error;
+      } else if (!reason.empty()) {
+        record.message += ": " + reason;
+      }
+    }
+    store.Record(record);
+    io::WriteFileAtomic(csv_path, store.ToCsv());
+
+    if (record.status == kStatusOk) ++summary.ok;
+    if (record.status == kStatusFailed) ++summary.failed;
+    if (record.status == kStatusTimeout) ++summary.timeout;
+    ++progress.done;
+    if (record.status != kStatusOk) ++progress.failed;
+    progress.last_run_id = record.run_id;
+    progress.last_status = record.status;
+    if (options.on_progress) options.on_progress(progress);
+  });
+  summary.interrupted = !finished;
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace rgbdlab::eval

@@ -1,0 +1,78 @@
+#pragma once
+
+/// Runs a sweep: expands the spec, runs every point as one `rgbdlab run` process (local backend),
+/// and records each finished run in SWEEP_DIR/results.sqlite and results.csv.
+///
+/// Layout (INTERFACE.md):
+/// ```
+/// SWEEP_DIR/
+///   sweep.yaml          the sweep file as given (a copy)
+///   results.sqlite      table runs (one row per finished run) and table sweep (study metadata)
+///   results.csv         the runs table, rewritten atomically after every finished run
+///   runs/<run_id>/
+///     log.txt           the command line, then the run's stdout and stderr
+///     run/              the `rgbdlab run -o` folder: dataset/, result/, metrics.json
+/// ```
+
+#include <csignal>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "evaluation/sweep/sweep_spec.hpp"
+
+namespace rgbdlab::eval {
+
+/// The name of the `rgbdlab run -o` folder inside SWEEP_DIR/runs/<run_id>/.
+inline constexpr const char* kRunOutputName = "run";
+/// Where a run's metrics.json lies in its output folder: the one place that knows it.
+std::string RunMetricsPath(const std::string& run_output_dir);
+/// SWEEP_DIR/runs/<run_id>.
+std::string RunDir(const std::string& sweep_dir, const std::string& run_id);
+
+/// Progress of a sweep, reported after each finished run.
+struct SweepProgress {
+  int done = 0;    ///< Runs finished in this invocation.
+  int total = 0;   ///< Runs to do in this invocation (skipped ones excluded).
+  int failed = 0;  ///< Of `done`, those that failed or timed out.
+  std::string last_run_id;
+  std::string last_status;
+};
+
+/// Options of RunSweep().
+struct SweepOptions {
+  std::string sweep_dir;  ///< Output folder. @pre non-empty.
+  int jobs = 1;           ///< Runs at a time. @pre >= 1.
+  /// Skip runs that already have a row. Without it, a folder that has rows is an error.
+  bool resume = false;
+  bool retry_failed = false;  ///< With resume: run failed and timed-out rows again.
+  /// The rgbdlab binary; default "/proc/self/exe" resolved (the running binary).
+  std::string program;
+  /// The argument list of a point's process, given its output folder. Default: RunCommandLine()
+  /// with `program`. Tests replace it with small shell scripts.
+  std::function<std::vector<std::string>(const SweepPoint&, const std::string& output_dir)> command;
+  double kill_grace_s = 2.0;  ///< SIGTERM to SIGKILL on timeout [s].
+  /// Set to non-zero (from a signal handler) to stop: running processes are killed, finished
+  /// rows stay, and a later --resume run does the rest.
+  const volatile std::sig_atomic_t* stop_requested = nullptr;
+  std::function<void(const SweepProgress&)> on_progress;  ///< Called after each finished run.
+};
+
+/// What a sweep invocation did.
+struct SweepSummary {
+  int points = 0;   ///< Points in the spec.
+  int skipped = 0;  ///< Already recorded (resume).
+  int ok = 0;
+  int failed = 0;
+  int timeout = 0;
+  bool interrupted = false;  ///< Stopped through SweepOptions::stop_requested.
+  double wall_s = 0.0;
+};
+
+/// Runs the sweep into options.sweep_dir. A run's row is written once its process has ended: ok
+/// when it exited 0 and its metrics.json parses, otherwise failed (or timeout) with a message.
+/// @throws std::exception for an invalid spec or options, a folder with rows but no resume, or
+/// errors of the results database.
+SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options);
+
+}  // namespace rgbdlab::eval
