@@ -126,8 +126,13 @@ const std::vector<TypeInfo>& Types() {
   return types;
 }
 
-const std::vector<std::string> kCommonKeys = {
-    "id", "name", "type", "pose", "dynamic", "material", "path"};
+// the keys every type takes
+bool IsCommonKey(const std::string& key) {
+  constexpr const char* kCommonKeys[] = {
+      "id", "name", "type", "pose", "dynamic", "material", "path"};
+  return std::any_of(
+      std::begin(kCommonKeys), std::end(kCommonKeys), [&](const char* k) { return key == k; });
+}
 
 std::string Join(const std::vector<std::string>& words) {
   std::string out;
@@ -185,7 +190,7 @@ void CheckObject(const Checker& check, const ObjectSpec& o, const YAML::Node& no
   }
   for (const auto& item : node) {
     const std::string key = item.first.as<std::string>();
-    const bool common = std::find(kCommonKeys.begin(), kCommonKeys.end(), key) != kCommonKeys.end();
+    const bool common = IsCommonKey(key);
     const bool own = std::find(info->keys.begin(), info->keys.end(), key) != info->keys.end();
     if (!common && !own) {
       check.Fail(ObjectKey(i, key),

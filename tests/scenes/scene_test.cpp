@@ -162,6 +162,23 @@ TEST(Scene, ShippedScenesHaveTheirPapersDimensions) {
   EXPECT_GE(people, 2);
 }
 
+TEST(Scene, OfficePeopleWalkInsideTheRoomAboveTheFloor) {
+  // the office is x = -4..4, y = -3..3; a walker keeps 0.3 m from the walls
+  for (const SceneObject& object : Shipped("scenes/office_people.yaml").objects) {
+    if (!object.dynamic) continue;
+    SCOPED_TRACE(object.name);
+    for (double t_s = 0.0; t_s < PathDurationS(object); t_s += 0.25) {
+      const Pose T_world_person = ObjectPoseAt(object, SecondsToNs(t_s));
+      const Eigen::Vector3d p = T_world_person.translation();
+      EXPECT_LT(std::abs(p.x()), 3.7);
+      EXPECT_LT(std::abs(p.y()), 2.7);
+      EXPECT_NEAR(p.z(), 0.0, 1e-9);
+      // upright: the body's z axis stays the world's
+      EXPECT_NEAR((T_world_person.linear() * Eigen::Vector3d::UnitZ()).z(), 1.0, 1e-9);
+    }
+  }
+}
+
 TEST(Scene, ParsesInlineSceneWithPoseAndMaterial) {
   const Scene scene = ParseScene(kTwoBoxes, "inline.yaml");
   ASSERT_EQ(scene.objects.size(), 2u);
