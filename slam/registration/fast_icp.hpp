@@ -16,7 +16,7 @@ namespace rgbdlab::slam {
 
 /// Parameters of AlignIcpFast().
 struct FastIcpConfig {
-  IcpConfig icp;  ///< Gates and stopping rules, the same as the reference's (3DLM Table B.4).
+  IcpConfig icp{};  ///< Gates and stopping rules, the same as the reference's (3DLM Table B.4).
   /// Error metric: "point_to_plane" (one Gauss-Newton step per iteration, target normals) or
   /// "point_to_point" (closed-form SVD per iteration, as PCL).
   std::string metric = "point_to_plane";

@@ -16,7 +16,7 @@ struct SacIaConfig {
   double voxel_size_m =
       0.06;  ///< Feature clouds are voxelised first [m] (3DLM Table B.2). @pre > 0.
   bool remove_outliers = true;  ///< Statistical outlier removal on the feature clouds (Table B.2).
-  StatisticalOutlierConfig outliers;  ///< k 50, 1 sigma (3DLM Table B.2).
+  StatisticalOutlierConfig outliers{};  ///< k 50, 1 sigma (3DLM Table B.2).
   double normal_radius_m =
       0.2;                     ///< Normal estimation search radius [m] (3DLM Table B.2). @pre > 0.
   double fpfh_radius_m = 0.3;  ///< FPFH search radius [m] (3DLM Table B.2). @pre > normal_radius_m.
@@ -34,7 +34,7 @@ struct SacIaConfig {
   /// std::srand(seed) right before the alignment: the result repeats on the same C library, but
   /// std::rand() is process-global, so do not run two SAC-IA alignments concurrently.
   std::uint64_t seed = 0;
-  IcpConfig icp;  ///< The refining ICP on the full clouds (3DLM Table B.4).
+  IcpConfig icp{};  ///< The refining ICP on the full clouds (3DLM Table B.4).
   /// Refine with "pcl" (AlignIcpPcl, as 3DLM) or "fast" (AlignIcpFast, point_to_plane).
   std::string icp_backend = "pcl";
 
