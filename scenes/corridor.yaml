@@ -179,8 +179,8 @@ objects:
   - id: 25
     name: fire_hose_cabinet
     type: box
-    size_m: [0.75, 0.22, 0.85]
-    pose: {xyz: [12.2, 0.99, 1.3]}
+    size_m: [0.75, 0.18, 0.85]
+    pose: {xyz: [12.2, 1.01, 1.3]}
     material: {color: [0.8, 0.1, 0.08], texture: {generator: door, cells: 1, color_a: [0.8, 0.1, 0.08], color_b: [0.3, 0.03, 0.02]}, texture_fit: true}
 
   # ---- notice boards, ceiling lamps, radiators ----

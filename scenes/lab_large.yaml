@@ -97,7 +97,7 @@ objects:
     name: island_chair_1
     type: chair
     size_m: [0.45, 0.45, 0.9]
-    pose: {xyz: [-1.7, 1.1, 0], rpy_deg: [0, 0, -90]}
+    pose: {xyz: [-1.7, 1.05, 0], rpy_deg: [0, 0, -90]}
     material: &chair {color: [0.2, 0.25, 0.45], texture: {generator: carpet, seed: 9, size_px: 256, cells: 16}, texture_scale_m: 0.5}
   - id: 14
     name: island_desk_2
@@ -121,7 +121,7 @@ objects:
     name: island_chair_2
     type: chair
     size_m: [0.45, 0.45, 0.9]
-    pose: {xyz: [-1.5, -1.1, 0], rpy_deg: [0, 0, 100]}
+    pose: {xyz: [-1.5, -1.05, 0], rpy_deg: [0, 0, 100]}
     material: *chair
   - id: 18
     name: island_desk_3
@@ -145,7 +145,7 @@ objects:
     name: island_chair_3
     type: chair
     size_m: [0.45, 0.45, 0.9]
-    pose: {xyz: [-0.1, 1.1, 0], rpy_deg: [0, 0, -100]}
+    pose: {xyz: [-0.1, 1.05, 0], rpy_deg: [0, 0, -100]}
     material: *chair
   - id: 22
     name: island_desk_4
@@ -169,7 +169,7 @@ objects:
     name: island_chair_4
     type: chair
     size_m: [0.45, 0.45, 0.9]
-    pose: {xyz: [0.1, -1.1, 0], rpy_deg: [0, 0, 90]}
+    pose: {xyz: [0.1, -1.05, 0], rpy_deg: [0, 0, 90]}
     material: *chair
   - id: 26
     name: island_desk_5
@@ -193,7 +193,7 @@ objects:
     name: island_chair_5
     type: chair
     size_m: [0.45, 0.45, 0.9]
-    pose: {xyz: [1.5, 1.1, 0], rpy_deg: [0, 0, -80]}
+    pose: {xyz: [1.5, 1.05, 0], rpy_deg: [0, 0, -80]}
     material: *chair
   - id: 30
     name: island_desk_6
@@ -217,7 +217,7 @@ objects:
     name: island_chair_6
     type: chair
     size_m: [0.45, 0.45, 0.9]
-    pose: {xyz: [1.7, -1.1, 0], rpy_deg: [0, 0, 80]}
+    pose: {xyz: [1.7, -1.05, 0], rpy_deg: [0, 0, 80]}
     material: *chair
 
   # ---- along the +y wall: shelves with books, a cabinet, a radiator, a plant ----
@@ -444,8 +444,8 @@ objects:
   - id: 69
     name: box_3
     type: box
-    size_m: [0.6, 0.5, 0.45]
-    pose: {xyz: [-4.9, -1.2, 0.225]}
+    size_m: [0.4, 0.5, 0.45]
+    pose: {xyz: [-5, -1.2, 0.225]}
     material: *cardboard
 
   # ---- posters (planes 5 mm proud of the walls) ----

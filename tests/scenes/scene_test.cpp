@@ -162,6 +162,39 @@ TEST(Scene, ShippedScenesHaveTheirPapersDimensions) {
   EXPECT_GE(people, 2);
 }
 
+// names of the static objects whose world bounds reach into `box`
+std::vector<std::string> ObjectsIn(const Scene& scene, const Eigen::AlignedBox3d& box) {
+  std::vector<std::string> names;
+  for (const SceneObject& object : scene.objects) {
+    if (!object.dynamic && WorldBounds(object).intersects(box)) names.push_back(object.name);
+  }
+  return names;
+}
+
+Eigen::AlignedBox3d FloorArea(double x0, double x1, double y0, double y1) {
+  // from just above the floor to the height a robot or a carried camera needs
+  return Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0, 0.02), Eigen::Vector3d(x1, y1, 2.0));
+}
+
+TEST(Scene, FreeFloorThatTheHeadersPromiseIsFree) {
+  using ::testing::IsEmpty;
+  const Scene& corridor = Shipped("scenes/corridor.yaml");
+  EXPECT_THAT(ObjectsIn(corridor, FloorArea(0.3, 9.7, -0.9, 0.9)), IsEmpty());
+  EXPECT_THAT(ObjectsIn(corridor, FloorArea(9.7, 10.3, -0.9, 0.55)), IsEmpty());
+  EXPECT_THAT(ObjectsIn(corridor, FloorArea(10.3, 29.7, -0.9, 0.9)), IsEmpty());
+  EXPECT_THAT(ObjectsIn(corridor, FloorArea(20.05, 23.95, 0.9, 1.3)), IsEmpty());  // the opening
+  EXPECT_THAT(ObjectsIn(corridor, FloorArea(19.5, 24.5, 1.3, 4.0)), IsEmpty());
+  const Scene& lab_desk = Shipped("scenes/lab_desk.yaml");
+  EXPECT_THAT(ObjectsIn(lab_desk, FloorArea(1.3, 5.3, -0.25, 0.25)), IsEmpty());
+  const Scene& lab = Shipped("scenes/lab_large.yaml");
+  EXPECT_THAT(ObjectsIn(lab, FloorArea(-4.7, 4.7, -2.4, -1.35)), IsEmpty());
+  EXPECT_THAT(ObjectsIn(lab, FloorArea(-4.7, 4.7, 1.35, 2.4)), IsEmpty());
+  EXPECT_THAT(ObjectsIn(lab, FloorArea(-4.7, -2.4, -2.4, 2.4)), IsEmpty());
+  EXPECT_THAT(ObjectsIn(lab, FloorArea(2.4, 4.7, -2.4, 2.4)), IsEmpty());
+  const Scene& office = Shipped("scenes/office_people.yaml");
+  EXPECT_THAT(ObjectsIn(office, FloorArea(-3.7, -2.8, -1.0, 1.0)), IsEmpty());
+}
+
 TEST(Scene, OfficePeopleWalkInsideTheRoomAboveTheFloor) {
   // the office is x = -4..4, y = -3..3; a walker keeps 0.3 m from the walls
   for (const SceneObject& object : Shipped("scenes/office_people.yaml").objects) {
