@@ -516,11 +516,11 @@ Pose RobotRig::T_world_body() const {
   return impl_->body->T_world_body();
 }
 Pose RobotRig::T_odom_body() const {
-  return ToPose(impl_->odometry.pose());
+  return Translation({0, 0, impl_->config.floor_z_m}) * ToPose(impl_->odometry.pose());
 }
 std::optional<Pose> RobotRig::T_map_body_localizer() const {
   if (!impl_->localizer.pose()) return std::nullopt;
-  return ToPose(*impl_->localizer.pose());
+  return Translation({0, 0, impl_->config.floor_z_m}) * ToPose(*impl_->localizer.pose());
 }
 Pose RobotRig::T_body_kinect() const {
   return impl_->T_body_kinect;

@@ -61,9 +61,11 @@ class RobotRig {
 
   /// True pose of the body in the world (3D: includes the small pitch and roll of the chassis).
   Pose T_world_body() const;
-  /// Wheel odometry of the body (planar; the odom frame equals the world frame at t = 0).
+  /// Wheel odometry of the body (planar, at floor height; the odom frame equals the world frame
+  /// at t = 0).
   Pose T_odom_body() const;
-  /// The localizer's pose prior in the map (= world) frame; empty when disabled.
+  /// The localizer's pose prior in the map (= world) frame, planar at floor height; empty when
+  /// disabled.
   std::optional<Pose> T_map_body_localizer() const;
   /// The Kinect (IR camera optical frame) in the body frame, tilt included.
   Pose T_body_kinect() const;
