@@ -1,5 +1,6 @@
 #include "slam/registration/fast_icp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -148,6 +149,8 @@ IcpResult AlignIcpFast(const PointCloud& source,
   ConvergenceCriteria criteria(config.icp);
   Pose T = guess;
   result.iterations = 0;
+  // last iteration's match per source point: its distance bounds the next search (exact, faster)
+  std::vector<int> previous(source.size(), -1);
 
   while (true) {
     // correspondences: nearest target point within the gate, in parallel
@@ -157,7 +160,12 @@ IcpResult AlignIcpFast(const PointCloud& source,
         ForEachChunk(source.size(), [&](size_t i, Accumulator* acc) {
           const Eigen::Vector3d p = R * source[i] + t;
           double d2 = 0.0;
-          const int j = tree.Nearest(p, max_d2, &d2);
+          double bound_d2 = max_d2;
+          if (const int jp = previous[i]; jp >= 0) {
+            bound_d2 = std::min(bound_d2, (p - target_points[jp]).squaredNorm());
+          }
+          const int j = tree.Nearest(p, bound_d2, &d2);
+          previous[i] = j;
           if (j < 0) return;
           acc->sum_d2 += d2;
           ++acc->count;
