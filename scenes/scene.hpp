@@ -57,8 +57,8 @@ struct SceneObject {
 struct Scene {
   std::string name;
   std::vector<SceneObject> objects;
-  Eigen::Vector3d light_dir_world{
-      0.3, 0.2, -1.0};    ///< Direction light travels (normalised on use).
+  /// Direction light travels, in the world frame (normalised on use).
+  Eigen::Vector3d light_dir_world{0.3, 0.2, -1.0};
   double ambient = 0.35;  ///< Ambient light fraction in [0, 1].
 };
 
