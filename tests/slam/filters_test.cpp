@@ -7,6 +7,7 @@
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <tbb/task_arena.h>
 
 #include "core/random.hpp"
 #include "slam/filters/bionic_filter.hpp"
@@ -182,6 +183,16 @@ TEST(RemoveStatisticalOutliers, MatchesPclStatisticalOutlierRemoval) {
   }
   EXPECT_GE(matched, static_cast<int>(0.998 * static_cast<double>(ours.size())));
   EXPECT_LT(ours.size(), cloud.size() - 150);  // most scattered points are gone
+}
+
+TEST(RemoveStatisticalOutliers, IsIndependentOfThreadCount) {
+  PointCloud cloud = testing::RoomCornerCloud(4, 0.04);
+  const PointCloud noise = UniformBox(100, 0.0, 2.5, 12);
+  cloud.insert(cloud.end(), noise.begin(), noise.end());
+  const PointCloud many = RemoveStatisticalOutliers(cloud);
+  PointCloud one;
+  tbb::task_arena(1).execute([&] { one = RemoveStatisticalOutliers(cloud); });
+  EXPECT_EQ(one, many);
 }
 
 // ---- moving least squares
