@@ -1,3 +1,4 @@
 # evaluation libraries
 add_subdirectory(metrics)
 add_subdirectory(sweep)
+add_subdirectory(evaluate)

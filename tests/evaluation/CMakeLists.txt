@@ -8,3 +8,4 @@ target_sources(trajectory_commands_test PRIVATE
 rgbdlab_add_test(map_score_test DEPS rgbdlab::evaluation_metrics)
 rgbdlab_add_test(sweep_spec_test DEPS rgbdlab::evaluation_sweep)
 rgbdlab_add_test(sweep_runner_test DEPS rgbdlab::evaluation_sweep)
+rgbdlab_add_test(evaluate_test DEPS rgbdlab::evaluation_evaluate)

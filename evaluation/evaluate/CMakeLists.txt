@@ -1,0 +1,6 @@
+# evaluate a result folder against a dataset folder: metrics.json (INTERFACE.md)
+rgbdlab_add_library(evaluation_evaluate
+  SOURCES
+    frames_csv.cpp
+    evaluate.cpp
+  DEPS rgbdlab::core rgbdlab::evaluation_metrics nlohmann_json::nlohmann_json)

@@ -1,0 +1,404 @@
+#include "evaluation/evaluate/evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <stdexcept>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "core/io/dataset.hpp"
+#include "core/io/file_io.hpp"
+#include "core/io/image_io.hpp"
+#include "core/io/ply_io.hpp"
+#include "core/io/trajectory_io.hpp"
+#include "evaluation/metrics/metrics_json.hpp"
+
+namespace rgbdlab::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+// an estimate whose first pose is this close to the truth's is taken to be in the world frame
+constexpr double kWorldFrameMaxOffsetM = 0.5;
+constexpr double kWorldFrameMaxAngleDeg = 30.0;
+
+std::string PathIn(const std::string& folder, const std::string& name) {
+  return (fs::path(folder) / name).string();
+}
+
+const std::string& RequireFile(const std::string& path) {
+  if (!fs::is_regular_file(path)) throw std::runtime_error(path + ": no such file");
+  return path;
+}
+
+bool IsIdentity(const Pose& T) {
+  return (T.matrix() - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff() < 1e-9;
+}
+
+// objects.yaml: `objects: [{id, name, dynamic}, ...]`; returns the ids of the dynamic ones
+std::vector<int> ReadDynamicIds(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(RequireFile(path));
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  const YAML::Node objects = root["objects"];
+  if (!objects || !objects.IsSequence()) {
+    throw std::runtime_error(path + ": expected a sequence `objects: [{id, name, dynamic}]`");
+  }
+  std::vector<int> ids;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const YAML::Node o = objects[i];
+    try {
+      if (o["dynamic"] && o["dynamic"].as<bool>()) ids.push_back(o["id"].as<int>());
+    } catch (const YAML::Exception& e) {
+      throw std::runtime_error(path + ": objects[" + std::to_string(i) +
+                               "]: expected {id: int, dynamic: bool}: " + e.what());
+    }
+  }
+  return ids;
+}
+
+// scene.ply without the triangles of dynamic objects (it holds none when rgbdlab wrote it)
+SurfaceMesh ReadStaticMesh(const std::string& path, const std::vector<int>& dynamic_ids) {
+  const io::PlyMesh ply = io::ReadPly(RequireFile(path));
+  SurfaceMesh mesh;
+  mesh.vertices = ply.vertices;
+  mesh.dynamic_object_ids = dynamic_ids;
+  for (size_t t = 0; t < ply.triangles.size(); ++t) {
+    const int id = ply.face_ids.empty() ? 0 : ply.face_ids[t];
+    if (std::find(dynamic_ids.begin(), dynamic_ids.end(), id) != dynamic_ids.end()) continue;
+    mesh.triangles.push_back(ply.triangles[t]);
+    mesh.object_ids.push_back(id);
+  }
+  if (mesh.triangles.empty()) throw std::runtime_error(path + ": no static triangles");
+  return mesh;
+}
+
+// one truth frame used for map scoring
+struct TruthView {
+  std::string depth_path;
+  std::string labels_path;
+  Pose T_world_camera;
+};
+
+// the pose of the truth trajectory at `stamp_ns`: the exact stamp, else the nearest within 20 ms
+const Pose& TruthPoseAt(const Trajectory& truth,
+                        TimestampNs stamp_ns,
+                        const std::string& where,
+                        const std::string& truth_path) {
+  const auto& stamps = truth.stamps_ns;
+  const auto it = std::lower_bound(stamps.begin(), stamps.end(), stamp_ns);
+  size_t best = stamps.size();
+  TimestampNs best_diff = 20'000'000;
+  for (auto c : {it, it == stamps.begin() ? it : it - 1}) {
+    if (c == stamps.end()) continue;
+    const TimestampNs diff = std::llabs(*c - stamp_ns);
+    if (diff <= best_diff) {
+      best_diff = diff;
+      best = static_cast<size_t>(c - stamps.begin());
+    }
+  }
+  if (best == stamps.size()) {
+    throw std::runtime_error(truth_path + ": no pose within 0.02 s of " + where + " at " +
+                             io::FormatNsAsSeconds(stamp_ns));
+  }
+  return truth.T_parent_body[best];
+}
+
+// every k-th entry of depth.txt, with its truth images and true pose
+std::vector<TruthView> SelectTruthViews(const std::string& dataset_dir,
+                                        const Trajectory& truth,
+                                        int max_frames) {
+  const std::string list = PathIn(dataset_dir, "depth.txt");
+  const std::vector<io::ImageEntry> entries = io::ReadImageList(RequireFile(list));
+  if (entries.empty()) throw std::runtime_error(list + ": no images");
+  const size_t n = entries.size();
+  const size_t k = (n + static_cast<size_t>(max_frames) - 1) / static_cast<size_t>(max_frames);
+  std::vector<TruthView> views;
+  for (size_t i = 0; i < n; i += k) {
+    const fs::path file(entries[i].file);
+    TruthView view;
+    view.depth_path = PathIn(dataset_dir, (fs::path("truth") / file).string());
+    view.labels_path = PathIn(dataset_dir, (fs::path("truth/labels") / file.filename()).string());
+    view.T_world_camera = TruthPoseAt(truth,
+                                      entries[i].stamp_ns,
+                                      list + " entry " + entries[i].file,
+                                      PathIn(dataset_dir, "groundtruth.txt"));
+    views.push_back(std::move(view));
+  }
+  return views;
+}
+
+// truth-depth pixels of dynamic objects, back-projected into the world (every 2nd pixel)
+void AddDynamicPoints(const DepthImage& depth,
+                      const LabelImage& labels,
+                      const CameraIntrinsics& K,
+                      const Pose& T_world_camera,
+                      const std::vector<int>& dynamic_ids,
+                      const std::string& labels_path,
+                      PointCloud* points_world) {
+  if (labels.width != depth.width || labels.height != depth.height) {
+    throw std::runtime_error(labels_path + ": size differs from the truth depth image");
+  }
+  constexpr int kStride = 2;
+  for (int v = 0; v < depth.height; v += kStride) {
+    for (int u = 0; u < depth.width; u += kStride) {
+      const size_t i = static_cast<size_t>(v) * depth.width + u;
+      const double z = depth.depth_m[i];
+      if (!(z > 0.0)) continue;
+      const int id = labels.ids[i];
+      if (std::find(dynamic_ids.begin(), dynamic_ids.end(), id) == dynamic_ids.end()) continue;
+      points_world->push_back(T_world_camera *
+                              Eigen::Vector3d((u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z));
+    }
+  }
+}
+
+struct CellHash {
+  size_t operator()(const Eigen::Vector3i& c) const {
+    return static_cast<size_t>(c.x()) * 73856093u ^ static_cast<size_t>(c.y()) * 19349663u ^
+           static_cast<size_t>(c.z()) * 83492791u;
+  }
+};
+
+Eigen::Vector3i CellOf(const Eigen::Vector3d& p, double cell_m) {
+  return (p / cell_m).array().floor().cast<int>();
+}
+
+// reorders `j` so that `first` come first, in that order, then the rest
+nlohmann::ordered_json Ordered(const nlohmann::json& j, std::initializer_list<const char*> first) {
+  nlohmann::ordered_json out;
+  for (const char* key : first) out[key] = j.contains(key) ? j.at(key) : nlohmann::json(nullptr);
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (!out.contains(it.key())) out[it.key()] = it.value();
+  }
+  return out;
+}
+
+nlohmann::json NumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::optional<std::string> EvaluateConfig::Validate() const {
+  if (auto e = ate.Validate()) return "EvaluateConfig::ate: " + *e;
+  if (auto e = rpe.Validate()) return "EvaluateConfig::rpe: " + *e;
+  if (!(tau_m > 0.0)) return "EvaluateConfig::tau_m must be > 0";
+  if (!(sample_spacing_m > 0.0)) return "EvaluateConfig::sample_spacing_m must be > 0";
+  if (max_truth_frames < 1) return "EvaluateConfig::max_truth_frames must be >= 1";
+  if (auto e = observation.Validate()) return "EvaluateConfig::observation: " + *e;
+  if (map_frame != "auto" && map_frame != "world" && map_frame != "map") {
+    return "EvaluateConfig::map_frame must be \"auto\", \"world\" or \"map\", got \"" + map_frame +
+           "\"";
+  }
+  return std::nullopt;
+}
+
+std::string ResolveMapFrame(const std::string& map_frame,
+                            const Trajectory& truth,
+                            const Trajectory& estimate) {
+  if (map_frame != "auto") return map_frame;
+  if (estimate.empty() || truth.empty()) return "world";
+
+  // an estimate that starts at the identity where the truth does not is in its own frame
+  const Pose& T_est_0 = estimate.T_parent_body.front();
+  if (IsIdentity(T_est_0) && !IsIdentity(truth.T_parent_body.front())) return "map";
+
+  // otherwise: in the world when its first pose is near the truth's at the same time
+  const auto& stamps = truth.stamps_ns;
+  const TimestampNs t0 = estimate.stamps_ns.front();
+  size_t nearest =
+      static_cast<size_t>(std::lower_bound(stamps.begin(), stamps.end(), t0) - stamps.begin());
+  if (nearest == stamps.size() ||
+      (nearest > 0 && t0 - stamps[nearest - 1] < stamps[nearest] - t0)) {
+    nearest = nearest == 0 ? 0 : nearest - 1;
+  }
+  const Pose T_truth_est = truth.T_parent_body[nearest].inverse() * T_est_0;
+  const double angle_rad = Eigen::AngleAxisd(T_truth_est.linear()).angle();
+  return T_truth_est.translation().norm() < kWorldFrameMaxOffsetM &&
+                 angle_rad < kWorldFrameMaxAngleDeg * std::numbers::pi / 180.0
+             ? "world"
+             : "map";
+}
+
+int CountGhostPoints(const PointCloud& map_points_world,
+                     const std::vector<float>& static_distances_m,
+                     const PointCloud& dynamic_points_world,
+                     double tau_m) {
+  if (static_distances_m.size() != map_points_world.size()) {
+    throw std::invalid_argument("CountGhostPoints: one static distance per map point expected");
+  }
+  if (dynamic_points_world.empty()) return 0;
+
+  // hash grid of the dynamic surface with tau-sized cells
+  std::unordered_map<Eigen::Vector3i, std::vector<size_t>, CellHash> grid;
+  for (size_t i = 0; i < dynamic_points_world.size(); ++i) {
+    grid[CellOf(dynamic_points_world[i], tau_m)].push_back(i);
+  }
+
+  // a point off the static surface with a dynamic point within tau in the 27 cells around it
+  const double tau2 = tau_m * tau_m;
+  int ghosts = 0;
+  for (size_t i = 0; i < map_points_world.size(); ++i) {
+    if (!(static_distances_m[i] > tau_m)) continue;
+    const Eigen::Vector3d& p = map_points_world[i];
+    const Eigen::Vector3i c = CellOf(p, tau_m);
+    bool near = false;
+    for (int dx = -1; dx <= 1 && !near; ++dx) {
+      for (int dy = -1; dy <= 1 && !near; ++dy) {
+        for (int dz = -1; dz <= 1 && !near; ++dz) {
+          const auto it = grid.find(c + Eigen::Vector3i(dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (const size_t j : it->second) {
+            if ((dynamic_points_world[j] - p).squaredNorm() <= tau2) {
+              near = true;
+              break;
+            }
+          }
+        }
+      }
+    }
+    ghosts += near ? 1 : 0;
+  }
+  return ghosts;
+}
+
+Evaluation EvaluateFolders(const std::string& dataset_dir,
+                           const std::string& result_dir,
+                           const EvaluateConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  if (!fs::is_directory(dataset_dir)) throw std::runtime_error(dataset_dir + ": no such folder");
+  if (!fs::is_directory(result_dir)) throw std::runtime_error(result_dir + ": no such folder");
+
+  // read what every evaluation needs before computing anything
+  const std::string truth_path = PathIn(dataset_dir, "groundtruth.txt");
+  const Trajectory truth = io::ReadTumTrajectory(RequireFile(truth_path));
+  const Trajectory estimate =
+      io::ReadTumTrajectory(RequireFile(PathIn(result_dir, "trajectory.txt")));
+  const std::vector<FrameRow> rows = ReadFramesCsv(PathIn(result_dir, "frames.csv"));
+
+  // trajectory metrics, decisions and timing
+  Evaluation evaluation;
+  evaluation.ate = ComputeAte(truth, estimate, config.ate);
+  evaluation.rpe_config = config.rpe;
+  evaluation.rpe = ComputeRpe(truth, estimate, config.rpe);
+  evaluation.decisions = ComputeDecisionStats(rows);
+  evaluation.timing = ComputeTimingStats(rows);
+
+  // the map frame: a result may say it in result.json
+  std::string map_frame = config.map_frame;
+  const std::string result_json = PathIn(result_dir, "result.json");
+  if (map_frame == "auto" && fs::exists(result_json)) {
+    const auto j = nlohmann::json::parse(io::ReadTextFile(result_json), nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("map_frame") ||
+        !j["map_frame"].is_string() || (j["map_frame"] != "world" && j["map_frame"] != "map")) {
+      throw std::runtime_error(result_json + ": expected {\"map_frame\": \"world\" | \"map\"}");
+    }
+    map_frame = j["map_frame"].get<std::string>();
+  }
+  evaluation.map_frame = ResolveMapFrame(map_frame, truth, estimate);
+
+  // map truth: only simulated datasets have it
+  const std::string scene_path = PathIn(dataset_dir, "scene.ply");
+  if (!fs::exists(scene_path)) {
+    evaluation.map_message = dataset_dir + " has no scene.ply: the map is not scored";
+    return evaluation;
+  }
+  const std::vector<int> dynamic_ids = ReadDynamicIds(PathIn(dataset_dir, "objects.yaml"));
+  const SurfaceMesh mesh = ReadStaticMesh(scene_path, dynamic_ids);
+  const io::PlyMesh map_ply = io::ReadPly(RequireFile(PathIn(result_dir, "map.ply")));
+  const CameraIntrinsics K = io::DatasetReader(dataset_dir).calibration().depth_intrinsics();
+  const std::vector<TruthView> views =
+      SelectTruthViews(dataset_dir, truth, config.max_truth_frames);
+
+  // the map in the world frame
+  if (evaluation.map_frame == "map" && !evaluation.ate.ok()) {
+    evaluation.map_message =
+        "the map is in the map frame and the ATE alignment failed: " + evaluation.ate.message;
+    return evaluation;
+  }
+  PointCloud map_world;
+  map_world.reserve(map_ply.vertices.size());
+  const Pose T_world_map =
+      evaluation.map_frame == "map" ? evaluation.ate.T_world_map : Pose::Identity();
+  const double scale = evaluation.map_frame == "map" ? evaluation.ate.scale : 1.0;
+  for (const Eigen::Vector3f& p : map_ply.vertices) {
+    map_world.push_back(T_world_map.linear() * (scale * p.cast<double>()) +
+                        T_world_map.translation());
+  }
+
+  // the observed surface: samples seen by the k-th truth frames
+  SurfaceSamplingConfig sampling;
+  sampling.spacing_m = config.sample_spacing_m;
+  const SurfaceSamples samples = SampleSurface(mesh, sampling);
+  std::vector<std::uint8_t> observed(samples.points_world.size(), 0);
+  PointCloud dynamic_world;
+  for (const TruthView& view : views) {
+    const DepthImage depth = io::ReadDepthPng(RequireFile(view.depth_path));
+    MarkObservedInView(
+        samples.points_world, depth, K, view.T_world_camera, config.observation, &observed);
+    if (dynamic_ids.empty()) continue;
+    const LabelImage labels = io::ReadLabelPng(RequireFile(view.labels_path));
+    AddDynamicPoints(
+        depth, labels, K, view.T_world_camera, dynamic_ids, view.labels_path, &dynamic_world);
+  }
+  evaluation.truth_frames_used = static_cast<int>(views.size());
+  evaluation.surface_samples = static_cast<int>(samples.points_world.size());
+
+  // scores at tau, and the ghosts of dynamic objects
+  MapScoreConfig score_config;
+  score_config.tau_m = config.tau_m;
+  MapScore score =
+      ScoreMap(mesh, SelectObserved(samples.points_world, observed), map_world, score_config);
+  score.ghost_points = CountGhostPoints(map_world, score.distances_m, dynamic_world, config.tau_m);
+  evaluation.map = std::move(score);
+  return evaluation;
+}
+
+nlohmann::ordered_json EvaluationToJson(const Evaluation& e) {
+  nlohmann::ordered_json j;
+  j["ate"] =
+      Ordered(AteToJson(e.ate),
+              {"rmse_m", "mean_m", "median_m", "std_m", "min_m", "max_m", "pairs", "alignment"});
+  j["rpe"] = Ordered(RpeToJson(e.rpe, e.rpe_config),
+                     {"delta", "unit", "trans_rmse_m", "rot_rmse_deg", "pairs"});
+
+  // map: every field null when the dataset has no map truth
+  const std::initializer_list<const char*> kMapFields = {
+      "tau_m", "accuracy_mean_m", "accuracy_median_m", "precision", "recall", "fscore", "points"};
+  if (e.map) {
+    j["map"] = Ordered(MapScoreToJson(*e.map), kMapFields);
+    j["integrity"] = NumberOrNull(e.map->recall);
+  } else {
+    j["map"] = Ordered(nlohmann::json::object(), kMapFields);
+    j["integrity"] = nullptr;
+  }
+
+  const DecisionStats& d = e.decisions;
+  j["decisions"] = {{"frames", d.frames},
+                    {"accepted_pct", NumberOrNull(d.accepted_pct)},
+                    {"rejected_pct", NumberOrNull(d.rejected_pct)},
+                    {"forced_pct", NumberOrNull(d.forced_pct)},
+                    {"skipped_pct", NumberOrNull(d.skipped_pct)},
+                    {"dropped_pct", NumberOrNull(d.dropped_pct)}};
+  const TimingStats& t = e.timing;
+  j["timing"] = {{"frame_ms_mean", NumberOrNull(t.frame_ms_mean)},
+                 {"frame_ms_std", NumberOrNull(t.frame_ms_std)},
+                 {"frame_ms_p95", NumberOrNull(t.frame_ms_p95)},
+                 {"frame_ms_max", NumberOrNull(t.frame_ms_max)},
+                 {"realtime_factor", NumberOrNull(t.realtime_factor)}};
+  return j;
+}
+
+void WriteMetricsJson(const std::string& path, const Evaluation& evaluation) {
+  io::WriteFileAtomic(path, EvaluationToJson(evaluation).dump(2) + "\n");
+}
+
+}  // namespace rgbdlab::eval

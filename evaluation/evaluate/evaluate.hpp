@@ -1,0 +1,114 @@
+#pragma once
+
+/// Evaluates a result folder against a dataset folder (INTERFACE.md) and writes metrics.json:
+/// ATE and RPE of RESULT/trajectory.txt against DATASET/groundtruth.txt, map scores of
+/// RESULT/map.ply against DATASET/scene.ply over the surface the true camera observed, and the
+/// decision and timing statistics of RESULT/frames.csv.
+///
+/// Map scoring, step by step:
+///   1. scene.ply (static triangles only, world frame) is sampled at `sample_spacing_m`;
+///   2. every k-th truth frame (truth/depth/<stamp>.png at its groundtruth.txt pose, the
+///      calibration's depth intrinsics) marks the samples it saw; k is chosen so that at most
+///      `max_truth_frames` frames are used (all frames of a short run);
+///   3. the map is moved into the world frame: when it is in the SLAM map frame (see MapFrame)
+///      with the ATE alignment T_world_map (and scale for sim3), otherwise as it is;
+///   4. precision, recall, F-score and accuracy at `tau_m` (ScoreMap); integrity = recall;
+///   5. ghost points: scene.ply has no dynamic triangles, so the dynamic surface is taken from the
+///      truth labels: truth-depth pixels whose label is a dynamic object of objects.yaml,
+///      back-projected at the true pose in the same k-th frames. A map point farther than tau from
+///      the static surface and within tau of such a point is a ghost.
+/// A dataset without scene.ply (a real TUM sequence) is scored on its trajectory only; the map
+/// fields are null.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "core/nvp.hpp"
+#include "core/types.hpp"
+#include "evaluation/evaluate/frames_csv.hpp"
+#include "evaluation/metrics/ate.hpp"
+#include "evaluation/metrics/map_score.hpp"
+#include "evaluation/metrics/rpe.hpp"
+
+namespace rgbdlab::eval {
+
+/// Parameters of EvaluateFolders().
+struct EvaluateConfig {
+  AteConfig ate;        ///< Association and alignment of the ATE (and of the map, see map_frame).
+  RpeConfig rpe;        ///< RPE at delta 1 s by default.
+  double tau_m = 0.05;  ///< Map score threshold [m]. @pre > 0.
+  double sample_spacing_m = 0.01;  ///< Spacing of the surface samples [m]. @pre > 0.
+  /// Most truth frames used to mark the observed surface (and the dynamic surface); every k-th
+  /// frame with k = ceil(frames / max_truth_frames). @pre >= 1.
+  int max_truth_frames = 120;
+  ObservationConfig observation;  ///< When a truth frame saw a sample.
+  /// Frame of RESULT/map.ply: "world" (used as is), "map" (moved by the ATE alignment) or "auto":
+  /// RESULT/result.json's "map_frame" when that file exists; else "map" when the estimate's first
+  /// pose is the identity and the truth's is not; else "world" when the estimate's first pose is
+  /// within 0.5 m and 30 deg of the truth's nearest in time (a pipeline that maps in the world,
+  /// e.g. 3dlm on the localizer), otherwise "map". @pre one of these.
+  std::string map_frame = "auto";
+
+  /// Returns a message naming the first violated precondition, or std::nullopt if valid.
+  std::optional<std::string> Validate() const;
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(RGBDLAB_NVP(ate));
+    a->Visit(RGBDLAB_NVP(rpe));
+    a->Visit(RGBDLAB_NVP(tau_m));
+    a->Visit(RGBDLAB_NVP(sample_spacing_m));
+    a->Visit(RGBDLAB_NVP(max_truth_frames));
+    a->Visit(RGBDLAB_NVP(observation));
+    a->Visit(RGBDLAB_NVP(map_frame));
+  }
+};
+
+/// Everything EvaluateFolders() found.
+struct Evaluation {
+  AteResult ate;
+  RpeResult rpe;
+  RpeConfig rpe_config;         ///< The RPE parameters used (delta, unit).
+  std::optional<MapScore> map;  ///< Empty when the dataset has no map truth (no scene.ply).
+  std::string map_message;      ///< Why `map` is empty, or "" when it is set.
+  std::string map_frame;        ///< "world" or "map": the frame map.ply was taken to be in.
+  int truth_frames_used = 0;    ///< Truth frames that marked the observed surface.
+  int surface_samples = 0;      ///< Samples of scene.ply (observed or not).
+  DecisionStats decisions;
+  TimingStats timing;
+};
+
+/// Returns "map" or "world" for `map_frame` "auto" from the two trajectories, without
+/// result.json (see EvaluateConfig::map_frame); other values are returned as they are.
+std::string ResolveMapFrame(const std::string& map_frame,
+                            const Trajectory& truth,
+                            const Trajectory& estimate);
+
+/// Counts ghost points: map points with `static_distances_m[i] > tau_m` that lie within tau_m of
+/// a point of `dynamic_points_world`. @pre static_distances_m.size() == map_points_world.size().
+int CountGhostPoints(const PointCloud& map_points_world,
+                     const std::vector<float>& static_distances_m,
+                     const PointCloud& dynamic_points_world,
+                     double tau_m);
+
+/// Evaluates `result_dir` against `dataset_dir`.
+/// Needs DATASET/groundtruth.txt, RESULT/trajectory.txt and RESULT/frames.csv; when the dataset
+/// has scene.ply, also DATASET/depth.txt, objects.yaml, the truth/depth PNGs (truth/labels when
+/// an object is dynamic) and RESULT/map.ply.
+/// @throws std::exception naming the file when one of these is missing or malformed, or for an
+///         invalid config.
+Evaluation EvaluateFolders(const std::string& dataset_dir,
+                           const std::string& result_dir,
+                           const EvaluateConfig& config = {});
+
+/// The metrics.json document of INTERFACE.md: ate, rpe, map, integrity, decisions, timing, with
+/// INTERFACE.md's fields first (then the documented extras of metrics_json.hpp); null for
+/// values that could not be computed.
+nlohmann::ordered_json EvaluationToJson(const Evaluation& evaluation);
+
+/// Writes EvaluationToJson() to `path` atomically. @throws std::exception naming the path.
+void WriteMetricsJson(const std::string& path, const Evaluation& evaluation);
+
+}  // namespace rgbdlab::eval

@@ -1,0 +1,193 @@
+#include "evaluation/evaluate/frames_csv.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include "core/io/file_io.hpp"
+#include "core/io/trajectory_io.hpp"
+
+namespace rgbdlab::eval {
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kDecisions[] = {"accepted", "rejected", "forced", "skipped", "dropped"};
+
+std::vector<std::string> SplitFields(const std::string& line) {
+  std::vector<std::string> fields;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    fields.push_back(line.substr(start, comma - start));
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+[[noreturn]] void Fail(const std::string& where, int line, const std::string& what) {
+  throw std::invalid_argument(where + ":" + std::to_string(line) + ": " + what);
+}
+
+double ParseDouble(const std::string& text,
+                   const char* column,
+                   const std::string& where,
+                   int line) {
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) {
+    Fail(where, line, std::string(column) + " \"" + text + "\" is not a number");
+  }
+  return value;
+}
+
+int ParseInt(const std::string& text, const char* column, const std::string& where, int line) {
+  int value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) {
+    Fail(where, line, std::string(column) + " \"" + text + "\" is not an integer");
+  }
+  return value;
+}
+
+double Percent(int count, int total) {
+  return total > 0 ? 100.0 * count / total : kNan;
+}
+
+// numpy.percentile with linear interpolation between the closest ranks
+double Percentile(std::vector<double> values, double q) {
+  std::sort(values.begin(), values.end());
+  const double rank = q / 100.0 * static_cast<double>(values.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(rank));
+  const size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (rank - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+}  // namespace
+
+std::vector<FrameRow> ParseFramesCsv(const std::string& text, const std::string& where) {
+  std::vector<FrameRow> rows;
+  size_t start = 0;
+  int line_number = 0;
+  bool header_seen = false;
+  while (start < text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(start, end - start);
+    start = end + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+
+    // the header names the columns in INTERFACE.md's order
+    if (!header_seen) {
+      if (line != kFramesCsvHeader) {
+        Fail(where, line_number, std::string("expected the header \"") + kFramesCsvHeader + "\"");
+      }
+      header_seen = true;
+      continue;
+    }
+
+    // one frame per row
+    const std::vector<std::string> fields = SplitFields(line);
+    if (fields.size() != 7) {
+      Fail(where,
+           line_number,
+           "expected 7 comma-separated fields, got " + std::to_string(fields.size()));
+    }
+    FrameRow row;
+    if (!io::ParseSecondsToNs(fields[0], &row.stamp_ns)) {
+      Fail(
+          where, line_number, "timestamp \"" + fields[0] + "\" is not a decimal number of seconds");
+    }
+    if (std::find(std::begin(kDecisions), std::end(kDecisions), fields[1]) ==
+        std::end(kDecisions)) {
+      Fail(where,
+           line_number,
+           "decision \"" + fields[1] +
+               "\" is not one of accepted, rejected, forced, skipped, dropped");
+    }
+    row.decision = fields[1];
+    row.fitness = ParseDouble(fields[2], "fitness", where, line_number);
+    row.iterations = ParseInt(fields[3], "iterations", where, line_number);
+    row.points_in = ParseInt(fields[4], "points_in", where, line_number);
+    row.points_used = ParseInt(fields[5], "points_used", where, line_number);
+    row.time_ms = ParseDouble(fields[6], "time_ms", where, line_number);
+    if (!rows.empty() && row.stamp_ns < rows.back().stamp_ns) {
+      Fail(where, line_number, "timestamp goes backwards");
+    }
+    rows.push_back(std::move(row));
+  }
+  if (!header_seen) throw std::invalid_argument(where + ": empty file, expected a header line");
+  return rows;
+}
+
+std::vector<FrameRow> ReadFramesCsv(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
+  return ParseFramesCsv(io::ReadTextFile(path), path);
+}
+
+DecisionStats ComputeDecisionStats(const std::vector<FrameRow>& rows) {
+  int counts[5] = {0, 0, 0, 0, 0};
+  for (const FrameRow& row : rows) {
+    const auto it = std::find(std::begin(kDecisions), std::end(kDecisions), row.decision);
+    if (it != std::end(kDecisions)) ++counts[it - std::begin(kDecisions)];
+  }
+  const int n = static_cast<int>(rows.size());
+  DecisionStats stats;
+  stats.frames = n;
+  stats.accepted_pct = Percent(counts[0], n);
+  stats.rejected_pct = Percent(counts[1], n);
+  stats.forced_pct = Percent(counts[2], n);
+  stats.skipped_pct = Percent(counts[3], n);
+  stats.dropped_pct = Percent(counts[4], n);
+  return stats;
+}
+
+TimingStats ComputeTimingStats(const std::vector<FrameRow>& rows) {
+  TimingStats stats;
+  std::vector<double> times_ms;
+  for (const FrameRow& row : rows) {
+    if (row.decision != "dropped" && row.time_ms >= 0.0) times_ms.push_back(row.time_ms);
+  }
+  stats.processed = static_cast<int>(times_ms.size());
+
+  // per-frame statistics (population std, as numpy)
+  if (times_ms.empty()) {
+    stats.frame_ms_mean = stats.frame_ms_std = stats.frame_ms_p95 = stats.frame_ms_max = kNan;
+    stats.processing_s = 0.0;
+  } else {
+    double sum = 0.0;
+    for (const double t : times_ms) sum += t;
+    stats.frame_ms_mean = sum / static_cast<double>(times_ms.size());
+    double var = 0.0;
+    for (const double t : times_ms) var += (t - stats.frame_ms_mean) * (t - stats.frame_ms_mean);
+    stats.frame_ms_std = std::sqrt(var / static_cast<double>(times_ms.size()));
+    stats.frame_ms_p95 = Percentile(times_ms, 95.0);
+    stats.frame_ms_max = *std::max_element(times_ms.begin(), times_ms.end());
+    stats.processing_s = sum / 1000.0;
+  }
+
+  // sensor time covered: the stamps' span plus one median interval
+  if (rows.size() < 2) {
+    stats.sensor_s = kNan;
+  } else {
+    std::vector<double> intervals_s;
+    for (size_t i = 1; i < rows.size(); ++i) {
+      intervals_s.push_back(static_cast<double>(rows[i].stamp_ns - rows[i - 1].stamp_ns) * 1e-9);
+    }
+    std::sort(intervals_s.begin(), intervals_s.end());
+    const size_t mid = intervals_s.size() / 2;
+    const double median_s = intervals_s.size() % 2 == 1
+                                ? intervals_s[mid]
+                                : 0.5 * (intervals_s[mid - 1] + intervals_s[mid]);
+    stats.sensor_s =
+        static_cast<double>(rows.back().stamp_ns - rows.front().stamp_ns) * 1e-9 + median_s;
+  }
+  stats.realtime_factor = stats.processing_s > 0.0 ? stats.sensor_s / stats.processing_s : kNan;
+  return stats;
+}
+
+}  // namespace rgbdlab::eval

@@ -1,0 +1,320 @@
+// Tests of evaluation/evaluate on hand-written folders: frames.csv parsing and its statistics,
+// ghost points, the map-frame rule, a TUM-like dataset without truth files, and errors.
+
+#include "evaluation/evaluate/evaluate.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/io/file_io.hpp"
+#include "core/io/trajectory_io.hpp"
+#include "evaluation/evaluate/frames_csv.hpp"
+
+namespace rgbdlab::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr double kPctTol = 1e-12;
+constexpr const char* kHeader =
+    "timestamp,decision,fitness,iterations,points_in,points_used,time_ms\n";
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "rgbdlab_evaluate_test" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// a message of the exception `f` throws, or "" when it throws none
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// a camera moving along x at 1 m/s, 10 poses at 10 Hz, the first at `start`
+Trajectory Line(const Pose& start) {
+  Trajectory t;
+  for (int i = 0; i < 10; ++i) {
+    Pose T = start;
+    T.translation() += Eigen::Vector3d(0.1 * i, 0, 0);
+    t.Append(1'000'000'000LL + 100'000'000LL * i, T);
+  }
+  return t;
+}
+
+std::string FramesCsvOf(int n, const char* decision, double time_ms) {
+  std::string text = kHeader;
+  for (int i = 0; i < n; ++i) {
+    char line[128];
+    std::snprintf(line,
+                  sizeof(line),
+                  "%s,%s,0.001,5,1000,500,%.3f\n",
+                  io::FormatNsAsSeconds(1'000'000'000LL + 100'000'000LL * i).c_str(),
+                  decision,
+                  time_ms);
+    text += line;
+  }
+  return text;
+}
+
+TEST(EvaluateConfig, DefaultsAreValid) {
+  EXPECT_EQ(EvaluateConfig{}.Validate(), std::nullopt);
+}
+
+TEST(EvaluateConfig, RejectsInvalid) {
+  EvaluateConfig c;
+  c.tau_m = 0;
+  EXPECT_THAT(c.Validate().value_or(""), HasSubstr("EvaluateConfig::tau_m"));
+  c = {};
+  c.sample_spacing_m = -1;
+  EXPECT_THAT(c.Validate().value_or(""), HasSubstr("EvaluateConfig::sample_spacing_m"));
+  c = {};
+  c.max_truth_frames = 0;
+  EXPECT_THAT(c.Validate().value_or(""), HasSubstr("EvaluateConfig::max_truth_frames"));
+  c = {};
+  c.map_frame = "camera";
+  EXPECT_THAT(c.Validate().value_or(""), HasSubstr("EvaluateConfig::map_frame"));
+  c = {};
+  c.ate.alignment = "affine";
+  EXPECT_THAT(c.Validate().value_or(""), HasSubstr("EvaluateConfig::ate"));
+}
+
+TEST(FramesCsv, DecisionPercentagesOfAHandWrittenFileAreExact) {
+  // 8 frames: 4 accepted, 2 rejected, 1 forced, 1 dropped (3DLM Tables 5.4/5.5 style)
+  const std::string text = std::string(kHeader) +
+                           "0.000000,accepted,0.001,10,300000,20000,12.5\n"
+                           "0.033333,accepted,0.002,11,300000,20000,13.5\n"
+                           "0.066667,rejected,0.04,30,300000,20000,20\n"
+                           "0.100000,dropped,-1,-1,-1,-1,-1\n"
+                           "0.133333,rejected,0.05,30,300000,20000,21\n"
+                           "0.166667,forced,-1,-1,300000,20000,2\n"
+                           "0.200000,accepted,0.001,9,300000,20000,11\n"
+                           "0.233333,accepted,0.001,8,300000,20000,10\n";
+  const std::vector<FrameRow> rows = ParseFramesCsv(text, "frames.csv");
+  ASSERT_EQ(rows.size(), 8u);
+  EXPECT_EQ(rows[1].stamp_ns, 33'333'000);
+  EXPECT_EQ(rows[2].decision, "rejected");
+  EXPECT_EQ(rows[2].iterations, 30);
+  const DecisionStats d = ComputeDecisionStats(rows);
+  EXPECT_EQ(d.frames, 8);
+  EXPECT_NEAR(d.accepted_pct, 50.0, kPctTol);
+  EXPECT_NEAR(d.rejected_pct, 25.0, kPctTol);
+  EXPECT_NEAR(d.forced_pct, 12.5, kPctTol);
+  EXPECT_NEAR(d.skipped_pct, 0.0, kPctTol);
+  EXPECT_NEAR(d.dropped_pct, 12.5, kPctTol);
+}
+
+TEST(FramesCsv, TimingIsTakenOverProcessedFramesOnly) {
+  // 5 processed frames of 10, 20, 30, 40, 100 ms and a dropped one, at 10 Hz
+  std::string text = kHeader;
+  const double times[] = {10, 20, 30, 40, 100};
+  for (int i = 0; i < 5; ++i) {
+    text += io::FormatNsAsSeconds(100'000'000LL * i) + ",accepted,0,1,1,1," +
+            std::to_string(times[i]) + "\n";
+  }
+  text += "0.500000,dropped,-1,-1,-1,-1,-1\n";
+  const TimingStats t = ComputeTimingStats(ParseFramesCsv(text, "frames.csv"));
+  EXPECT_EQ(t.processed, 5);
+  EXPECT_NEAR(t.frame_ms_mean, 40.0, 1e-9);
+  EXPECT_NEAR(t.frame_ms_std, std::sqrt((900 + 400 + 100 + 0 + 3600) / 5.0), 1e-9);
+  EXPECT_NEAR(t.frame_ms_p95, 40 + 0.8 * 60, 1e-9);  // numpy.percentile(.., 95)
+  EXPECT_NEAR(t.frame_ms_max, 100.0, 1e-12);
+  // 6 rows at 10 Hz cover 0.6 s; 0.2 s of processing
+  EXPECT_NEAR(t.sensor_s, 0.6, 1e-12);
+  EXPECT_NEAR(t.realtime_factor, 3.0, 1e-9);
+}
+
+TEST(FramesCsv, NoRowsGivesNaNs) {
+  const std::vector<FrameRow> rows = ParseFramesCsv(kHeader, "frames.csv");
+  EXPECT_TRUE(rows.empty());
+  EXPECT_TRUE(std::isnan(ComputeDecisionStats(rows).accepted_pct));
+  EXPECT_TRUE(std::isnan(ComputeTimingStats(rows).frame_ms_mean));
+  EXPECT_TRUE(std::isnan(ComputeTimingStats(rows).realtime_factor));
+}
+
+TEST(FramesCsv, MalformedFilesNameTheFileAndLine) {
+  EXPECT_THAT(ErrorOf([] { ParseFramesCsv("", "R/frames.csv"); }), HasSubstr("R/frames.csv"));
+  EXPECT_THAT(ErrorOf([] { ParseFramesCsv("time,decision\n", "R/frames.csv"); }),
+              HasSubstr("R/frames.csv:1: expected the header"));
+  EXPECT_THAT(
+      ErrorOf([] { ParseFramesCsv(std::string(kHeader) + "0.1,accepted,0,1\n", "R/frames.csv"); }),
+      HasSubstr("R/frames.csv:2: expected 7 comma-separated fields, got 4"));
+  EXPECT_THAT(ErrorOf([] {
+                ParseFramesCsv(std::string(kHeader) + "0.1,maybe,0,1,1,1,1\n", "R/frames.csv");
+              }),
+              HasSubstr("R/frames.csv:2: decision \"maybe\""));
+  EXPECT_THAT(ErrorOf([] {
+                ParseFramesCsv(std::string(kHeader) + "0.1,accepted,x,1,1,1,1\n", "R/frames.csv");
+              }),
+              HasSubstr("R/frames.csv:2: fitness \"x\" is not a number"));
+  EXPECT_THAT(ErrorOf([] {
+                ParseFramesCsv(std::string(kHeader) + "0.1,accepted,0,1.5,1,1,1\n", "R/frames.csv");
+              }),
+              HasSubstr("iterations \"1.5\""));
+  EXPECT_THAT(ErrorOf([] {
+                ParseFramesCsv(std::string(kHeader) +
+                                   "0.2,accepted,0,1,1,1,1\n"
+                                   "0.1,accepted,0,1,1,1,1\n",
+                               "R/frames.csv");
+              }),
+              HasSubstr("R/frames.csv:3: timestamp goes backwards"));
+  EXPECT_THAT(ErrorOf([] { ReadFramesCsv("/nonexistent/frames.csv"); }),
+              HasSubstr("/nonexistent/frames.csv: no such file"));
+}
+
+TEST(CountGhostPoints, CountsPointsOffTheStaticSurfaceNearADynamicObject) {
+  const PointCloud map = {{0, 0, 0}, {1, 0, 0}, {1.02, 0, 0}, {5, 5, 5}};
+  const std::vector<float> static_distances = {0.0f, 0.3f, 0.01f, 0.4f};
+  const PointCloud person = {{1.03, 0.0, 0.0}, {1.0, 0.04, 0.0}};
+  // point 0 is on the static surface, 2 is within tau of it, 3 is far from the person
+  EXPECT_EQ(CountGhostPoints(map, static_distances, person, 0.05), 1);
+  EXPECT_EQ(CountGhostPoints(map, static_distances, {}, 0.05), 0);
+  EXPECT_EQ(CountGhostPoints(map, {0.3f, 0.3f, 0.3f, 0.3f}, person, 0.05), 2);
+}
+
+TEST(ResolveMapFrame, FollowsTheStartOfTheEstimate) {
+  const Pose T_world_start = Pose(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitX())) *
+                             Eigen::Translation3d(0.75, 0.0, 0.95);
+  const Trajectory truth = Line(T_world_start);
+  // an estimate starting at the identity is in its own map frame
+  EXPECT_EQ(ResolveMapFrame("auto", truth, Line(Pose::Identity())), "map");
+  // one that starts where the truth does is in the world
+  EXPECT_EQ(ResolveMapFrame("auto", truth, truth), "world");
+  Pose near = T_world_start;
+  near.translation() += Eigen::Vector3d(0.1, -0.1, 0.05);
+  EXPECT_EQ(ResolveMapFrame("auto", truth, Line(near)), "world");
+  // one that starts far from it is not
+  Pose far = T_world_start;
+  far.translation() += Eigen::Vector3d(2, 0, 0);
+  EXPECT_EQ(ResolveMapFrame("auto", truth, Line(far)), "map");
+  // both starting at the identity: the world
+  EXPECT_EQ(ResolveMapFrame("auto", Line(Pose::Identity()), Line(Pose::Identity())), "world");
+  // an explicit frame wins
+  EXPECT_EQ(ResolveMapFrame("world", truth, Line(Pose::Identity())), "world");
+  EXPECT_EQ(ResolveMapFrame("map", truth, truth), "map");
+}
+
+// a TUM-like dataset: groundtruth and images lists only, no truth files or scene.ply
+struct TumLikeFolders {
+  fs::path dataset;
+  fs::path result;
+};
+
+TumLikeFolders WriteTumLike(const std::string& name) {
+  const fs::path root = TempDir(name);
+  TumLikeFolders f{root / "dataset", root / "result"};
+  fs::create_directories(f.dataset);
+  fs::create_directories(f.result);
+  const Pose T_world_start(Eigen::Translation3d(1.0, 2.0, 1.5));
+  io::WriteTumTrajectory((f.dataset / "groundtruth.txt").string(), Line(T_world_start));
+  io::WriteFileAtomic((f.dataset / "depth.txt").string(), "# depth maps\n");
+  // the estimate: the truth in a map frame starting at the identity, offset by 1 cm
+  Trajectory estimate = Line(Pose::Identity());
+  estimate.T_parent_body[5].translation().y() += 0.01;
+  io::WriteTumTrajectory((f.result / "trajectory.txt").string(), estimate);
+  io::WriteFileAtomic((f.result / "frames.csv").string(), FramesCsvOf(10, "accepted", 25.0));
+  return f;
+}
+
+TEST(EvaluateFolders, TumLikeDatasetGetsTrajectoryMetricsAndNullMapFields) {
+  const TumLikeFolders f = WriteTumLike("tum_like");
+  const Evaluation e = EvaluateFolders(f.dataset.string(), f.result.string());
+  EXPECT_TRUE(e.ate.ok()) << e.ate.message;
+  EXPECT_EQ(e.ate.pairs(), 10);
+  EXPECT_LT(e.ate.error_m.rmse, 0.01);
+  EXPECT_FALSE(e.map.has_value());
+  EXPECT_THAT(e.map_message, HasSubstr("scene.ply"));
+
+  const nlohmann::json j = nlohmann::json::parse(EvaluationToJson(e).dump());
+  for (const char* key : {"ate", "rpe", "map", "integrity", "decisions", "timing"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j.size(), 6u);
+  for (const char* key : {"tau_m",
+                          "accuracy_mean_m",
+                          "accuracy_median_m",
+                          "precision",
+                          "recall",
+                          "fscore",
+                          "points"}) {
+    ASSERT_TRUE(j["map"].contains(key)) << key;
+    EXPECT_TRUE(j["map"][key].is_null()) << key;
+  }
+  EXPECT_TRUE(j["integrity"].is_null());
+  EXPECT_EQ(j["ate"]["pairs"], 10);
+  EXPECT_EQ(j["ate"]["alignment"], "se3");
+  EXPECT_TRUE(j["ate"]["rmse_m"].is_number());
+  EXPECT_EQ(j["rpe"]["delta"], 1.0);
+  EXPECT_EQ(j["rpe"]["unit"], "s");
+  EXPECT_EQ(j["decisions"]["frames"], 10);
+  EXPECT_EQ(j["decisions"]["accepted_pct"], 100.0);
+  EXPECT_EQ(j["decisions"]["dropped_pct"], 0.0);
+  EXPECT_NEAR(j["timing"]["frame_ms_mean"].get<double>(), 25.0, 1e-9);
+  EXPECT_NEAR(j["timing"]["realtime_factor"].get<double>(), 1.0 / 0.25, 1e-9);
+}
+
+TEST(EvaluateFolders, ValuesThatCannotBeComputedAreNull) {
+  const TumLikeFolders f = WriteTumLike("nulls");
+  // one estimate pose: no ATE, no RPE; no frames: no decisions, no timing
+  Trajectory one;
+  one.Append(1'000'000'000LL, Pose::Identity());
+  io::WriteTumTrajectory((f.result / "trajectory.txt").string(), one);
+  io::WriteFileAtomic((f.result / "frames.csv").string(), kHeader);
+  const nlohmann::json j = nlohmann::json::parse(
+      EvaluationToJson(EvaluateFolders(f.dataset.string(), f.result.string())).dump());
+  EXPECT_TRUE(j["ate"]["rmse_m"].is_null());
+  EXPECT_TRUE(j["rpe"]["trans_rmse_m"].is_null());
+  EXPECT_EQ(j["decisions"]["frames"], 0);
+  EXPECT_TRUE(j["decisions"]["accepted_pct"].is_null());
+  EXPECT_TRUE(j["timing"]["frame_ms_mean"].is_null());
+  EXPECT_TRUE(j["timing"]["realtime_factor"].is_null());
+}
+
+TEST(EvaluateFolders, MissingFilesAreNamed) {
+  const TumLikeFolders f = WriteTumLike("missing");
+  fs::remove(f.result / "frames.csv");
+  EXPECT_THAT(ErrorOf([&] { EvaluateFolders(f.dataset.string(), f.result.string()); }),
+              HasSubstr((f.result / "frames.csv").string() + ": no such file"));
+  fs::remove(f.result / "trajectory.txt");
+  EXPECT_THAT(ErrorOf([&] { EvaluateFolders(f.dataset.string(), f.result.string()); }),
+              HasSubstr((f.result / "trajectory.txt").string() + ": no such file"));
+  fs::remove(f.dataset / "groundtruth.txt");
+  EXPECT_THAT(ErrorOf([&] { EvaluateFolders(f.dataset.string(), f.result.string()); }),
+              HasSubstr((f.dataset / "groundtruth.txt").string() + ": no such file"));
+  EXPECT_THAT(ErrorOf([&] { EvaluateFolders("/nonexistent/dataset", f.result.string()); }),
+              HasSubstr("/nonexistent/dataset: no such folder"));
+}
+
+TEST(EvaluateFolders, MalformedFramesCsvIsNamed) {
+  const TumLikeFolders f = WriteTumLike("malformed");
+  io::WriteFileAtomic((f.result / "frames.csv").string(),
+                      std::string(kHeader) + "1.0,accepted,0.1,3\n");
+  EXPECT_THAT(ErrorOf([&] { EvaluateFolders(f.dataset.string(), f.result.string()); }),
+              HasSubstr((f.result / "frames.csv").string() + ":2: expected 7"));
+}
+
+TEST(EvaluateFolders, ResultJsonNamesTheMapFrame) {
+  const TumLikeFolders f = WriteTumLike("result_json");
+  io::WriteFileAtomic((f.result / "result.json").string(), R"({"map_frame": "world"})");
+  EXPECT_EQ(EvaluateFolders(f.dataset.string(), f.result.string()).map_frame, "world");
+  io::WriteFileAtomic((f.result / "result.json").string(), R"({"map_frame": "camera"})");
+  EXPECT_THAT(ErrorOf([&] { EvaluateFolders(f.dataset.string(), f.result.string()); }),
+              HasSubstr("result.json"));
+  fs::remove(f.result / "result.json");
+  EXPECT_EQ(EvaluateFolders(f.dataset.string(), f.result.string()).map_frame, "map");
+}
+
+}  // namespace
+}  // namespace rgbdlab::eval
