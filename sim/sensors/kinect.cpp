@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -19,26 +21,80 @@
 #include "sim/world/world_model.hpp"
 
 namespace rgbdlab::sim {
-
-struct KinectSensor::Workers {
-  explicit Workers(int threads) : arena(threads == 0 ? tbb::task_arena::automatic : threads) {}
-  tbb::task_arena arena;
-};
-
 namespace {
 
-// ray packets cover 4x2 pixel tiles (Embree's 8-wide packets, coherent rays)
-constexpr int kTileW = 4;
+// ray packets cover 8x2 pixel tiles (Embree's 16-wide packets, coherent rays; 30 % faster than
+// 8-wide ones on AVX-512 machines, and as fast elsewhere)
+constexpr int kTileW = 8;
 constexpr int kTileH = 2;
 constexpr int kPacket = kTileW * kTileH;
 // a shadow ray stops this fraction of its length short of the surface it tests
 constexpr float kShadowRayEndFraction = 1e-3f;
-// rows per parallel task
+// image rows per parallel task
 constexpr int kRowsPerTask = 8;
 // random streams of a frame, mixed with the seed
 constexpr std::uint64_t kStreamEdges = 1;
 constexpr std::uint64_t kStreamDepth = 2;
 constexpr std::uint64_t kStreamRgb = 3;
+
+// std::lround without the library call: half away from zero (|x| well inside long's range)
+long RoundToLong(double x) {
+  return static_cast<long>(x < 0.0 ? x - 0.5 : x + 0.5);
+}
+std::uint8_t ToByte(float x) {
+  return static_cast<std::uint8_t>(std::clamp(x, 0.0f, 255.0f) + 0.5f);
+}
+
+// scratch images of one capture, kept between captures to spare the allocations
+struct Workspace {
+  std::vector<float> z_ir;              // depth along each ir ray, 0 = nothing hit
+  std::vector<float> cos_ir;            // |cos| of the incidence angle
+  std::vector<std::uint16_t> ids_ir;    // object id, 0 = nothing
+  std::vector<float> inv;               // 1/Z of pixels with a return, 0 = none
+  std::vector<float> inv_edges;         // inv after the correlation-window effects
+  std::vector<float> row_min, row_max;  // 1/Z over each pixel's window row
+  std::vector<std::uint8_t> near_edge;  // window straddles a discontinuity
+  std::vector<float> depth_ir;          // measured depth in the ir camera [m]
+  std::vector<float> z_rgb;             // depth along each rgb ray (unregistered scratch)
+  std::vector<std::uint16_t> ids_rgb;
+  std::vector<std::uint32_t> zbuffer;  // registration, float bits
+
+  void Resize(size_t n_ir, size_t n_rgb) {
+    for (auto* v : {&z_ir, &cos_ir, &inv, &inv_edges, &row_min, &row_max, &depth_ir}) {
+      v->resize(n_ir);
+    }
+    ids_ir.resize(n_ir);
+    near_edge.resize(n_ir);
+    z_rgb.resize(n_rgb);
+    ids_rgb.resize(n_rgb);
+    zbuffer.resize(n_rgb);
+  }
+};
+
+}  // namespace
+
+struct KinectSensor::Workers {
+  explicit Workers(int threads) : arena(threads == 0 ? tbb::task_arena::automatic : threads) {}
+
+  // a workspace for one capture: a spare one if there is one, else a new one
+  std::unique_ptr<Workspace> Take() {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (spare.empty()) return std::make_unique<Workspace>();
+    std::unique_ptr<Workspace> w = std::move(spare.back());
+    spare.pop_back();
+    return w;
+  }
+  void Give(std::unique_ptr<Workspace> w) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    spare.push_back(std::move(w));
+  }
+
+  tbb::task_arena arena;
+  std::mutex mutex;
+  std::vector<std::unique_ptr<Workspace>> spare;
+};
+
+namespace {
 
 // the pinhole rays of one camera in the world frame: direction of pixel (u, v) is
 // R_world_camera * ((u - cx) / fx, (v - cy) / fy, 1), so the hit distance is the depth z
@@ -58,20 +114,6 @@ RayCamera MakeRayCamera(const Pose& T_world_camera, const CameraIntrinsics& K) {
   return {T_world_camera.translation().cast<float>(), T_world_camera.linear().cast<float>(), K};
 }
 
-// what the IR rays saw, per IR pixel (row-major)
-struct IrSamples {
-  std::vector<float> z_m;            // 0 = nothing hit
-  std::vector<float> cos_incidence;  // |cos| of the angle between ray and surface normal
-  std::vector<std::uint16_t> ids;    // object id, 0 = nothing
-  std::vector<std::uint8_t> shadowed;
-};
-
-// what the RGB rays saw, per RGB pixel
-struct RgbSamples {
-  std::vector<float> z_m;
-  std::vector<std::uint16_t> ids;
-};
-
 // runs body(row_begin, row_end) over [0, rows) on the arena's threads
 template <typename Body>
 void ParallelRows(tbb::task_arena& arena, int rows, int grain, const Body& body) {
@@ -81,20 +123,88 @@ void ParallelRows(tbb::task_arena& arena, int rows, int grain, const Body& body)
   });
 }
 
-// an approximately normal draw from one 64-bit word: the sum of four 16-bit uniforms
-// (Irwin-Hall, n = 4), scaled to unit variance; for the RGB sensor's noise texture, where a
-// Box-Muller draw per channel would cost more than the ray casting
-double ApproxGaussian(Rng& rng) {
+// standard normal draws by inverse-CDF lookup: a uniform 32-bit draw picks a point of the
+// normal's quantile function, tabulated at 4096 probabilities and linearly interpolated. Five
+// times cheaper than Box-Muller; the table is scaled to exactly unit variance and its tails end at
+// about +-3.8 sigma (the quantile of 1/16384).
+class NormalQuantiles {
+ public:
+  static const NormalQuantiles& Get() {
+    static const NormalQuantiles table;
+    return table;
+  }
+  // the standard normal of a uniform 32-bit value
+  double operator()(std::uint32_t bits) const {
+    const std::uint32_t i = bits >> (32 - kBits);
+    const double frac = static_cast<double>(bits & ((1u << (32 - kBits)) - 1)) * kFracScale;
+    return x_[i] + frac * (x_[i + 1] - x_[i]);
+  }
+
+ private:
+  static constexpr int kBits = 12;
+  static constexpr int kN = 1 << kBits;
+  static constexpr double kFracScale = 1.0 / static_cast<double>(1u << (32 - kBits));
+
+  NormalQuantiles() {
+    // quantiles by bisection of Phi(x) = erfc(-x / sqrt 2) / 2
+    for (int i = 0; i <= kN; ++i) {
+      const double p = std::clamp(static_cast<double>(i) / kN, 0.25 / kN, 1.0 - 0.25 / kN);
+      double lo = -10.0, hi = 10.0;
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (0.5 * std::erfc(-mid / std::numbers::sqrt2) < p ? lo : hi) = mid;
+      }
+      x_[i] = 0.5 * (lo + hi);
+    }
+    // variance of the piecewise-linear quantile function, exactly: mean of a^2 + ab + b^2 over 3
+    double var = 0.0;
+    for (int i = 0; i < kN; ++i) {
+      var += (x_[i] * x_[i] + x_[i] * x_[i + 1] + x_[i + 1] * x_[i + 1]) / 3.0;
+    }
+    const double scale = 1.0 / std::sqrt(var / kN);
+    for (double& x : x_) x *= scale;
+  }
+
+  double x_[kN + 1];
+};
+
+// two standard normal draws per 64-bit word of an Rng
+class NormalDraws {
+ public:
+  explicit NormalDraws(std::uint64_t seed) : rng_(seed), table_(NormalQuantiles::Get()) {}
+  double operator()() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return table_(static_cast<std::uint32_t>(spare_bits_));
+    }
+    const std::uint64_t bits = rng_.Bits();
+    spare_bits_ = bits >> 32;
+    has_spare_ = true;
+    return table_(static_cast<std::uint32_t>(bits));
+  }
+
+ private:
+  Rng rng_;
+  const NormalQuantiles& table_;
+  std::uint64_t spare_bits_ = 0;
+  bool has_spare_ = false;
+};
+
+// three approximately normal draws from one 64-bit word, each the sum of three 7-bit uniforms
+// (Irwin-Hall, n = 3) scaled to unit variance: for the RGB sensor's noise, where a Box-Muller
+// draw per channel would cost more than the ray casting
+void ApproxGaussian3(Rng& rng, float out[3]) {
   const std::uint64_t bits = rng.Bits();
-  const double sum = static_cast<double>((bits & 0xFFFF) + ((bits >> 16) & 0xFFFF) +
-                                         ((bits >> 32) & 0xFFFF) + (bits >> 48));
-  constexpr double kMean = 2.0 * 65535.0;
-  constexpr double kSigma = 65536.0 * 0.57735026918962576;  // sqrt(4 / 12) of 65536 levels
-  return (sum - kMean) / kSigma;
+  for (int c = 0; c < 3; ++c) {
+    const std::uint64_t b = bits >> (21 * c);
+    const int sum = static_cast<int>((b & 127) + ((b >> 7) & 127) + ((b >> 14) & 127));
+    // mean 3 * 127 / 2, variance 3 * (128^2 - 1) / 12
+    out[c] = (static_cast<float>(sum) - 190.5f) * (1.0f / 63.9981f);
+  }
 }
 
-// fills one packet's rays for the tile at (tile_u, tile_v); returns the lane validity
-void FillPacket(const RayCamera& camera, int u0, int v0, RTCRayHit8* rh, int valid[kPacket]) {
+// fills one packet's rays for the tile whose top-left pixel is (u0, v0), and the lane validity
+void FillPacket(const RayCamera& camera, int u0, int v0, RTCRayHit16* rh, int* valid) {
   for (int k = 0; k < kPacket; ++k) {
     const int u = u0 + k % kTileW;
     const int v = v0 + k / kTileW;
@@ -117,138 +227,87 @@ void FillPacket(const RayCamera& camera, int u0, int v0, RTCRayHit8* rh, int val
   }
 }
 
-// step 1: IR rays, then shadow rays from the projector to each hit
-void CastIrRays(const WorldSnapshot& world,
-                const RayCamera& ir,
-                const Eigen::Vector3f& projector_world,
-                bool shadow,
+// step 1: ir rays and shadow rays from the projector to each hit; the pixels with a return are
+// those hit, lit by the projector, not too grazing and in range
+void CastIrRays(const KinectConfig& config,
+                const WorldSnapshot& world,
+                const Pose& T_world_ir,
                 tbb::task_arena& arena,
-                IrSamples* out) {
+                Workspace* ws) {
+  const RayCamera ir = MakeRayCamera(T_world_ir, config.ir_intrinsics);
+  const Eigen::Vector3f projector =
+      (T_world_ir * Eigen::Vector3d(config.projector_baseline_m, 0.0, 0.0)).cast<float>();
+  const float cos_max =
+      static_cast<float>(std::cos(config.max_incidence_deg * std::numbers::pi / 180.0));
+  const float min_z = static_cast<float>(config.min_depth_m);
+  const float max_z = static_cast<float>(config.max_depth_m);
   const int W = ir.K.width;
   const int H = ir.K.height;
-  const size_t n = static_cast<size_t>(W) * H;
-  out->z_m.assign(n, 0.0f);
-  out->cos_incidence.assign(n, 0.0f);
-  out->ids.assign(n, 0);
-  out->shadowed.assign(n, 0);
   const RTCScene scene = world.embree_scene().get();
   const auto& objects = world.model().scene().objects;
-  const int tile_rows = (H + kTileH - 1) / kTileH;
-  ParallelRows(arena, tile_rows, kRowsPerTask / kTileH, [&](int begin, int end) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    for (int tv = begin; tv < end; ++tv) {
-      for (int u0 = 0; u0 < W; u0 += kTileW) {
-        const int v0 = tv * kTileH;
-        RTCRayHit8 rh;
-        int valid[kPacket];
-        FillPacket(ir, u0, v0, &rh, valid);
-        rtcIntersect8(valid, scene, &context, &rh);
-
-        // hits: depth, incidence, id; shadow rays run from the projector to the hit point
-        RTCRay8 shadow_rays;
-        int shadow_valid[kPacket];
-        for (int k = 0; k < kPacket; ++k) {
-          shadow_valid[k] = 0;
-          if (valid[k] == 0) continue;
-          const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
-          if (object < 0) continue;
-          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-          const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-          const Eigen::Vector3f normal = world.NormalWorld(
-              object, Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
-          const float t = rh.ray.tfar[k];
-          out->z_m[i] = t;
-          out->cos_incidence[i] = std::abs(normal.dot(d)) / d.norm();
-          out->ids[i] = objects[object].id;
-          const Eigen::Vector3f to_hit = ir.origin + t * d - projector_world;
-          shadow_rays.org_x[k] = projector_world.x();
-          shadow_rays.org_y[k] = projector_world.y();
-          shadow_rays.org_z[k] = projector_world.z();
-          shadow_rays.dir_x[k] = to_hit.x();
-          shadow_rays.dir_y[k] = to_hit.y();
-          shadow_rays.dir_z[k] = to_hit.z();
-          shadow_rays.tnear[k] = 0.0f;
-          shadow_rays.tfar[k] = 1.0f - kShadowRayEndFraction;
-          shadow_rays.time[k] = 0.0f;
-          shadow_rays.mask[k] = static_cast<unsigned>(-1);
-          shadow_rays.id[k] = static_cast<unsigned>(k);
-          shadow_rays.flags[k] = 0;
-          shadow_valid[k] = -1;
-        }
-        if (!shadow) continue;
-        rtcOccluded8(shadow_valid, scene, &context, &shadow_rays);
-        for (int k = 0; k < kPacket; ++k) {
-          if (shadow_valid[k] == 0 || shadow_rays.tfar[k] >= 0.0f) continue;  // -inf: occluded
-          out->shadowed[static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW)] = 1;
-        }
-      }
-    }
-  });
-}
-
-// step 3: RGB rays: colour, and noise-free depth and ids in the RGB camera
-void CastRgbRays(const WorldSnapshot& world,
-                 const RayCamera& camera,
-                 const KinectNoiseConfig& noise,
-                 std::uint64_t rgb_seed,
-                 tbb::task_arena& arena,
-                 RgbImage* rgb,
-                 RgbSamples* out) {
-  const int W = camera.K.width;
-  const int H = camera.K.height;
-  const size_t n = static_cast<size_t>(W) * H;
-  rgb->width = W;
-  rgb->height = H;
-  rgb->rgb.assign(3 * n, 0);
-  out->z_m.assign(n, 0.0f);
-  out->ids.assign(n, 0);
-  const RTCScene scene = world.embree_scene().get();
-  const scenes::Scene& scene_model = world.model().scene();
-  const Eigen::Vector3f to_light = -scene_model.light_dir_world.normalized().cast<float>();
-  const float ambient = static_cast<float>(scene_model.ambient);
-  const int tile_rows = (H + kTileH - 1) / kTileH;
-  ParallelRows(arena, tile_rows, kRowsPerTask / kTileH, [&](int begin, int end) {
+  ParallelRows(arena, (H + kTileH - 1) / kTileH, kRowsPerTask / kTileH, [&](int begin, int end) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     for (int tv = begin; tv < end; ++tv) {
       const int v0 = tv * kTileH;
       for (int u0 = 0; u0 < W; u0 += kTileW) {
-        RTCRayHit8 rh;
-        int valid[kPacket];
-        FillPacket(camera, u0, v0, &rh, valid);
-        rtcIntersect8(valid, scene, &context, &rh);
+        RTCRayHit16 rh;
+        alignas(64) int valid[kPacket];
+        FillPacket(ir, u0, v0, &rh, valid);
+        rtcIntersect16(valid, scene, &context, &rh);
+
+        // hits: depth, incidence, id; the candidates for a return get a shadow ray
+        RTCRay8 shadow[2];  // two 8-wide packets: rtcOccluded16 hangs on instanced scenes here
+        alignas(32) int lit[2][8];
+        size_t index[kPacket];
         for (int k = 0; k < kPacket; ++k) {
+          // inactive lanes get a finite, empty ray too: Embree's packet code reads every lane
+          lit[k / 8][k % 8] = 0;
+          shadow[k / 8].org_x[k % 8] = projector.x();
+          shadow[k / 8].org_y[k % 8] = projector.y();
+          shadow[k / 8].org_z[k % 8] = projector.z();
+          shadow[k / 8].dir_x[k % 8] = 0.0f;
+          shadow[k / 8].dir_y[k % 8] = 0.0f;
+          shadow[k / 8].dir_z[k % 8] = 1.0f;
+          shadow[k / 8].tnear[k % 8] = 0.0f;
+          shadow[k / 8].tfar[k % 8] = 0.0f;
+          shadow[k / 8].time[k % 8] = 0.0f;
+          shadow[k / 8].mask[k % 8] = static_cast<unsigned>(-1);
+          shadow[k / 8].id[k % 8] = static_cast<unsigned>(k);
+          shadow[k / 8].flags[k % 8] = 0;
           if (valid[k] == 0) continue;
+          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+          index[k] = i;
+          ws->z_ir[i] = 0.0f;
+          ws->cos_ir[i] = 0.0f;
+          ws->ids_ir[i] = 0;
+          ws->inv[i] = 0.0f;
           const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
           if (object < 0) continue;
-          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-          out->z_m[i] = rh.ray.tfar[k];
-          out->ids[i] = scene_model.objects[object].id;
-          // lambertian shading with the normal turned towards the camera
           const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-          Eigen::Vector3f normal = world.NormalWorld(
+          const Eigen::Vector3f normal = world.NormalWorld(
               object, Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
-          if (normal.dot(d) > 0.0f) normal = -normal;
-          const float light = ambient + (1.0f - ambient) * std::max(0.0f, normal.dot(to_light));
-          const Eigen::Vector3f albedo =
-              world.Albedo(object, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k]);
-          for (int c = 0; c < 3; ++c) {
-            rgb->rgb[3 * i + c] = static_cast<std::uint8_t>(
-                std::clamp(std::lround(255.0f * albedo[c] * light), 0L, 255L));
-          }
+          const float z = rh.ray.tfar[k];
+          const float cos_incidence = std::abs(normal.dot(d)) / d.norm();
+          ws->z_ir[i] = z;
+          ws->cos_ir[i] = cos_incidence;
+          ws->ids_ir[i] = objects[object].id;
+          if (z < min_z || z > max_z || cos_incidence < cos_max) continue;
+          ws->inv[i] = 1.0f / z;
+          const Eigen::Vector3f to_hit = ir.origin + z * d - projector;
+          shadow[k / 8].dir_x[k % 8] = to_hit.x();
+          shadow[k / 8].dir_y[k % 8] = to_hit.y();
+          shadow[k / 8].dir_z[k % 8] = to_hit.z();
+          shadow[k / 8].tfar[k % 8] = 1.0f - kShadowRayEndFraction;
+          lit[k / 8][k % 8] = -1;
         }
-      }
-      // sensor noise, one generator per image row
-      if (noise.rgb_sigma <= 0.0) continue;
-      for (int v = v0; v < std::min(v0 + kTileH, H); ++v) {
-        Rng rng(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v)));
-        std::uint8_t* row = &rgb->rgb[3 * static_cast<size_t>(v) * W];
-        for (int j = 0; j < 3 * W; ++j) {
-          const double value = row[j] + noise.rgb_sigma * ApproxGaussian(rng);
-          row[j] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+        if (!config.projector_shadow) continue;
+        rtcOccluded8(lit[0], scene, &context, &shadow[0]);
+        rtcOccluded8(lit[1], scene, &context, &shadow[1]);
+        for (int k = 0; k < kPacket; ++k) {
+          // Embree sets tfar to -inf for occluded rays: the projector does not see the point
+          if (lit[k / 8][k % 8] != 0 && shadow[k / 8].tfar[k % 8] < 0.0f) ws->inv[index[k]] = 0.0f;
         }
       }
     }
@@ -261,97 +320,81 @@ float JumpInverseDepth(const KinectConfig& config) {
                             (config.ir_intrinsics.fx * config.projector_baseline_m));
 }
 
-// step 2a: the pixels with a return: hit, lit by the projector, not too grazing, in range
-std::vector<float> ValidInverseDepth(const KinectConfig& config,
-                                     const IrSamples& ir,
-                                     tbb::task_arena& arena) {
-  const int W = config.ir_intrinsics.width;
-  const int H = config.ir_intrinsics.height;
-  const float cos_max =
-      static_cast<float>(std::cos(config.max_incidence_deg * std::numbers::pi / 180.0));
-  const float min_z = static_cast<float>(config.min_depth_m);
-  const float max_z = static_cast<float>(config.max_depth_m);
-  std::vector<float> inv(static_cast<size_t>(W) * H, 0.0f);
-  ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
-    for (size_t i = static_cast<size_t>(begin) * W; i < static_cast<size_t>(end) * W; ++i) {
-      const float z = ir.z_m[i];
-      if (z < min_z || z > max_z || ir.shadowed[i] != 0 || ir.cos_incidence[i] < cos_max) continue;
-      inv[i] = 1.0f / z;
-    }
-  });
-  return inv;
-}
-
-// step 2b: the pixels near a discontinuity: their correlation window holds another surface (a
+// step 2a: the pixels near a discontinuity: their correlation window holds another surface (a
 // disparity jump) or no return
-std::vector<std::uint8_t> FindEdges(const KinectConfig& config,
-                                    const std::vector<float>& inv,
-                                    tbb::task_arena& arena) {
+void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
   const int W = config.ir_intrinsics.width;
   const int H = config.ir_intrinsics.height;
   const int r = config.edges.window_px / 2;
   const float jump = JumpInverseDepth(config);
-  const size_t n = static_cast<size_t>(W) * H;
+  const std::vector<float>& inv = ws->inv;
 
-  // window min and max of 1/Z (0 = no return), separably: rows, then columns
-  std::vector<float> row_min(n), row_max(n);
+  // window min and max of 1/Z (0 = no return), separably: rows, then columns; the inner loops
+  // run along image rows so that the compiler vectorises them
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       const float* in = &inv[static_cast<size_t>(v) * W];
-      for (int u = 0; u < W; ++u) {
-        float lo = in[u], hi = in[u];
-        for (int x = std::max(0, u - r); x <= std::min(W - 1, u + r); ++x) {
-          lo = std::min(lo, in[x]);
-          hi = std::max(hi, in[x]);
+      float* lo = &ws->row_min[static_cast<size_t>(v) * W];
+      float* hi = &ws->row_max[static_cast<size_t>(v) * W];
+      std::copy(in, in + W, lo);
+      std::copy(in, in + W, hi);
+      for (int dx = 1; dx <= r; ++dx) {
+        for (int u = 0; u + dx < W; ++u) {
+          lo[u] = std::min(lo[u], in[u + dx]);
+          hi[u] = std::max(hi[u], in[u + dx]);
         }
-        row_min[static_cast<size_t>(v) * W + u] = lo;
-        row_max[static_cast<size_t>(v) * W + u] = hi;
+        for (int u = dx; u < W; ++u) {
+          lo[u] = std::min(lo[u], in[u - dx]);
+          hi[u] = std::max(hi[u], in[u - dx]);
+        }
       }
     }
   });
-  std::vector<std::uint8_t> near_edge(n, 0);
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
+    std::vector<float> lo(W), hi(W);
     for (int v = begin; v < end; ++v) {
       const int y0 = std::max(0, v - r);
       const int y1 = std::min(H - 1, v + r);
-      for (int u = 0; u < W; ++u) {
-        const size_t i = static_cast<size_t>(v) * W + u;
-        if (inv[i] == 0.0f) continue;
-        float lo = inv[i], hi = inv[i];
-        for (int y = y0; y <= y1; ++y) {
-          lo = std::min(lo, row_min[static_cast<size_t>(y) * W + u]);
-          hi = std::max(hi, row_max[static_cast<size_t>(y) * W + u]);
+      std::copy_n(&ws->row_min[static_cast<size_t>(y0) * W], W, lo.begin());
+      std::copy_n(&ws->row_max[static_cast<size_t>(y0) * W], W, hi.begin());
+      for (int y = y0 + 1; y <= y1; ++y) {
+        const float* row_lo = &ws->row_min[static_cast<size_t>(y) * W];
+        const float* row_hi = &ws->row_max[static_cast<size_t>(y) * W];
+        for (int u = 0; u < W; ++u) {
+          lo[u] = std::min(lo[u], row_lo[u]);
+          hi[u] = std::max(hi[u], row_hi[u]);
         }
-        near_edge[i] = hi - lo > jump ? 1 : 0;
       }
+      const float* in = &inv[static_cast<size_t>(v) * W];
+      std::uint8_t* edge = &ws->near_edge[static_cast<size_t>(v) * W];
+      for (int u = 0; u < W; ++u) edge[u] = (in[u] != 0.0f && hi[u] - lo[u] > jump) ? 1 : 0;
     }
   });
-  return near_edge;
 }
 
-// step 2c: correlation-window effects at the edge pixels. A pixel keeps its depth only if
+// step 2b: correlation-window effects at the edge pixels. A pixel keeps its depth only if
 // `min_support` of its window is on its own surface (else the window does not match: a hole);
 // between min_support and mixed_support it reports the window's mean disparity with probability
 // mixed_probability (a mixed pixel).
-std::vector<float> ApplyEdgeEffects(const KinectConfig& config,
-                                    const std::vector<float>& inv,
-                                    const std::vector<std::uint8_t>& near_edge,
-                                    std::uint64_t edge_seed,
-                                    tbb::task_arena& arena) {
+void ApplyEdgeEffects(const KinectConfig& config,
+                      std::uint64_t edge_seed,
+                      tbb::task_arena& arena,
+                      Workspace* ws) {
   const int W = config.ir_intrinsics.width;
   const int H = config.ir_intrinsics.height;
   const KinectEdgeConfig& e = config.edges;
   const int r = e.window_px / 2;
   const float jump = JumpInverseDepth(config);
-  std::vector<float> out = inv;
+  const std::vector<float>& inv = ws->inv;
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
-      Rng rng(DeriveSeed(edge_seed, static_cast<std::uint64_t>(v)));
+      std::optional<Rng> rng;  // made on the row's first edge pixel
       const int y0 = std::max(0, v - r);
       const int y1 = std::min(H - 1, v + r);
       for (int u = 0; u < W; ++u) {
         const size_t i = static_cast<size_t>(v) * W + u;
-        if (near_edge[i] == 0) continue;  // one smooth surface: the common case
+        ws->inv_edges[i] = inv[i];
+        if (ws->near_edge[i] == 0) continue;  // one smooth surface: the common case
         const float c = inv[i];
         // the support of this pixel's surface in its window
         const int x0 = std::max(0, u - r);
@@ -370,95 +413,177 @@ std::vector<float> ApplyEdgeEffects(const KinectConfig& config,
         }
         const double support = static_cast<double>(same) / total;
         if (support < e.min_support) {
-          out[i] = 0.0f;  // the window does not match: a hole
-        } else if (support < e.mixed_support && rng.Uniform() < e.mixed_probability) {
-          out[i] = sum / static_cast<float>(returns);  // a mixed pixel between the surfaces
+          ws->inv_edges[i] = 0.0f;  // the window does not match: a hole
+          continue;
+        }
+        if (support >= e.mixed_support) continue;
+        if (!rng) rng.emplace(DeriveSeed(edge_seed, static_cast<std::uint64_t>(v)));
+        if (rng->Uniform() < e.mixed_probability) {
+          ws->inv_edges[i] = sum / static_cast<float>(returns);  // a mixed pixel
         }
       }
     }
   });
-  return out;
 }
 
-// step 2d: lateral noise near edges, axial noise in 1/Z, quantisation; depth [m] in the IR camera
-DepthImage FormDepth(const KinectConfig& config,
-                     const IrSamples& ir,
-                     const std::vector<float>& inv,
-                     const std::vector<std::uint8_t>& near_edge,
-                     std::uint64_t depth_seed,
-                     tbb::task_arena& arena) {
+// step 2c: lateral noise near edges, axial noise in 1/Z, quantisation; depth [m] in the ir camera
+void FormDepth(const KinectConfig& config,
+               std::uint64_t depth_seed,
+               tbb::task_arena& arena,
+               Workspace* ws) {
   const int W = config.ir_intrinsics.width;
   const int H = config.ir_intrinsics.height;
   const KinectNoiseConfig& noise = config.noise;
   const KinectQuantisationConfig& q = config.quantisation;
+  const std::vector<float>& inv = config.edges.enabled ? ws->inv_edges : ws->inv;
+  const bool lateral = noise.lateral;
   const double quantisation_var = q.enabled && noise.axial_sigma_includes_quantisation
                                       ? q.step_inv_m * q.step_inv_m / 12.0
                                       : 0.0;
-  DepthImage depth;
-  depth.width = W;
-  depth.height = H;
-  depth.depth_m.assign(static_cast<size_t>(W) * H, 0.0f);
+  // below theta_0 the axial sigma does not depend on the angle: skip the acos
+  const float cos_theta0 =
+      static_cast<float>(std::cos(noise.axial_angle_from_deg * std::numbers::pi / 180.0));
+  const auto angle = [](float cos_incidence) {
+    return std::acos(static_cast<double>(std::min(1.0f, cos_incidence)));
+  };
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
-      Rng rng(DeriveSeed(depth_seed, static_cast<std::uint64_t>(v)));
+      NormalDraws gaussian(DeriveSeed(depth_seed, static_cast<std::uint64_t>(v)));
       for (int u = 0; u < W; ++u) {
-        size_t i = static_cast<size_t>(v) * W + u;
+        const size_t own = static_cast<size_t>(v) * W + u;
+        ws->depth_ir[own] = 0.0f;
+        size_t i = own;
         // lateral noise moves depth edges: the pixel reports the disparity sigma_L px away
-        if (noise.lateral && !near_edge.empty() && near_edge[i] != 0) {
-          const double theta = std::acos(std::min(1.0f, ir.cos_incidence[i]));
-          const double sigma_px = LateralSigmaPx(noise, theta);
-          const int su =
-              std::clamp(u + static_cast<int>(std::lround(sigma_px * rng.Gaussian())), 0, W - 1);
-          const int sv =
-              std::clamp(v + static_cast<int>(std::lround(sigma_px * rng.Gaussian())), 0, H - 1);
-          i = static_cast<size_t>(sv) * W + su;
+        if (lateral && ws->near_edge[own] != 0) {
+          const double sigma_px = LateralSigmaPx(noise, angle(ws->cos_ir[own]));
+          const long du = RoundToLong(sigma_px * gaussian());
+          const long dv = RoundToLong(sigma_px * gaussian());
+          const long su = std::clamp<long>(u + du, 0, W - 1);
+          const long sv = std::clamp<long>(v + dv, 0, H - 1);
+          i = static_cast<size_t>(sv) * W + static_cast<size_t>(su);
         }
         double d = inv[i];
         if (d == 0.0) continue;
         // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share
         if (noise.axial) {
           const double z = 1.0 / d;
-          const double theta = std::acos(std::min(1.0f, ir.cos_incidence[i]));
-          const double sigma_d = InverseDepthSigma(AxialSigmaM(noise, z, theta), z);
+          const float c = ws->cos_ir[i];
+          const double theta = c < cos_theta0 ? angle(c) : 0.0;
+          const double sigma_d = AxialSigmaM(noise, z, theta) * d * d;  // sigma_z / z^2
           const double var = sigma_d * sigma_d - quantisation_var;
-          if (var > 0.0) d += std::sqrt(var) * rng.Gaussian();
+          if (var > 0.0) d += std::sqrt(var) * gaussian();
         }
         // 11-bit raw disparity and whole millimetres
         const double z = q.enabled ? QuantiseInverseDepth(q, d) : (d > 0.0 ? 1.0 / d : 0.0);
         if (z < config.min_depth_m || z > config.max_depth_m) continue;
-        depth.depth_m[static_cast<size_t>(v) * W + u] = static_cast<float>(z);
+        ws->depth_ir[own] = static_cast<float>(z);
       }
     }
   });
-  return depth;
 }
 
-// step 4: forward re-projection of IR depth into the RGB camera, nearest surface wins
-DepthImage RegisterToRgb(const KinectConfig& config,
-                         const DepthImage& depth_ir,
-                         tbb::task_arena& arena) {
+// step 3: rgb rays: texture or colour times diffuse light, plus sensor noise; and the
+// noise-free depth and object id of every rgb pixel
+void CastRgbRays(const KinectConfig& config,
+                 const WorldSnapshot& world,
+                 const Pose& T_world_rgb,
+                 std::uint64_t rgb_seed,
+                 tbb::task_arena& arena,
+                 RgbImage* rgb,
+                 float* z_out,
+                 std::uint16_t* ids_out) {
+  const RayCamera camera = MakeRayCamera(T_world_rgb, config.rgb_intrinsics);
+  const int W = camera.K.width;
+  const int H = camera.K.height;
+  rgb->width = W;
+  rgb->height = H;
+  rgb->rgb.resize(3 * static_cast<size_t>(W) * H);
+  const float rgb_sigma = static_cast<float>(config.noise.rgb_sigma);
+  const RTCScene scene = world.embree_scene().get();
+  const scenes::Scene& scene_model = world.model().scene();
+  const Eigen::Vector3f to_light = -scene_model.light_dir_world.normalized().cast<float>();
+  const float ambient = static_cast<float>(scene_model.ambient);
+  const float inv_focal = static_cast<float>(1.0 / camera.K.fx);
+  ParallelRows(arena, (H + kTileH - 1) / kTileH, kRowsPerTask / kTileH, [&](int begin, int end) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    for (int tv = begin; tv < end; ++tv) {
+      const int v0 = tv * kTileH;
+      // sensor noise: one generator per image row, drawn left to right
+      std::optional<Rng> rngs[kTileH];
+      for (int r = 0; r < kTileH && rgb_sigma > 0.0f; ++r) {
+        rngs[r].emplace(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0 + r)));
+      }
+      for (int u0 = 0; u0 < W; u0 += kTileW) {
+        RTCRayHit16 rh;
+        alignas(64) int valid[kPacket];
+        FillPacket(camera, u0, v0, &rh, valid);
+        rtcIntersect16(valid, scene, &context, &rh);
+        for (int k = 0; k < kPacket; ++k) {
+          if (valid[k] == 0) continue;
+          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+          Eigen::Vector3f colour = Eigen::Vector3f::Zero();
+          z_out[i] = 0.0f;
+          ids_out[i] = 0;
+          const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
+          if (object >= 0) {
+            z_out[i] = rh.ray.tfar[k];
+            ids_out[i] = scene_model.objects[object].id;
+            // lambertian shading with the normal turned towards the camera
+            const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+            Eigen::Vector3f normal = world.NormalWorld(
+                object, Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+            if (normal.dot(d) > 0.0f) normal = -normal;
+            const float light = ambient + (1.0f - ambient) * std::max(0.0f, normal.dot(to_light));
+            // the texture level of the pixel's footprint on a fronto-parallel surface, z / f
+            const float footprint_m = rh.ray.tfar[k] * inv_focal;
+            colour = (255.0f * light) *
+                     world.Albedo(object, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprint_m);
+          }
+          if (rgb_sigma > 0.0f) {
+            float n[3];
+            ApproxGaussian3(*rngs[k / kTileW], n);
+            colour += rgb_sigma * Eigen::Vector3f(n[0], n[1], n[2]);
+          }
+          for (int c = 0; c < 3; ++c) rgb->rgb[3 * i + c] = ToByte(colour[c]);
+        }
+      }
+    }
+  });
+}
+
+// step 4: forward re-projection of ir depth into the rgb camera, nearest surface wins
+DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
   const CameraIntrinsics& Ki = config.ir_intrinsics;
   const CameraIntrinsics& Kr = config.rgb_intrinsics;
   const Eigen::Isometry3d T_rgb_ir = config.T_ir_rgb.inverse();
+  const Eigen::Matrix3f R = T_rgb_ir.linear().cast<float>();
+  const Eigen::Vector3f t = T_rgb_ir.translation().cast<float>();
   const bool round_mm = config.quantisation.enabled && config.quantisation.round_to_mm;
-  constexpr std::uint32_t kEmpty = 0x7F800000u;  // +inf: bit patterns of positive floats sort
-  std::vector<std::uint32_t> zbuffer(static_cast<size_t>(Kr.width) * Kr.height, kEmpty);
+  constexpr std::uint32_t kEmpty = 0x7F800000u;  // +inf; bit patterns of positive floats sort
+  std::fill(ws->zbuffer.begin(), ws->zbuffer.end(), kEmpty);
   ParallelRows(arena, Ki.height, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
+      const float y = static_cast<float>((v - Ki.cy) / Ki.fy);
       for (int u = 0; u < Ki.width; ++u) {
-        const double z = depth_ir.depth_m[static_cast<size_t>(v) * Ki.width + u];
-        if (z == 0.0) continue;
-        const Eigen::Vector3d p_ir((u - Ki.cx) / Ki.fx * z, (v - Ki.cy) / Ki.fy * z, z);
-        const Eigen::Vector3d p_rgb = T_rgb_ir * p_ir;
-        if (!(p_rgb.z() > 0.0)) continue;
-        const long ur = std::lround(Kr.fx * p_rgb.x() / p_rgb.z() + Kr.cx);
-        const long vr = std::lround(Kr.fy * p_rgb.y() / p_rgb.z() + Kr.cy);
-        if (ur < 0 || vr < 0 || ur >= Kr.width || vr >= Kr.height) continue;
-        const double z_rgb = round_mm ? std::round(p_rgb.z() * 1000.0) / 1000.0 : p_rgb.z();
-        const float zf = static_cast<float>(z_rgb);
+        const float z = ws->depth_ir[static_cast<size_t>(v) * Ki.width + u];
+        if (z == 0.0f) continue;
+        const Eigen::Vector3f p_ir(static_cast<float>((u - Ki.cx) / Ki.fx) * z, y * z, z);
+        const Eigen::Vector3f p_rgb = R * p_ir + t;
+        if (!(p_rgb.z() > 0.0f)) continue;
+        const float ur =
+            static_cast<float>(Kr.fx) * p_rgb.x() / p_rgb.z() + static_cast<float>(Kr.cx);
+        const float vr =
+            static_cast<float>(Kr.fy) * p_rgb.y() / p_rgb.z() + static_cast<float>(Kr.cy);
+        if (!(ur > -0.5f && vr > -0.5f && ur < Kr.width - 0.5f && vr < Kr.height - 0.5f)) continue;
+        const size_t cell_index =
+            static_cast<size_t>(vr + 0.5f) * Kr.width + static_cast<size_t>(ur + 0.5f);
+        const float z_rgb =
+            round_mm ? static_cast<float>(RoundToLong(p_rgb.z() * 1000.0) * 1e-3) : p_rgb.z();
         std::uint32_t bits;
-        std::memcpy(&bits, &zf, sizeof bits);
-        std::atomic_ref<std::uint32_t> cell(zbuffer[static_cast<size_t>(vr) * Kr.width + ur]);
+        std::memcpy(&bits, &z_rgb, sizeof bits);
+        std::atomic_ref<std::uint32_t> cell(ws->zbuffer[cell_index]);
         std::uint32_t current = cell.load(std::memory_order_relaxed);
         while (bits < current &&
                !cell.compare_exchange_weak(current, bits, std::memory_order_relaxed)) {
@@ -469,13 +594,10 @@ DepthImage RegisterToRgb(const KinectConfig& config,
   DepthImage out;
   out.width = Kr.width;
   out.height = Kr.height;
-  out.depth_m.resize(zbuffer.size());
-  for (size_t i = 0; i < zbuffer.size(); ++i) {
-    if (zbuffer[i] == kEmpty) {
-      out.depth_m[i] = 0.0f;
-    } else {
-      std::memcpy(&out.depth_m[i], &zbuffer[i], sizeof(float));
-    }
+  out.depth_m.resize(ws->zbuffer.size());
+  for (size_t i = 0; i < ws->zbuffer.size(); ++i) {
+    const std::uint32_t bits = ws->zbuffer[i] == kEmpty ? 0u : ws->zbuffer[i];
+    std::memcpy(&out.depth_m[i], &bits, sizeof(float));
   }
   return out;
 }
@@ -495,52 +617,52 @@ KinectCapture KinectSensor::Capture(const Pose& T_world_ir,
                                     TimestampNs t_ns,
                                     std::uint64_t seed,
                                     std::uint64_t frame_index) const {
-  tbb::task_arena& arena = workers_->arena;
   const KinectConfig& c = config_;
+  tbb::task_arena& arena = workers_->arena;
+  std::unique_ptr<Workspace> ws = workers_->Take();
+  const size_t n_ir = static_cast<size_t>(c.ir_intrinsics.width) * c.ir_intrinsics.height;
+  const size_t n_rgb = static_cast<size_t>(c.rgb_intrinsics.width) * c.rgb_intrinsics.height;
+  ws->Resize(n_ir, n_rgb);
   const WorldSnapshot world = world_.SceneAt(t_ns);
 
-  // ir camera: depth, incidence and ids, and the projector's shadow
-  const RayCamera ir = MakeRayCamera(T_world_ir, c.ir_intrinsics);
-  const Eigen::Vector3f projector_world =
-      (T_world_ir * Eigen::Vector3d(c.projector_baseline_m, 0.0, 0.0)).cast<float>();
-  IrSamples samples;
-  CastIrRays(world, ir, projector_world, c.projector_shadow, arena, &samples);
+  // ir camera: depth, incidence and ids; returns where the projector lights the surface
+  CastIrRays(c, world, T_world_ir, arena, ws.get());
 
-  // depth formation in the ir camera: dropout, window edges, lateral and axial noise, raw grid
-  std::vector<float> inv = ValidInverseDepth(c, samples, arena);
-  std::vector<std::uint8_t> near_edge;
-  if (c.edges.enabled || c.noise.lateral) near_edge = FindEdges(c, inv, arena);
+  // depth formation in the ir camera: window edges, lateral and axial noise, raw grid
+  if (c.edges.enabled || c.noise.lateral) FindEdges(c, arena, ws.get());
   if (c.edges.enabled) {
-    inv = ApplyEdgeEffects(c, inv, near_edge, DeriveSeed(seed, kStreamEdges, frame_index), arena);
+    ApplyEdgeEffects(c, DeriveSeed(seed, kStreamEdges, frame_index), arena, ws.get());
   }
-  DepthImage depth_ir =
-      FormDepth(c, samples, inv, near_edge, DeriveSeed(seed, kStreamDepth, frame_index), arena);
+  FormDepth(c, DeriveSeed(seed, kStreamDepth, frame_index), arena, ws.get());
 
-  // rgb camera: colour, plus noise-free depth and ids for registered truth
+  // rgb camera: colour, and the truth of the rgb camera (kept when registered)
   KinectCapture capture;
-  RgbSamples rgb_samples;
-  const RayCamera rgb = MakeRayCamera(T_world_ir * c.T_ir_rgb, c.rgb_intrinsics);
-  CastRgbRays(world,
-              rgb,
-              c.noise,
+  const int Wr = c.rgb_intrinsics.width, Hr = c.rgb_intrinsics.height;
+  if (c.register_depth) {
+    capture.truth_depth = {Wr, Hr, std::vector<float>(n_rgb)};
+    capture.labels = {Wr, Hr, std::vector<std::uint16_t>(n_rgb)};
+  }
+  CastRgbRays(c,
+              world,
+              T_world_ir * c.T_ir_rgb,
               DeriveSeed(seed, kStreamRgb, frame_index),
               arena,
               &capture.rgb,
-              &rgb_samples);
+              c.register_depth ? capture.truth_depth.depth_m.data() : ws->z_rgb.data(),
+              c.register_depth ? capture.labels.ids.data() : ws->ids_rgb.data());
 
-  // registration: depth and truth in the rgb camera, or both left in the ir camera
+  // registration: depth re-projected into the rgb camera, or all left in the ir camera
+  const int Wi = c.ir_intrinsics.width, Hi = c.ir_intrinsics.height;
   if (c.register_depth) {
-    capture.depth = RegisterToRgb(c, depth_ir, arena);
-    capture.truth_depth = {
-        c.rgb_intrinsics.width, c.rgb_intrinsics.height, std::move(rgb_samples.z_m)};
-    capture.labels = {c.rgb_intrinsics.width, c.rgb_intrinsics.height, std::move(rgb_samples.ids)};
+    capture.depth = RegisterToRgb(c, arena, ws.get());
   } else {
-    capture.depth = std::move(depth_ir);
-    capture.truth_depth = {c.ir_intrinsics.width, c.ir_intrinsics.height, std::move(samples.z_m)};
-    capture.labels = {c.ir_intrinsics.width, c.ir_intrinsics.height, std::move(samples.ids)};
+    capture.depth = {Wi, Hi, ws->depth_ir};
+    capture.truth_depth = {Wi, Hi, ws->z_ir};
+    capture.labels = {Wi, Hi, ws->ids_ir};
   }
   capture.intrinsics = depth_intrinsics();
   capture.T_ir_camera = T_ir_camera();
+  workers_->Give(std::move(ws));
   return capture;
 }
 

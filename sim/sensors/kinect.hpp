@@ -5,7 +5,8 @@
 /// light, depth-to-RGB registration, and per-pixel truth.
 ///
 /// A capture, in order (KinectSensor::Capture):
-///  1. IR rays (Embree packets over 4x2 pixel tiles): depth, incidence angle, object id; a shadow
+///  1. IR rays (Embree 16-ray packets over 8x2 pixel tiles): depth, incidence angle, object id; a
+///  shadow
 ///     ray from the projector (+x, `projector_baseline_m`) to every hit.
 ///  2. Depth formation in the IR camera: range and grazing-angle dropout, correlation-window edge
 ///     effects, lateral noise (the pixel reports a neighbour's disparity), axial noise in 1/Z,

@@ -1,6 +1,10 @@
 #pragma once
 
-/// The Kinect v1 depth error model as plain functions, each tested against its source's numbers.
+/// The Kinect v1 depth error model as plain functions, each tested against its source's numbers
+/// (tests/sim/kinect_noise_test.cpp). Inline: they run once per pixel.
+
+#include <cmath>
+#include <numbers>
 
 #include "sim/sensors/kinect_config.hpp"
 
@@ -9,10 +13,21 @@ namespace rgbdlab::sim {
 /// Axial noise [m], the standard deviation of depth along z ([Nguyen] eq. (1)-(2)):
 /// sigma_z = a + b (z - z0)^2, plus c / sqrt(z) * theta^2 / (pi/2 - theta)^2 beyond theta_0.
 /// `z_m` > 0 [m]; `theta_rad` in [0, pi/2) is the incidence angle.
-double AxialSigmaM(const KinectNoiseConfig& noise, double z_m, double theta_rad);
+inline double AxialSigmaM(const KinectNoiseConfig& noise, double z_m, double theta_rad) {
+  const double dz = z_m - noise.axial_z0_m;
+  double sigma = noise.axial_a_m + noise.axial_b_per_m * dz * dz;
+  // the angle term of eq. (2) beyond theta_0 (60 deg)
+  if (theta_rad > noise.axial_angle_from_deg * std::numbers::pi / 180.0) {
+    const double r = theta_rad / (std::numbers::pi / 2.0 - theta_rad);
+    sigma += noise.axial_c_m / std::sqrt(z_m) * r * r;
+  }
+  return sigma;
+}
 
 /// Lateral noise [px] ([Nguyen] eq. (3)): sigma_L = a + b theta / (pi/2 - theta).
-double LateralSigmaPx(const KinectNoiseConfig& noise, double theta_rad);
+inline double LateralSigmaPx(const KinectNoiseConfig& noise, double theta_rad) {
+  return noise.lateral_a_px + noise.lateral_b_px * theta_rad / (std::numbers::pi / 2.0 - theta_rad);
+}
 
 /// The standard deviation in 1/Z [1/m] that gives `sigma_z_m` at depth `z_m`:
 /// sigma_d = sigma_z / z^2 (first order of 1/Z).
@@ -20,11 +35,24 @@ inline double InverseDepthSigma(double sigma_z_m, double z_m) {
   return sigma_z_m / (z_m * z_m);
 }
 
+/// The raw disparity of an inverse depth [1/m], rounded half away from zero; may be outside
+/// [0, raw_invalid).
+inline long RawDisparity(const KinectQuantisationConfig& q, double inv_depth_per_m) {
+  const double raw = (q.offset_inv_m - inv_depth_per_m) * (1.0 / q.step_inv_m);
+  if (!(std::abs(raw) < 1e15)) return raw > 0.0 ? q.raw_invalid : -1;
+  return static_cast<long>(raw < 0.0 ? raw - 0.5 : raw + 0.5);
+}
+
 /// Snaps an inverse depth [1/m] to the raw 11-bit disparity grid and returns the depth [m] the
 /// device reports (whole millimetres when `round_to_mm`), or 0 when the raw value is off the grid.
-double QuantiseInverseDepth(const KinectQuantisationConfig& q, double inv_depth_per_m);
-
-/// The raw disparity of an inverse depth [1/m], rounded; may be outside [0, raw_invalid).
-long RawDisparity(const KinectQuantisationConfig& q, double inv_depth_per_m);
+inline double QuantiseInverseDepth(const KinectQuantisationConfig& q, double inv_depth_per_m) {
+  const long raw = RawDisparity(q, inv_depth_per_m);
+  if (raw < 0 || raw >= q.raw_invalid) return 0.0;
+  const double inv = q.offset_inv_m - static_cast<double>(raw) * q.step_inv_m;
+  if (!(inv > 0.0)) return 0.0;
+  const double z_m = 1.0 / inv;
+  // whole millimetres, half up (z > 0)
+  return q.round_to_mm ? static_cast<double>(static_cast<long>(z_m * 1000.0 + 0.5)) * 1e-3 : z_m;
+}
 
 }  // namespace rgbdlab::sim

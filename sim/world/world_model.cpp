@@ -1,7 +1,9 @@
 #include "sim/world/world_model.hpp"
 
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -80,11 +82,21 @@ void AttachInstance(const EmbreeDevice& device,
 
 WorldModel::WorldModel(scenes::Scene scene)
     : scene_(std::move(scene)), device_(std::make_unique<EmbreeDevice>()) {
+  std::map<const RgbImage*, const Mipmap*> mipmap_of_texture;
   static_scene_ = std::make_unique<EmbreeScene>(*device_);
   rtcSetSceneBuildQuality(static_scene_->get(), RTC_BUILD_QUALITY_HIGH);
   for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {
     const scenes::SceneObject& object = scene_.objects[i];
     CheckMesh(object);
+    Appearance& look = appearance_.emplace_back();
+    look.diffuse_rgb = object.material.diffuse_rgb;
+    const auto& texture = object.material.texture;
+    if (texture && !texture->empty() && !object.mesh.uvs.empty()) {
+      look.mipmap = MipmapOf(*texture, &mipmap_of_texture);
+      look.uvs = object.mesh.uvs.data();
+      look.triangles = object.mesh.triangles.data();
+      look.texels_per_m = TexelDensity(object.mesh, *texture);
+    }
     if (object.dynamic) {
       // a sub-scene in the object frame, placed per snapshot
       auto sub = std::make_unique<EmbreeScene>(*device_);
@@ -100,6 +112,56 @@ WorldModel::WorldModel(scenes::Scene scene)
   }
   rtcCommitScene(static_scene_->get());
   device_->ThrowIfError("rtcCommitScene (static scene)");
+}
+
+const WorldModel::Mipmap* WorldModel::MipmapOf(const RgbImage& texture,
+                                               std::map<const RgbImage*, const Mipmap*>* made) {
+  if (const auto it = made->find(&texture); it != made->end()) return it->second;
+  auto mipmap = std::make_unique<Mipmap>();
+  mipmap->levels.push_back({texture.rgb.data(), texture.width, texture.height});
+  // halve with a 2x2 box filter until one side is a single texel
+  while (mipmap->levels.back().width > 1 && mipmap->levels.back().height > 1) {
+    const MipLevel& fine = mipmap->levels.back();
+    const int w = fine.width / 2, h = fine.height / 2;
+    std::vector<std::uint8_t>& coarse =
+        mipmap->storage.emplace_back(3 * static_cast<size_t>(w) * h);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        for (int c = 0; c < 3; ++c) {
+          const auto at = [&](int xx, int yy) {
+            return static_cast<int>(
+                fine.texels[3 * (static_cast<size_t>(yy) * fine.width + xx) + c]);
+          };
+          const int sum = at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) +
+                          at(2 * x + 1, 2 * y + 1);
+          coarse[3 * (static_cast<size_t>(y) * w + x) + c] =
+              static_cast<std::uint8_t>((sum + 2) / 4);
+        }
+      }
+    }
+    mipmap->levels.push_back({coarse.data(), w, h});
+  }
+  const Mipmap* result = mipmap.get();
+  mipmaps_.push_back(std::move(mipmap));
+  (*made)[&texture] = result;
+  return result;
+}
+
+std::vector<float> WorldModel::TexelDensity(const scenes::TriangleMesh& mesh,
+                                            const RgbImage& texture) {
+  std::vector<float> density(mesh.triangles.size(), 0.0f);
+  const float texels = static_cast<float>(texture.width) * static_cast<float>(texture.height);
+  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const Eigen::Vector3i& t = mesh.triangles[i];
+    const float area_m2 = 0.5f * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                                     .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                                     .norm();
+    const Eigen::Vector2f a = mesh.uvs[t[1]] - mesh.uvs[t[0]];
+    const Eigen::Vector2f b = mesh.uvs[t[2]] - mesh.uvs[t[0]];
+    const float area_uv = 0.5f * std::abs(a.x() * b.y() - a.y() * b.x());
+    if (area_m2 > 0.0f) density[i] = std::sqrt(area_uv * texels / area_m2);
+  }
+  return density;
 }
 
 WorldModel::~WorldModel() = default;
@@ -141,29 +203,35 @@ const EmbreeScene& WorldSnapshot::embree_scene() const {
   return top_ ? *top_ : *model_->static_scene_;
 }
 
-Eigen::Vector3f WorldSnapshot::Albedo(int object_index, unsigned prim_id, float u, float v) const {
-  const scenes::SceneObject& object = model_->scene_.objects[object_index];
-  const scenes::Material& material = object.material;
-  if (!material.texture || material.texture->empty() || object.mesh.uvs.empty()) {
-    return material.diffuse_rgb;
-  }
+Eigen::Vector3f WorldSnapshot::Albedo(
+    int object_index, unsigned prim_id, float u, float v, float footprint_m) const {
+  const WorldModel::Appearance& look = model_->appearance_[object_index];
+  if (look.mipmap == nullptr) return look.diffuse_rgb;
+  // the level whose texels are about the pixel's footprint: log2 of texels per pixel
+  const auto& levels = look.mipmap->levels;
+  const float texels_per_pixel = footprint_m * look.texels_per_m[prim_id];
+  const int level = std::min(static_cast<int>(levels.size()) - 1,
+                             static_cast<int>(std::bit_width(
+                                 static_cast<unsigned>(std::min(texels_per_pixel, 65535.0f)))) -
+                                 1);
+  const WorldModel::MipLevel& texture = levels[std::max(level, 0)];
   // barycentric interpolation of the vertex uvs
-  const Eigen::Vector3i& t = object.mesh.triangles[prim_id];
-  const Eigen::Vector2f uv = (1.0f - u - v) * object.mesh.uvs[t[0]] + u * object.mesh.uvs[t[1]] +
-                             v * object.mesh.uvs[t[2]];
-  const RgbImage& texture = *material.texture;
-  // nearest texel, repeating
+  const Eigen::Vector3i& t = look.triangles[prim_id];
+  const Eigen::Vector2f uv =
+      (1.0f - u - v) * look.uvs[t[0]] + u * look.uvs[t[1]] + v * look.uvs[t[2]];
+  // nearest texel, repeating; OBJ convention (scenes/scene.hpp): v up, v = 0 the last image row
   const auto wrap = [](float x, int n) {
-    const int i = static_cast<int>(std::floor(x * static_cast<float>(n)));
-    const int m = i % n;
-    return m < 0 ? m + n : m;
+    float f = x - static_cast<float>(static_cast<long>(x));  // fractional part, in (-1, 1)
+    if (f < 0.0f) f += 1.0f;
+    const int i = static_cast<int>(f * static_cast<float>(n));
+    return i < n ? i : n - 1;
   };
-  // OBJ convention (scenes/scene.hpp): v points up, v = 0 is the last image row
   const int col = wrap(uv.x(), texture.width);
   const int row = texture.height - 1 - wrap(uv.y(), texture.height);
   const std::uint8_t* texel =
-      &texture.rgb[3 * (static_cast<size_t>(row) * texture.width + static_cast<size_t>(col))];
-  return Eigen::Vector3f(texel[0], texel[1], texel[2]) / 255.0f;
+      texture.texels + 3 * (static_cast<size_t>(row) * texture.width + static_cast<size_t>(col));
+  constexpr float kScale = 1.0f / 255.0f;
+  return Eigen::Vector3f(texel[0] * kScale, texel[1] * kScale, texel[2] * kScale);
 }
 
 std::optional<RayHit> WorldSnapshot::CastRay(const Eigen::Vector3d& origin_world,

@@ -12,6 +12,7 @@
 /// files only) and resolve hits to objects, normals and albedo through the snapshot.
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -57,8 +58,32 @@ class WorldModel {
 
  private:
   friend class WorldSnapshot;
+  struct Mipmap;
+  const Mipmap* MipmapOf(const RgbImage& texture, std::map<const RgbImage*, const Mipmap*>* made);
+  static std::vector<float> TexelDensity(const scenes::TriangleMesh& mesh, const RgbImage& texture);
+
+  // a texture and its box-filtered halvings (level 0 is the texture itself)
+  struct MipLevel {
+    const std::uint8_t* texels = nullptr;  // (height x width x 3)
+    int width = 0;
+    int height = 0;
+  };
+  struct Mipmap {
+    std::vector<std::vector<std::uint8_t>> storage;  // levels 1..n
+    std::vector<MipLevel> levels;
+  };
+  // what Albedo() needs of an object, flattened (pointers into scene_, which never changes)
+  struct Appearance {
+    Eigen::Vector3f diffuse_rgb;
+    const Mipmap* mipmap = nullptr;  // null: no texture or no uvs
+    const Eigen::Vector2f* uvs = nullptr;
+    const Eigen::Vector3i* triangles = nullptr;
+    std::vector<float> texels_per_m;  // per triangle: level-0 texels per metre of surface
+  };
 
   scenes::Scene scene_;
+  std::vector<std::unique_ptr<Mipmap>> mipmaps_;  ///< One per distinct texture.
+  std::vector<Appearance> appearance_;            ///< Per object.
   std::unique_ptr<EmbreeDevice> device_;
   std::unique_ptr<EmbreeScene> static_scene_;
   std::vector<int> static_object_of_geometry_;  ///< Static geomID -> index into scene_.objects.
@@ -98,7 +123,10 @@ class WorldSnapshot {
   /// Diffuse albedo in [0, 1] at a hit: the texture at the interpolated uv (nearest texel,
   /// repeating, in the OBJ convention of scenes::TriangleMesh: v up, (0, 0) the bottom-left
   /// corner), else the material's colour. `u`, `v` are Embree's barycentrics of triangle `prim_id`.
-  Eigen::Vector3f Albedo(int object_index, unsigned prim_id, float u, float v) const;
+  /// `footprint_m` is the size of the pixel on the surface [m]: the texture is read from the
+  /// box-filtered level whose texels are about that size (0: the full-resolution texture).
+  Eigen::Vector3f Albedo(
+      int object_index, unsigned prim_id, float u, float v, float footprint_m = 0.0f) const;
 
   /// Casts one ray (for tests and tools; sensors use packets). `direction_world` need not be unit.
   /// @returns std::nullopt when nothing is hit within `max_distance_m`.

@@ -1,0 +1,119 @@
+// Kinect emulator speed on the corridor scene at 640x480; items/s = frames/s.
+//
+// BM_EmbreeBareRays is the limit: one primary ray per pixel in 8x2 packets (16 rays), rows in
+// parallel, no other work. BM_KinectFrame is the whole default frame (shadow rays, noise, edges,
+// RGB rays, registration, truth). Goal: >= 60 frames/s on 2 cores and >= 0.3 x BM_EmbreeBareRays.
+//
+// Run from the repository root (scenes/corridor.yaml); without it a C++ corridor stands in.
+
+#include <filesystem>
+#include <limits>
+#include <memory>
+
+#include <benchmark/benchmark.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "scenes/scene.hpp"
+#include "sim/sensors/kinect.hpp"
+#include "sim/world/embree_scene.hpp"
+#include "sim/world/world_model.hpp"
+#include "tests/testing/tiny_scenes.hpp"
+
+namespace rgbdlab::sim {
+namespace {
+
+constexpr char kCorridorPath[] = "scenes/corridor.yaml";
+
+const WorldModel& Corridor() {
+  static const auto* world =
+      new WorldModel(std::filesystem::exists(kCorridorPath) ? scenes::LoadScene(kCorridorPath)
+                                                            : testing::Corridor());
+  return *world;
+}
+
+// position A of paper 001's path, heading +x, 1 m above the floor
+Pose Camera() {
+  Pose T_world_ir = testing::CorridorCamera();
+  T_world_ir.translation() = Eigen::Vector3d(6.5, -0.2, 1.0);
+  return T_world_ir;
+}
+
+int Threads(const benchmark::State& state) {
+  return static_cast<int>(state.range(0));
+}
+
+void BM_EmbreeBareRays(benchmark::State& state) {
+  const WorldModel& world = Corridor();
+  const WorldSnapshot snapshot = world.SceneAt(0);
+  const RTCScene scene = snapshot.embree_scene().get();
+  const CameraIntrinsics K = KinectConfig{}.ir_intrinsics;
+  const Pose T_world_ir = Camera();
+  const Eigen::Vector3f o = T_world_ir.translation().cast<float>();
+  const Eigen::Matrix3f R = T_world_ir.linear().cast<float>();
+  std::vector<float> depth(static_cast<size_t>(K.width) * K.height);
+  tbb::task_arena arena(Threads(state) == 0 ? tbb::task_arena::automatic : Threads(state));
+  for (auto _ : state) {
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(0, K.height / 2, 4), [&](const auto& r) {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        for (int tv = r.begin(); tv < r.end(); ++tv) {
+          for (int u0 = 0; u0 < K.width; u0 += 8) {
+            RTCRayHit16 rh;
+            alignas(64) int valid[16];
+            for (int k = 0; k < 16; ++k) {
+              const int u = u0 + k % 8, v = 2 * tv + k / 8;
+              const Eigen::Vector3f d = R * Eigen::Vector3f(static_cast<float>((u - K.cx) / K.fx),
+                                                            static_cast<float>((v - K.cy) / K.fy),
+                                                            1.0f);
+              valid[k] = -1;
+              rh.ray.org_x[k] = o.x();
+              rh.ray.org_y[k] = o.y();
+              rh.ray.org_z[k] = o.z();
+              rh.ray.dir_x[k] = d.x();
+              rh.ray.dir_y[k] = d.y();
+              rh.ray.dir_z[k] = d.z();
+              rh.ray.tnear[k] = 0.0f;
+              rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
+              rh.ray.time[k] = 0.0f;
+              rh.ray.mask[k] = static_cast<unsigned>(-1);
+              rh.ray.id[k] = static_cast<unsigned>(k);
+              rh.ray.flags[k] = 0;
+              rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+              rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+            }
+            rtcIntersect16(valid, scene, &context, &rh);
+            for (int k = 0; k < 16; ++k) {
+              depth[static_cast<size_t>(2 * tv + k / 8) * K.width + u0 + k % 8] = rh.ray.tfar[k];
+            }
+          }
+        }
+      });
+    });
+    benchmark::DoNotOptimize(depth.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EmbreeBareRays)->ArgName("threads")->Arg(0)->Arg(1)->UseRealTime();
+
+void BM_KinectFrame(benchmark::State& state) {
+  const WorldModel& world = Corridor();
+  const KinectSensor kinect(KinectConfig{}, world, Threads(state));
+  const Pose T_world_ir = Camera();
+  std::uint64_t frame = 0;
+  for (auto _ : state) {
+    KinectCapture capture = kinect.Capture(T_world_ir, 0, 1, frame++);
+    benchmark::DoNotOptimize(capture.depth.depth_m.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_KinectFrame)->ArgName("threads")->Arg(0)->Arg(1)->UseRealTime();
+
+}  // namespace
+}  // namespace rgbdlab::sim
+
+BENCHMARK_MAIN();
