@@ -26,8 +26,8 @@ rgbdlab_add_library(slam_registration
     registration/fast_icp.cpp
     registration/sac_ia.cpp
     registration/feature_alignment.cpp
-  DEPS rgbdlab::core rgbdlab::slam_search rgbdlab::slam_filters
-  PRIVATE_DEPS rgbdlab::slam_preprocess rgbdlab::pcl TBB::tbb opencv_core opencv_imgproc opencv_features2d)
+  DEPS rgbdlab::core rgbdlab::slam_search rgbdlab::slam_filters rgbdlab::slam_preprocess
+  PRIVATE_DEPS rgbdlab::pcl TBB::tbb opencv_core opencv_imgproc opencv_features2d)
 
 # GCC 12 reports -Warray-bounds false positives inside PCL's inlined Eigen code
 set_source_files_properties(registration/icp_pcl.cpp registration/sac_ia.cpp filters/mls.cpp

@@ -89,6 +89,11 @@ std::optional<std::string> FastIcpConfig::Validate() const {
            metric + "\"";
   }
   if (normal_neighbors < 3) return "FastIcpConfig::normal_neighbors must be >= 3";
+  if (association != "kdtree" && association != "projective") {
+    return "FastIcpConfig::association must be \"kdtree\" or \"projective\", got \"" + association +
+           "\"";
+  }
+  if (projective_window_px < 0) return "FastIcpConfig::projective_window_px must be >= 0";
   return std::nullopt;
 }
 
@@ -128,6 +133,65 @@ IcpTarget::IcpTarget(const PointCloud& points, const FastIcpConfig& config) {
   }
 }
 
+IcpTarget::IcpTarget(const PixelCloud& cloud,
+                     const CameraIntrinsics& K,
+                     const FastIcpConfig& config)
+    : IcpTarget(cloud.points, config) {
+  if (cloud.pixels.size() != cloud.points.size()) {
+    throw std::invalid_argument("IcpTarget: PixelCloud has " + std::to_string(cloud.pixels.size()) +
+                                " pixels for " + std::to_string(cloud.points.size()) + " points");
+  }
+  if (points_.size() != cloud.points.size()) {
+    throw std::invalid_argument("IcpTarget: PixelCloud holds non-finite points");
+  }
+  K_ = K;
+  pixel_index_.assign(static_cast<size_t>(K.width) * K.height, -1);
+  for (size_t i = 0; i < cloud.pixels.size(); ++i) {
+    const Eigen::Vector2i& px = cloud.pixels[i];
+    if (px.x() < 0 || px.y() < 0 || px.x() >= K.width || px.y() >= K.height) {
+      throw std::invalid_argument("IcpTarget: pixel outside the image of the intrinsics");
+    }
+    pixel_index_[static_cast<size_t>(px.y()) * K.width + px.x()] = static_cast<int>(i);
+  }
+}
+
+namespace {
+
+// nearest target point among the pixels around the projection of p (target camera frame)
+int ProjectiveNearest(const IcpTarget& target,
+                      const Eigen::Vector3d& p,
+                      int window_px,
+                      double max_d2,
+                      double* dist_sq) {
+  if (!(p.z() > 0.0)) return -1;
+  const CameraIntrinsics& K = target.intrinsics();
+  const double u = K.fx * p.x() / p.z() + K.cx;
+  const double v = K.fy * p.y() / p.z() + K.cy;
+  if (!(u > -window_px - 1 && v > -window_px - 1 && u < K.width + window_px &&
+        v < K.height + window_px)) {
+    return -1;
+  }
+  const int ui = static_cast<int>(std::lround(u));
+  const int vi = static_cast<int>(std::lround(v));
+  int best = -1;
+  double best_d2 = max_d2;
+  for (int y = std::max(0, vi - window_px); y <= std::min(K.height - 1, vi + window_px); ++y) {
+    for (int x = std::max(0, ui - window_px); x <= std::min(K.width - 1, ui + window_px); ++x) {
+      const int k = target.PointAt(x, y);
+      if (k < 0) continue;
+      const double d2 = (target.points()[k] - p).squaredNorm();
+      if (d2 < best_d2 || (best < 0 && d2 <= best_d2)) {
+        best_d2 = d2;
+        best = k;
+      }
+    }
+  }
+  if (best >= 0) *dist_sq = best_d2;
+  return best;
+}
+
+}  // namespace
+
 IcpResult AlignIcpFast(const PointCloud& source,
                        const IcpTarget& target,
                        const Pose& guess,
@@ -137,6 +201,11 @@ IcpResult AlignIcpFast(const PointCloud& source,
   if (point_to_plane && target.normals().size() != target.points().size()) {
     throw std::invalid_argument(
         "AlignIcpFast: point_to_plane needs an IcpTarget built with normals");
+  }
+  const bool projective = config.association == "projective";
+  if (projective && !target.has_pixels()) {
+    throw std::invalid_argument(
+        "AlignIcpFast: projective association needs an IcpTarget built from a PixelCloud");
   }
   IcpResult result;
   result.T_target_source = guess;
@@ -164,7 +233,9 @@ IcpResult AlignIcpFast(const PointCloud& source,
           if (const int jp = previous[i]; jp >= 0) {
             bound_d2 = std::min(bound_d2, (p - target_points[jp]).squaredNorm());
           }
-          const int j = tree.Nearest(p, bound_d2, &d2);
+          const int j = projective
+                            ? ProjectiveNearest(target, p, config.projective_window_px, max_d2, &d2)
+                            : tree.Nearest(p, bound_d2, &d2);
           previous[i] = j;
           if (j < 0) return;
           acc->sum_d2 += d2;

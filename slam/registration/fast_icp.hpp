@@ -9,6 +9,7 @@
 
 #include "core/nvp.hpp"
 #include "core/types.hpp"
+#include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/icp.hpp"
 #include "slam/search/kd_tree.hpp"
 
@@ -23,6 +24,11 @@ struct FastIcpConfig {
   /// Neighbours used to estimate each target normal by PCA [1] (ours; 10 on 2 cm voxels spans
   /// about 4 cm). Only used by point_to_plane. @pre >= 3.
   int normal_neighbors = 10;
+  /// Correspondence search: "kdtree" (exact nearest target point, as PCL) or "projective" (the
+  /// nearest among the target pixels around where the source point projects, KinectFusion style;
+  /// needs an IcpTarget built from a PixelCloud, and a small motion between the frames).
+  std::string association = "kdtree";
+  int projective_window_px = 2;  ///< Half size of the projective search window [px]. @pre >= 0.
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -31,6 +37,8 @@ struct FastIcpConfig {
     a->Visit(RGBDLAB_NVP(icp));
     a->Visit(RGBDLAB_NVP(metric));
     a->Visit(RGBDLAB_NVP(normal_neighbors));
+    a->Visit(RGBDLAB_NVP(association));
+    a->Visit(RGBDLAB_NVP(projective_window_px));
   }
 };
 
@@ -41,6 +49,17 @@ class IcpTarget {
   /// Builds the search structure (and normals when config.metric needs them).
   /// @throws std::exception if the config is invalid.
   IcpTarget(const PointCloud& points, const FastIcpConfig& config);
+  /// Builds the target from a camera-frame cloud that remembers its pixels (DepthToPixelCloud of
+  /// the target frame), which also enables projective association; K is that frame's camera.
+  /// @throws std::exception if the config is invalid or a pixel lies outside K's image.
+  IcpTarget(const PixelCloud& cloud, const CameraIntrinsics& K, const FastIcpConfig& config);
+
+  /// True when built from a PixelCloud (projective association possible).
+  bool has_pixels() const { return !pixel_index_.empty(); }
+  /// Index of the point at pixel (u, v), or -1; @pre has_pixels() and (u, v) inside the image.
+  int PointAt(int u, int v) const { return pixel_index_[static_cast<size_t>(v) * K_.width + u]; }
+  /// The camera of the PixelCloud (default intrinsics otherwise).
+  const CameraIntrinsics& intrinsics() const { return K_; }
 
   const PointCloud& points() const { return points_; }
   /// One unit normal per point (zero where too few neighbours); empty for point_to_point.
@@ -51,6 +70,8 @@ class IcpTarget {
   PointCloud points_;
   std::vector<Eigen::Vector3d> normals_;
   std::shared_ptr<const KdTree> tree_;
+  CameraIntrinsics K_;
+  std::vector<int> pixel_index_;  // (height x width), -1 where no point
 };
 
 /// Unit surface normals by PCA of the k nearest neighbours (including the point itself); zero

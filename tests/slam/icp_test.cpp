@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include "slam/filters/voxel_grid.hpp"
+#include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/fast_icp.hpp"
 #include "slam/registration/rigid_fit.hpp"
 #include "tests/slam/config_testing.hpp"
@@ -93,8 +95,11 @@ TEST(FastIcpConfig, RejectsInvalid) {
 }
 
 TEST(FastIcpConfig, YamlRoundTrip) {
-  EXPECT_TRUE(YamlRoundTrips(FastIcpConfig{
-      .icp = {.max_iterations = 30}, .metric = "point_to_point", .normal_neighbors = 7}));
+  EXPECT_TRUE(YamlRoundTrips(FastIcpConfig{.icp = {.max_iterations = 30},
+                                           .metric = "point_to_point",
+                                           .normal_neighbors = 7,
+                                           .association = "projective",
+                                           .projective_window_px = 3}));
 }
 
 TEST(FitRigid, RecoversAnExactTransform) {
@@ -169,6 +174,32 @@ TEST(AlignIcpFast, FailsAsDataWhenCloudsDoNotOverlap) {
   const IcpResult ref = AlignIcpPcl(source, target, Pose::Identity());
   EXPECT_FALSE(ref.converged);
   EXPECT_EQ(ref.termination, IcpTermination::kTooFewCorrespondences);
+}
+
+TEST(AlignIcpFast, ProjectiveAssociationAlignsTwoDepthFrames) {
+  const Pose T_world_target = Pose::Identity();
+  const Pose T_world_source = testing::MakeOffset(Eigen::Vector3d(0.03, -0.01, 0.02),
+                                                  Eigen::Vector3d(0.1, 1.0, 0.2),
+                                                  2.0,
+                                                  Eigen::Vector3d::Zero());
+  const Pose truth = T_world_target.inverse() * T_world_source;
+  const SensorFrame target_frame = testing::RenderBoxRoomDepth(T_world_target);
+  const SensorFrame source_frame = testing::RenderBoxRoomDepth(T_world_source);
+  const PointCloud source = VoxelDownsample(DepthToCloud(source_frame), {});
+
+  for (const std::string association : {"projective", "kdtree"}) {
+    const FastIcpConfig config{.association = association};
+    const IcpTarget target(
+        DepthToPixelCloud(target_frame, {.pixel_stride = 2}), target_frame.intrinsics, config);
+    const IcpResult r = AlignIcpFast(source, target, Pose::Identity(), config);
+    EXPECT_TRUE(r.converged) << association;
+    EXPECT_TRUE(PoseNear(r.T_target_source, truth, kTransTolM, kRotTolDeg))
+        << association << ": iterations " << r.iterations << " " << ToString(r.termination);
+  }
+  // projective association needs the pixels
+  const FastIcpConfig projective{.association = "projective"};
+  EXPECT_THROW(AlignIcpFast(source, IcpTarget(source, projective), Pose::Identity(), projective),
+               std::invalid_argument);
 }
 
 TEST(AlignIcpFast, StopsAtMaxIterationsLikePcl) {

@@ -120,6 +120,35 @@ inline PointCloud CorridorCloud(std::uint64_t seed, double leaf_m = 0.02, double
                       Eigen::Vector3d(0.4, 0.0, 0.9));
 }
 
+/// Renders the depth image of a box room (back wall z = 3.5, floor y = 0.8, side walls x = +-1.2 in
+/// the world frame, which is camera 0's optical frame) seen by a Kinect-like pinhole camera.
+inline SensorFrame RenderBoxRoomDepth(const Pose& T_world_camera) {
+  const Eigen::Vector3d normals[4] = {{0, 0, 1}, {0, 1, 0}, {1, 0, 0}, {1, 0, 0}};
+  const double offsets[4] = {3.5, 0.8, -1.2, 1.2};
+  SensorFrame frame;
+  const CameraIntrinsics& K = frame.intrinsics;
+  frame.depth.width = K.width;
+  frame.depth.height = K.height;
+  frame.depth.depth_m.assign(static_cast<size_t>(K.width) * K.height, 0.0f);
+  const Eigen::Vector3d o = T_world_camera.translation();
+  for (int v = 0; v < K.height; ++v) {
+    for (int u = 0; u < K.width; ++u) {
+      // ray with unit camera z, so the ray parameter is the depth
+      const Eigen::Vector3d d =
+          T_world_camera.linear() * Eigen::Vector3d((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+      double best = 0.0;
+      for (int p = 0; p < 4; ++p) {
+        const double nd = normals[p].dot(d);
+        if (std::abs(nd) < 1e-9) continue;
+        const double t = (offsets[p] - normals[p].dot(o)) / nd;
+        if (t > 0 && (best == 0.0 || t < best)) best = t;
+      }
+      frame.depth.depth_m[static_cast<size_t>(v) * K.width + u] = static_cast<float>(best);
+    }
+  }
+  return frame;
+}
+
 /// Centroid of a cloud.
 inline Eigen::Vector3d Centroid(const PointCloud& cloud) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
