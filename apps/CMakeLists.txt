@@ -6,8 +6,9 @@ add_executable(rgbdlab
   simulate.cpp
   ate.cpp
   rpe.cpp
+  slam.cpp
 )
 target_link_libraries(rgbdlab PRIVATE
-  rgbdlab::core rgbdlab::sim rgbdlab::evaluation_metrics opencv_imgproc opencv_imgcodecs)
+  rgbdlab::core rgbdlab::sim rgbdlab::evaluation_metrics rgbdlab::slam_pipeline opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(rgbdlab PRIVATE RGBDLAB_VERSION="${PROJECT_VERSION}")
 rgbdlab_target_defaults(rgbdlab)

@@ -13,5 +13,6 @@ using CommandArgs = std::vector<std::string>;
 int SimulateMain(const CommandArgs& args);
 int AteMain(const CommandArgs& args);
 int RpeMain(const CommandArgs& args);
+int SlamMain(const CommandArgs& args);
 
 }  // namespace rgbdlab::apps

@@ -21,6 +21,7 @@ constexpr Command kCommands[] = {
      rgbdlab::apps::SimulateMain},
     {"ate", "absolute trajectory error, as TUM evaluate_ate.py", rgbdlab::apps::AteMain},
     {"rpe", "relative pose error, as TUM evaluate_rpe.py --fixed_delta", rgbdlab::apps::RpeMain},
+    {"slam", "run a SLAM pipeline over a dataset folder", rgbdlab::apps::SlamMain},
 };
 
 void PrintUsage(std::FILE* out) {

@@ -32,3 +32,23 @@ rgbdlab_add_library(slam_registration
 # GCC 12 reports -Warray-bounds false positives inside PCL's inlined Eigen code
 set_source_files_properties(registration/icp_pcl.cpp registration/sac_ia.cpp filters/mls.cpp
   PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+
+# mapping (voxel map, 3DLM mapper), odometry (RGB-D ICP) and the pipeline that composes them
+rgbdlab_add_library(slam_mapping
+  SOURCES
+    mapping/frame_stats.cpp
+    mapping/decision_rule.cpp
+    mapping/voxel_map.cpp
+    mapping/colorize.cpp
+    mapping/filter_chain.cpp
+    mapping/icp_stage.cpp
+    mapping/mapper_3dlm.cpp
+  DEPS rgbdlab::core rgbdlab::slam_preprocess rgbdlab::slam_filters rgbdlab::slam_registration)
+
+rgbdlab_add_library(slam_odometry
+  SOURCES odometry/rgbd_icp.cpp
+  DEPS rgbdlab::slam_mapping)
+
+rgbdlab_add_library(slam_pipeline
+  SOURCES pipeline/pipeline.cpp
+  DEPS rgbdlab::slam_mapping rgbdlab::slam_odometry)

@@ -4,3 +4,4 @@ rgbdlab_add_test(filters_test DEPS rgbdlab::slam_filters rgbdlab::slam_search rg
 rgbdlab_add_test(icp_test DEPS rgbdlab::slam_registration TBB::tbb)
 rgbdlab_add_test(sac_ia_test DEPS rgbdlab::slam_registration)
 rgbdlab_add_test(feature_alignment_test DEPS rgbdlab::slam_registration)
+add_subdirectory(pipeline)

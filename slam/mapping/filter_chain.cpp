@@ -1,0 +1,43 @@
+#include "slam/mapping/filter_chain.hpp"
+
+#include <stdexcept>
+
+#include "core/random.hpp"
+#include "slam/filters/random_sampling.hpp"
+
+namespace rgbdlab::slam {
+
+std::optional<std::string> FilterChainConfig::Validate() const {
+  if (auto e = pass_through.Validate()) return "FilterChainConfig::pass_through: " + *e;
+  if (auto e = voxel_grid.Validate()) return "FilterChainConfig::voxel_grid: " + *e;
+  if (auto e = outlier_removal.Validate()) return "FilterChainConfig::outlier_removal: " + *e;
+  if (auto e = mls.Validate()) return "FilterChainConfig::mls: " + *e;
+  if (max_points < 0) return "FilterChainConfig::max_points must be >= 0";
+  return std::nullopt;
+}
+
+PointCloud ApplyFilterChain(const PointCloud& cloud_camera,
+                            const FilterChainConfig& config,
+                            std::uint64_t frame_index) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  PointCloud cloud = cloud_camera;
+
+  // pass-through on depth, voxel grid, outlier removal, smoothing (3DLM Figure 4.1)
+  if (config.pass_through_enabled) cloud = PassThrough(cloud, config.pass_through);
+  if (config.voxel_grid_enabled) cloud = VoxelDownsample(cloud, config.voxel_grid);
+  if (config.outlier_removal_enabled && !cloud.empty()) {
+    cloud = RemoveStatisticalOutliers(cloud, config.outlier_removal);
+  }
+  if (config.mls_enabled && !cloud.empty()) cloud = SmoothMls(cloud, config.mls);
+
+  // the size cap of 3DLM 4.1.5
+  if (config.max_points > 0 && cloud.size() > static_cast<size_t>(config.max_points)) {
+    RandomSamplingConfig cap;
+    cap.target_count = config.max_points;
+    cap.seed = DeriveSeed(config.seed, frame_index);
+    cloud = RandomSample(cloud, cap);
+  }
+  return cloud;
+}
+
+}  // namespace rgbdlab::slam

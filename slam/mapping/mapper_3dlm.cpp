@@ -1,0 +1,126 @@
+#include "slam/mapping/mapper_3dlm.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/io/trajectory_io.hpp"
+#include "slam/mapping/colorize.hpp"
+
+namespace rgbdlab::slam {
+
+namespace {
+
+PointCloud TransformCloud(const PointCloud& cloud, const Pose& T_to_from) {
+  PointCloud out;
+  out.reserve(cloud.size());
+  for (const Eigen::Vector3d& p : cloud) out.push_back(T_to_from * p);
+  return out;
+}
+
+std::string FrameName(const SensorFrame& frame) {
+  return "frame " + std::to_string(frame.index) + " (t = " + io::FormatNsAsSeconds(frame.stamp_ns) +
+         " s)";
+}
+
+}  // namespace
+
+std::optional<std::string> Mapper3dlmConfig::Validate() const {
+  if (auto e = depth_to_cloud.Validate()) return "Mapper3dlmConfig::depth_to_cloud: " + *e;
+  if (auto e = filters.Validate()) return "Mapper3dlmConfig::filters: " + *e;
+  if (!std::isfinite(tilt_offset_deg)) return "Mapper3dlmConfig::tilt_offset_deg must be finite";
+  if (registration != "icp" && registration != "sac_ia_icp") {
+    return "Mapper3dlmConfig::registration must be \"icp\" or \"sac_ia_icp\", got \"" +
+           registration + "\"";
+  }
+  if (auto e = icp.Validate()) return "Mapper3dlmConfig::icp: " + *e;
+  if (auto e = sac_ia.Validate()) return "Mapper3dlmConfig::sac_ia: " + *e;
+  if (auto e = decision.Validate()) return "Mapper3dlmConfig::decision: " + *e;
+  if (auto e = map.Validate()) return "Mapper3dlmConfig::map: " + *e;
+  return std::nullopt;
+}
+
+Mapper3dlm::Mapper3dlm(const Mapper3dlmConfig& config)
+    : config_(config), decision_rule_(config.decision), map_(config.map) {
+  if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
+  trajectory_.parent_frame = "map";
+}
+
+Pose Mapper3dlm::PriorPose(const SensorFrame& frame) {
+  // the source is fixed by the first frame: localizer, else odometry
+  if (prior_source_ == PriorSource::kUnknown) {
+    if (frame.T_map_body_localizer) {
+      prior_source_ = PriorSource::kLocalizer;
+    } else if (frame.T_odom_body) {
+      prior_source_ = PriorSource::kOdometry;
+    } else {
+      throw std::runtime_error(FrameName(frame) +
+                               " has neither a localizer nor an odometry pose; the 3dlm pipeline "
+                               "needs a pose prior (localizer.txt or odometry.txt in the dataset)");
+    }
+  }
+  const std::optional<Pose>& T_map_body =
+      prior_source_ == PriorSource::kLocalizer ? frame.T_map_body_localizer : frame.T_odom_body;
+  if (!T_map_body) {
+    throw std::runtime_error(
+        FrameName(frame) + " has no " +
+        (prior_source_ == PriorSource::kLocalizer ? "localizer" : "odometry") +
+        " pose, which the run's first frame had; the 3dlm pipeline needs one for every frame");
+  }
+  // T_K^G = T_R^G T_K^R T_offset (3DLM Figures 4.10 and 4.11)
+  const double omega_rad = config_.tilt_offset_deg * std::numbers::pi / 180.0;
+  const Pose T_offset(Eigen::AngleAxisd(omega_rad, Eigen::Vector3d::UnitX()));
+  return *T_map_body * frame.T_body_camera * T_offset;
+}
+
+IcpResult Mapper3dlm::Register(const PointCloud& cloud_map) const {
+  // ICP from the prior (3DLM 4.2.3)
+  const IcpResult icp = AlignIcp(cloud_map, last_included_map_, Pose::Identity(), config_.icp);
+  if (config_.registration != "sac_ia_icp" || decision_rule_.IsAcceptable(icp.fitness)) return icp;
+  // a second guess from SAC-IA on FPFH features, refined by ICP (3DLM 4.2.4)
+  return AlignSacIaIcp(cloud_map, last_included_map_, Pose::Identity(), config_.sac_ia).icp;
+}
+
+FrameStats Mapper3dlm::Process(const SensorFrame& frame) {
+  FrameStats stats;
+  stats.index = frame.index;
+  stats.stamp_ns = frame.stamp_ns;
+
+  // pose prior from the localizer (3DLM 4.2.2)
+  const Pose T_map_camera_prior = PriorPose(frame);
+
+  // filter the camera-frame cloud (3DLM 4.1)
+  const PointCloud points = DepthToCloud(frame, config_.depth_to_cloud);
+  const PointCloud filtered = ApplyFilterChain(points, config_.filters, frame.index);
+  stats.points_in = static_cast<int>(points.size());
+  stats.points_used = static_cast<int>(filtered.size());
+  if (filtered.empty()) return stats;  // skipped: nothing to register or map
+
+  // move it to the map frame with the prior
+  const PointCloud cloud_map = TransformCloud(filtered, T_map_camera_prior);
+
+  // the first cloud starts the map (3DLM 4.2.1); later ones are registered and decided on
+  Pose T_corrected_prior = Pose::Identity();
+  if (last_included_map_.empty()) {
+    stats.decision = FrameDecision::kAccepted;
+  } else {
+    const IcpResult registration = Register(cloud_map);
+    stats.fitness = registration.fitness;
+    stats.iterations = registration.iterations;
+    stats.decision = decision_rule_.Decide(registration.fitness);
+    if (stats.decision == FrameDecision::kAccepted) {
+      T_corrected_prior = registration.T_target_source;
+    }
+  }
+  const Pose T_map_camera = T_corrected_prior * T_map_camera_prior;
+  trajectory_.Append(frame.stamp_ns, T_map_camera);
+  if (stats.decision == FrameDecision::kRejected) return stats;
+
+  // insert (forced clouds at their prior pose); the map stays voxelized (3DLM "Final Process")
+  map_.Insert(filtered, ColorsFromImage(filtered, frame), T_map_camera);
+  // the included cloud is the next target (3DLM "Prepare next iteration")
+  last_included_map_ = TransformCloud(filtered, T_map_camera);
+  return stats;
+}
+
+}  // namespace rgbdlab::slam

@@ -1,0 +1,95 @@
+#pragma once
+
+/// The 3DLM mapper (paper 001, chapter 4): localizer-posed clouds, registered to the last cloud
+/// that entered the map, accepted, rejected or forced in.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/nvp.hpp"
+#include "core/types.hpp"
+#include "slam/mapping/decision_rule.hpp"
+#include "slam/mapping/filter_chain.hpp"
+#include "slam/mapping/frame_stats.hpp"
+#include "slam/mapping/icp_stage.hpp"
+#include "slam/mapping/voxel_map.hpp"
+#include "slam/preprocess/depth_to_cloud.hpp"
+#include "slam/registration/sac_ia.hpp"
+
+namespace rgbdlab::slam {
+
+/// Parameters of Mapper3dlm.
+struct Mapper3dlmConfig {
+  DepthToCloudConfig depth_to_cloud;  ///< Back-projection (0.2..8 m; the pass-through gates z).
+  FilterChainConfig filters;          ///< 3DLM 4.1, Table B.1.
+  /// omega_k of T_offset: a rotation about the camera x axis that corrects a tilted Kinect
+  /// [deg] (3DLM Figure 4.11). 0 when T_body_camera is already right. @pre finite.
+  double tilt_offset_deg = 0.0;
+  /// "icp": ICP alone (3DLM 4.2.3); "sac_ia_icp": ICP, then SAC-IA + ICP when ICP alone is not
+  /// acceptable (3DLM 4.2.4).
+  std::string registration = "icp";
+  IcpStageConfig icp;           ///< 3DLM Table B.4 (PCL backend).
+  SacIaConfig sac_ia;           ///< 3DLM Tables B.2 to B.4.
+  DecisionRuleConfig decision;  ///< fitness < 0.01, forced after 3 rejections (3DLM 4.2.5).
+  VoxelMapConfig map;           ///< The map's 2 cm voxels (3DLM 4.2.5, "Final Process").
+
+  /// Returns a message naming the first violated precondition, or std::nullopt if valid.
+  std::optional<std::string> Validate() const;
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(RGBDLAB_NVP(depth_to_cloud));
+    a->Visit(RGBDLAB_NVP(filters));
+    a->Visit(RGBDLAB_NVP(tilt_offset_deg));
+    a->Visit(RGBDLAB_NVP(registration));
+    a->Visit(RGBDLAB_NVP(icp));
+    a->Visit(RGBDLAB_NVP(sac_ia));
+    a->Visit(RGBDLAB_NVP(decision));
+    a->Visit(RGBDLAB_NVP(map));
+  }
+};
+
+/// 3DLM's offline map reconstruction, one cloud at a time (3DLM Figure 4.3).
+///
+/// Each frame's cloud is filtered in the camera frame, moved to the map frame with its pose prior
+/// T_map_camera = T_map_body * T_body_camera * T_offset (3DLM's T_K^G = T_R^G T_K^R), registered
+/// with ICP to the last cloud that entered the map, and decided on by DecisionRule: accepted
+/// clouds enter as registered, forced ones at their prior pose, rejected ones not at all. The
+/// map is then re-voxelized (VoxelMap keeps it so). The first cloud starts the map at its prior
+/// pose and counts as accepted (fitness and iterations -1).
+///
+/// The prior is the localizer pose (T_map_body_localizer). A run whose first frame has none uses
+/// wheel odometry (T_odom_body, so map = odom) for all its frames instead. The trajectory holds
+/// the registered pose of accepted frames and the prior of forced and rejected ones.
+class Mapper3dlm {
+ public:
+  /// @throws std::exception if the config is invalid.
+  explicit Mapper3dlm(const Mapper3dlmConfig& config);
+
+  /// Processes one frame (time_ms is left to the caller).
+  /// @throws std::exception if the frame has no pose of the prior's source.
+  FrameStats Process(const SensorFrame& frame);
+
+  /// Camera poses in the map frame, one per processed (not skipped) frame.
+  const Trajectory& trajectory() const { return trajectory_; }
+  const VoxelMap& map() const { return map_; }
+  const Mapper3dlmConfig& config() const { return config_; }
+
+ private:
+  enum class PriorSource { kUnknown, kLocalizer, kOdometry };
+
+  // T_map_camera before registration (3DLM 4.2.2)
+  Pose PriorPose(const SensorFrame& frame);
+  // ICP, then SAC-IA + ICP when configured and ICP alone is not acceptable (3DLM 4.2.3-4.2.4)
+  IcpResult Register(const PointCloud& cloud_map) const;
+
+  Mapper3dlmConfig config_;
+  DecisionRule decision_rule_;
+  VoxelMap map_;
+  PointCloud last_included_map_;  // target of the next registration, map frame
+  PriorSource prior_source_ = PriorSource::kUnknown;
+  Trajectory trajectory_;
+};
+
+}  // namespace rgbdlab::slam

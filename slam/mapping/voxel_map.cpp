@@ -1,0 +1,130 @@
+#include "slam/mapping/voxel_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace rgbdlab::slam {
+
+namespace {
+
+constexpr double kMaxKey = 1073741824.0;  // 2^30: keys stay far from int overflow
+
+Rgb8 MeanColor(const Eigen::Vector3d& sum_rgb, std::int64_t count) {
+  const Eigen::Vector3d mean = sum_rgb / static_cast<double>(count);
+  Rgb8 c;
+  for (int i = 0; i < 3; ++i) {
+    c[i] = static_cast<std::uint8_t>(std::clamp(std::lround(mean[i]), 0L, 255L));
+  }
+  return c;
+}
+
+}  // namespace
+
+std::optional<std::string> VoxelMapConfig::Validate() const {
+  if (!(voxel_size_m > 0.0) || !std::isfinite(voxel_size_m)) {
+    return "VoxelMapConfig::voxel_size_m must be finite and > 0";
+  }
+  return std::nullopt;
+}
+
+std::size_t VoxelKeyHash::operator()(const Eigen::Vector3i& key) const {
+  // splitmix64 finaliser over the packed 21-bit components
+  std::uint64_t z = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.x())) << 42) ^
+                    (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.y())) << 21) ^
+                    static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.z()));
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return static_cast<std::size_t>(z ^ (z >> 31));
+}
+
+VoxelMap::VoxelMap(const VoxelMapConfig& config) : config_(config) {
+  if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
+}
+
+bool VoxelMap::KeyOf(const Eigen::Vector3d& p_map,
+                     double voxel_size_m,
+                     Eigen::Vector3i* key) const {
+  const Eigen::Vector3d scaled = p_map * (1.0 / voxel_size_m);  // as pcl::VoxelGrid
+  for (int i = 0; i < 3; ++i) {
+    const double f = std::floor(scaled[i]);
+    if (!(std::abs(f) < kMaxKey)) return false;  // also false for NaN
+    (*key)[i] = static_cast<int>(f);
+  }
+  return true;
+}
+
+void VoxelMap::Insert(const PointCloud& points_camera,
+                      const std::vector<Rgb8>& colors,
+                      const Pose& T_map_camera) {
+  if (!colors.empty() && colors.size() != points_camera.size()) {
+    throw std::invalid_argument("VoxelMap::Insert: " + std::to_string(colors.size()) +
+                                " colours for " + std::to_string(points_camera.size()) + " points");
+  }
+  for (std::size_t i = 0; i < points_camera.size(); ++i) {
+    const Eigen::Vector3d p_map = T_map_camera * points_camera[i];
+    Eigen::Vector3i key;
+    if (!KeyOf(p_map, config_.voxel_size_m, &key)) continue;
+    Voxel& voxel = voxels_[key];
+    voxel.sum_m += p_map;
+    ++voxel.count;
+    if (!colors.empty()) {
+      voxel.sum_rgb += colors[i].cast<double>();
+      ++voxel.color_count;
+    }
+  }
+}
+
+void VoxelMap::Revoxelize(double voxel_size_m) {
+  VoxelMapConfig config = config_;
+  config.voxel_size_m = voxel_size_m;
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+
+  // each voxel moves, sums and all, into the new voxel holding its centroid
+  std::unordered_map<Eigen::Vector3i, Voxel, VoxelKeyHash> rebinned;
+  rebinned.reserve(voxels_.size());
+  for (const auto& [old_key, voxel] : voxels_) {
+    const Eigen::Vector3d centroid = voxel.sum_m / static_cast<double>(voxel.count);
+    Eigen::Vector3i key;
+    if (!KeyOf(centroid, voxel_size_m, &key)) continue;
+    Voxel& merged = rebinned[key];
+    merged.sum_m += voxel.sum_m;
+    merged.sum_rgb += voxel.sum_rgb;
+    merged.count += voxel.count;
+    merged.color_count += voxel.color_count;
+  }
+  voxels_ = std::move(rebinned);
+  config_ = config;
+}
+
+MapCloud VoxelMap::Export() const {
+  // a fixed order (z, y, x) that does not depend on the hash table
+  std::vector<const std::pair<const Eigen::Vector3i, Voxel>*> entries;
+  entries.reserve(voxels_.size());
+  bool any_color = false;
+  for (const auto& entry : voxels_) {
+    entries.push_back(&entry);
+    any_color = any_color || entry.second.color_count > 0;
+  }
+  std::sort(entries.begin(), entries.end(), [](const auto* a, const auto* b) {
+    const Eigen::Vector3i& ka = a->first;
+    const Eigen::Vector3i& kb = b->first;
+    if (ka.z() != kb.z()) return ka.z() < kb.z();
+    if (ka.y() != kb.y()) return ka.y() < kb.y();
+    return ka.x() < kb.x();
+  });
+
+  MapCloud out;
+  out.points.reserve(entries.size());
+  if (any_color) out.colors.reserve(entries.size());
+  for (const auto* entry : entries) {
+    const Voxel& voxel = entry->second;
+    out.points.push_back(voxel.sum_m / static_cast<double>(voxel.count));
+    if (!any_color) continue;
+    out.colors.push_back(voxel.color_count > 0 ? MeanColor(voxel.sum_rgb, voxel.color_count)
+                                               : Rgb8(128, 128, 128));
+  }
+  return out;
+}
+
+}  // namespace rgbdlab::slam

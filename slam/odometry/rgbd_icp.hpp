@@ -1,0 +1,108 @@
+#pragma once
+
+/// Frame-to-frame RGB-D ICP (paper 000, section II.A and Figure 1): a feature-based initial guess,
+/// ICP on a thinned cloud, poses chained from the first camera, keyframes fused into a voxel map.
+
+#include <optional>
+#include <string>
+
+#include "core/nvp.hpp"
+#include "core/types.hpp"
+#include "slam/filters/bionic_filter.hpp"
+#include "slam/filters/pass_through.hpp"
+#include "slam/filters/random_sampling.hpp"
+#include "slam/mapping/frame_stats.hpp"
+#include "slam/mapping/icp_stage.hpp"
+#include "slam/mapping/voxel_map.hpp"
+#include "slam/preprocess/depth_to_cloud.hpp"
+#include "slam/registration/feature_alignment.hpp"
+
+namespace rgbdlab::slam {
+
+/// Parameters of RgbdIcpOdometry.
+struct RgbdIcpConfig {
+  DepthToCloudConfig depth_to_cloud;  ///< Back-projection of every depth pixel (0.2..8 m).
+  /// The ICP input is first cut to the Kinect's best stadia range, depth z in [1.22, 3.81] m
+  /// (paper 000 Fig. 6: every filter of Table I starts from it). The map keeps the whole cloud.
+  bool stadia_enabled = true;
+  PassThroughConfig stadia = {.axis = "z", .min_m = 1.22, .max_m = 3.81};  ///< Paper 000 eq. (4).
+  /// ICP input filter (paper 000 Table I): "none" (the original cloud), "random"
+  /// (RandomSample) or "bionic" (BionicDepthFilter). Applied to every frame's cloud after the
+  /// stadia cut, so source and target of each ICP are both thinned.
+  std::string input_filter = "bionic";
+  RandomSamplingConfig random;   ///< Used when input_filter is "random"; seed mixed with the frame.
+  BionicFilterConfig bionic;     ///< Used when input_filter is "bionic"; seed mixed with the frame.
+  bool features_enabled = true;  ///< Initial guess from ORB + RANSAC (paper 000 II.A steps 1-2).
+  FeatureAlignmentConfig features;  ///< Its parameters.
+  /// Frame-to-frame ICP (paper 000 II.A step 3). Its correspondence gate is ours: 5 cm, as the
+  /// feature guess is already within a few centimetres (3DLM's 15 cm serves clouds posed by a
+  /// localizer).
+  IcpStageConfig icp = DefaultIcp();
+  /// A frame becomes a keyframe, and enters the map, when it has moved this far from the last
+  /// keyframe [m] (ours). @pre >= 0.
+  double keyframe_translation_m = 0.10;
+  /// ... or turned this far [deg] (ours). @pre >= 0.
+  double keyframe_rotation_deg = 5.0;
+  VoxelMapConfig map;  ///< Voxel map of the keyframes (paper 000 II.A step 5), 2 cm.
+
+  /// Returns a message naming the first violated precondition, or std::nullopt if valid.
+  std::optional<std::string> Validate() const;
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(RGBDLAB_NVP(depth_to_cloud));
+    a->Visit(RGBDLAB_NVP(stadia_enabled));
+    a->Visit(RGBDLAB_NVP(stadia));
+    a->Visit(RGBDLAB_NVP(input_filter));
+    a->Visit(RGBDLAB_NVP(random));
+    a->Visit(RGBDLAB_NVP(bionic));
+    a->Visit(RGBDLAB_NVP(features_enabled));
+    a->Visit(RGBDLAB_NVP(features));
+    a->Visit(RGBDLAB_NVP(icp));
+    a->Visit(RGBDLAB_NVP(keyframe_translation_m));
+    a->Visit(RGBDLAB_NVP(keyframe_rotation_deg));
+    a->Visit(RGBDLAB_NVP(map));
+  }
+
+  /// The default ICP stage: PCL backend, 5 cm gate, 3DLM's iteration cap and epsilon.
+  static IcpStageConfig DefaultIcp();
+};
+
+/// RGB-D odometry in the shape of paper 000's RGBD-ICP. The map frame is the camera frame of the
+/// first processed frame. Each frame is aligned to the previous accepted one: the feature guess
+/// (when it succeeds; else the last motion) starts an ICP between the two filtered clouds; the
+/// frame is accepted when the ICP found correspondences, else rejected (its pose is then the
+/// guess, and the next frame is aligned to the same reference). Frames with no points after the
+/// filter are skipped. Keyframes put their full cloud, with colours, into the voxel map.
+class RgbdIcpOdometry {
+ public:
+  /// @throws std::exception if the config is invalid.
+  explicit RgbdIcpOdometry(const RgbdIcpConfig& config);
+
+  /// Processes one frame (time_ms is left to the caller).
+  FrameStats Process(const SensorFrame& frame);
+
+  /// Camera poses in the map frame, one per processed (not skipped) frame.
+  const Trajectory& trajectory() const { return trajectory_; }
+  const VoxelMap& map() const { return map_; }
+  const RgbdIcpConfig& config() const { return config_; }
+
+ private:
+  // the ICP input of paper 000: stadia cut, then the input filter (section II.B step 2)
+  PointCloud FilterInput(const PointCloud& points, std::uint64_t frame_index) const;
+  // enters the frame's full cloud into the map when it is far enough from the last keyframe
+  void MaybeAddKeyframe(const SensorFrame& frame,
+                        const PointCloud& points,
+                        const Pose& T_map_camera);
+
+  RgbdIcpConfig config_;
+  VoxelMap map_;
+  Trajectory trajectory_;
+  // the reference of the next alignment: last accepted frame, its filtered cloud and pose
+  std::optional<SensorFrame> reference_;
+  PointCloud reference_cloud_;
+  Pose T_map_reference_ = Pose::Identity();
+  Pose T_last_delta_ = Pose::Identity();  // last accepted T_previous_current: fallback guess
+  std::optional<Pose> T_map_keyframe_;
+};
+
+}  // namespace rgbdlab::slam

@@ -1,0 +1,246 @@
+// Mapper3dlm on frames rendered from a tiny analytic room: the localizer prior, its correction by
+// ICP, the decision wiring and the pose-source rules.
+
+#include "slam/mapping/mapper_3dlm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace rgbdlab::slam {
+namespace {
+
+using ::testing::HasSubstr;
+
+// 3DLM's point-to-point ICP (15 cm gate) is biased by the parts of a new cloud that the last one
+// did not see: about 0.5 cm on these noise-free frames, so the tolerances leave room for that
+constexpr double kTransTolM = 0.015;
+constexpr double kRotTolDeg = 0.3;
+
+// an axis-aligned box [lo, hi] in the world (z up)
+struct Box {
+  Eigen::Vector3d lo, hi;
+};
+
+// the room (seen from inside) and the furniture (seen from outside)
+const Box kRoom{{-1.0, -2.0, 0.0}, {4.0, 2.5, 2.5}};
+const Box kFurniture[] = {
+    {{1.5, -0.6, 0.0}, {2.1, 0.2, 0.8}},
+    {{2.6, 0.8, 0.0}, {3.0, 1.6, 1.6}},
+    {{0.8, -1.6, 0.0}, {1.2, -1.1, 0.4}},
+};
+
+// ray-box slab test: entry and exit distances, false when missed
+bool Slabs(
+    const Box& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double* t0, double* t1) {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const double a = (b.lo[i] - o[i]) / d[i];
+    const double c = (b.hi[i] - o[i]) / d[i];
+    lo = std::max(lo, std::min(a, c));
+    hi = std::min(hi, std::max(a, c));
+  }
+  *t0 = lo;
+  *t1 = hi;
+  return lo <= hi;
+}
+
+// a planar motion: (x, y) and a yaw about z
+Pose Planar(double x_m, double y_m, double yaw_deg) {
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw_deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ())
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x_m, y_m, 0.0);
+  return T;
+}
+
+// body pose: x forward, y left, z up, at (x, y, 1 m), yawed
+Pose BodyPose(double x_m, double y_m, double yaw_deg) {
+  Pose T = Planar(x_m, y_m, yaw_deg);
+  T.translation().z() = 1.0;
+  return T;
+}
+
+// the optical frame (z forward, x right, y down) on the body: 3DLM's T_K^R
+Pose BodyCamera() {
+  Pose T = Pose::Identity();
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return T;
+}
+
+// a noise-free 320 x 240 depth image of the room, with a colour per surface
+SensorFrame Render(std::uint64_t index, const Pose& T_world_body) {
+  SensorFrame frame;
+  frame.index = index;
+  frame.stamp_ns = static_cast<TimestampNs>(index) * 500'000'000;
+  frame.intrinsics = {
+      .width = 320, .height = 240, .fx = 280.0, .fy = 280.0, .cx = 159.5, .cy = 119.5};
+  frame.T_body_camera = BodyCamera();
+  const CameraIntrinsics& K = frame.intrinsics;
+  frame.depth = {K.width, K.height, std::vector<float>(K.width * K.height, 0.0f)};
+  frame.rgb = {K.width, K.height, std::vector<std::uint8_t>(3 * K.width * K.height, 90)};
+  const Pose T_world_camera = T_world_body * frame.T_body_camera;
+  const Eigen::Vector3d o = T_world_camera.translation();
+  for (int v = 0; v < K.height; ++v) {
+    for (int u = 0; u < K.width; ++u) {
+      const Eigen::Vector3d d_camera((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+      const Eigen::Vector3d d = T_world_camera.linear() * d_camera;
+      double t0, t1;
+      Slabs(kRoom, o, d, &t0, &t1);
+      double t = t1;  // leaving the room
+      for (const Box& box : kFurniture) {
+        if (Slabs(box, o, d, &t0, &t1) && t0 > 0.0) t = std::min(t, t0);
+      }
+      frame.depth.depth_m[v * K.width + u] = static_cast<float>(t);  // z of d_camera is 1
+      frame.rgb.rgb[3 * (v * K.width + u)] = static_cast<std::uint8_t>(40 * std::floor(t));
+    }
+  }
+  return frame;
+}
+
+// a short drive: 5 cm and 1 degree per frame (3DLM's slow test at 2 clouds/s)
+std::vector<Pose> Drive(int n) {
+  std::vector<Pose> poses;
+  for (int i = 0; i < n; ++i) poses.push_back(BodyPose(0.05 * i, 0.01 * i, 1.0 * i));
+  return poses;
+}
+
+Mapper3dlmConfig FastConfig() {
+  Mapper3dlmConfig config;
+  config.filters.mls_enabled = false;  // keeps the test quick; MLS is the filters' test
+  return config;
+}
+
+::testing::AssertionResult PoseNear(const Pose& a, const Pose& b, double trans_m, double rot_deg) {
+  const Pose d = a.inverse() * b;
+  const double t = d.translation().norm();
+  const double r = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / std::numbers::pi;
+  if (t <= trans_m && r <= rot_deg) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "poses differ by " << t << " m and " << r << " deg";
+}
+
+TEST(Mapper3dlm, AcceptsCloudsThatTheLocalizerPosesExactly) {
+  Mapper3dlm mapper(FastConfig());
+  const std::vector<Pose> truth = Drive(4);
+  for (size_t i = 0; i < truth.size(); ++i) {
+    SensorFrame frame = Render(i, truth[i]);
+    frame.T_map_body_localizer = truth[i];
+    const FrameStats stats = mapper.Process(frame);
+    EXPECT_EQ(stats.decision, FrameDecision::kAccepted) << i;
+    EXPECT_GT(stats.points_in, stats.points_used);
+    if (i == 0) {
+      EXPECT_EQ(stats.fitness, -1.0);  // the first cloud starts the map
+    } else {
+      EXPECT_GE(stats.fitness, 0.0);
+      EXPECT_LT(stats.fitness, 0.01);
+      EXPECT_GE(stats.iterations, 1);
+    }
+  }
+  ASSERT_EQ(mapper.trajectory().size(), truth.size());
+  for (size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_TRUE(PoseNear(
+        mapper.trajectory().T_parent_body[i], truth[i] * BodyCamera(), kTransTolM, kRotTolDeg))
+        << i;
+  }
+  EXPECT_EQ(mapper.trajectory().parent_frame, "map");
+  EXPECT_GT(mapper.map().size(), 1000u);
+  EXPECT_FALSE(mapper.map().Export().colors.empty());
+}
+
+TEST(Mapper3dlm, IcpMovesAnOffsetLocalizerPoseTowardsTheTruth) {
+  Mapper3dlm mapper(FastConfig());
+  const std::vector<Pose> truth = Drive(2);
+  SensorFrame first = Render(0, truth[0]);
+  first.T_map_body_localizer = truth[0];
+  mapper.Process(first);
+  // the localizer is 3.6 cm and 1 degree off on the second frame
+  SensorFrame second = Render(1, truth[1]);
+  second.T_map_body_localizer = truth[1] * Planar(0.03, -0.02, 1.0);
+  const FrameStats stats = mapper.Process(second);
+  EXPECT_EQ(stats.decision, FrameDecision::kAccepted);
+  const Pose T_true = truth[1] * BodyCamera();
+  const Pose T_prior = *second.T_map_body_localizer * BodyCamera();
+  const Pose& T_estimate = mapper.trajectory().T_parent_body[1];
+  const Pose prior_error = T_prior.inverse() * T_true;
+  const Pose error = T_estimate.inverse() * T_true;
+  EXPECT_LT(error.translation().norm(), prior_error.translation().norm());
+  EXPECT_LT(Eigen::AngleAxisd(error.linear()).angle() * 180.0 / std::numbers::pi, kRotTolDeg);
+}
+
+TEST(Mapper3dlm, ForcesTheFourthUnacceptableCloudAtItsPriorPose) {
+  Mapper3dlmConfig config = FastConfig();
+  config.decision.max_fitness = 1e-12;  // nothing registers well enough
+  Mapper3dlm mapper(config);
+  const std::vector<Pose> truth = Drive(6);
+  std::vector<FrameDecision> decisions;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    SensorFrame frame = Render(i, truth[i]);
+    frame.T_map_body_localizer = truth[i] * Planar(0.01, 0.0, 0.0);
+    decisions.push_back(mapper.Process(frame).decision);
+  }
+  using D = FrameDecision;
+  EXPECT_EQ(decisions,
+            (std::vector<D>{
+                D::kAccepted, D::kRejected, D::kRejected, D::kRejected, D::kForced, D::kRejected}));
+  // forced and rejected frames keep the localizer pose
+  ASSERT_EQ(mapper.trajectory().size(), truth.size());
+  const Pose prior4 = truth[4] * Planar(0.01, 0.0, 0.0) * BodyCamera();
+  EXPECT_TRUE(mapper.trajectory().T_parent_body[4].isApprox(prior4, 1e-12));
+}
+
+TEST(Mapper3dlm, FallsBackToOdometryAndOtherwiseSaysWhatIsMissing) {
+  const std::vector<Pose> truth = Drive(2);
+  Mapper3dlm odometry_only(FastConfig());
+  for (size_t i = 0; i < truth.size(); ++i) {
+    SensorFrame frame = Render(i, truth[i]);
+    frame.T_odom_body = truth[i];
+    EXPECT_EQ(odometry_only.Process(frame).decision, FrameDecision::kAccepted);
+  }
+
+  Mapper3dlm without_prior(FastConfig());
+  try {
+    without_prior.Process(Render(0, truth[0]));
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr("frame 0"));
+    EXPECT_THAT(e.what(), HasSubstr("localizer"));
+  }
+
+  // the source chosen by the first frame stays: a later frame without it is an error
+  Mapper3dlm mixed(FastConfig());
+  SensorFrame first = Render(0, truth[0]);
+  first.T_map_body_localizer = truth[0];
+  mixed.Process(first);
+  SensorFrame second = Render(1, truth[1]);
+  second.T_odom_body = truth[1];
+  EXPECT_THROW(mixed.Process(second), std::runtime_error);
+}
+
+TEST(Mapper3dlm, SkipsAFrameWithoutPoints) {
+  Mapper3dlm mapper(FastConfig());
+  SensorFrame frame = Render(0, Drive(1)[0]);
+  std::fill(frame.depth.depth_m.begin(), frame.depth.depth_m.end(), 0.0f);
+  frame.T_map_body_localizer = Pose::Identity();
+  const FrameStats stats = mapper.Process(frame);
+  EXPECT_EQ(stats.decision, FrameDecision::kSkipped);
+  EXPECT_EQ(stats.points_in, 0);
+  EXPECT_TRUE(mapper.trajectory().empty());
+}
+
+TEST(Mapper3dlmConfig, DefaultsAreValidAndInvalidOnesAreNamed) {
+  EXPECT_EQ(Mapper3dlmConfig{}.Validate(), std::nullopt);
+  Mapper3dlmConfig config;
+  config.registration = "gicp";
+  ASSERT_TRUE(config.Validate().has_value());
+  EXPECT_THAT(*config.Validate(), HasSubstr("Mapper3dlmConfig::registration"));
+  EXPECT_THROW(Mapper3dlm{config}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rgbdlab::slam

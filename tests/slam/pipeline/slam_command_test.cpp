@@ -1,0 +1,291 @@
+// End-to-end tests of `rgbdlab slam`: the real binary on simulated datasets. The truth files are
+// read here, by the test, never by SLAM.
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/config_io.hpp"
+#include "core/io/file_io.hpp"
+#include "core/io/ply_io.hpp"
+#include "core/io/trajectory_io.hpp"
+#include "core/random.hpp"
+#include "slam/pipeline/pipeline.hpp"
+
+namespace rgbdlab {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr double kPairTransTolM = 0.01;  // the brief: 1 cm on the desk pair
+constexpr double kPairRotTolDeg = 0.5;   // ... and 0.5 degrees
+
+struct CommandResult {
+  int exit_code = 0;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult RunRgbdlab(const std::string& args) {
+  const std::string command = std::string(RGBDLAB_BINARY) + " " + args + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "rgbdlab_slam_command_test" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// simulates a scenario into `dir`/dataset and returns that folder
+fs::path Simulate(const fs::path& dir, const std::string& scenario, const std::string& extra = "") {
+  const fs::path dataset = dir / "dataset";
+  const CommandResult r = RunRgbdlab("simulate " + scenario + " -o " + dataset.string() +
+                                     " --preview-frames 0 " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return dataset;
+}
+
+std::vector<std::vector<std::string>> ReadCsv(const fs::path& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(io::ReadTextFile(path.string()));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream cells_in(line);
+    std::string cell;
+    while (std::getline(cells_in, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+struct PoseError {
+  double trans_m = 0.0;
+  double rot_deg = 0.0;
+};
+
+PoseError Difference(const Pose& a, const Pose& b) {
+  const Pose d = a.inverse() * b;
+  return {d.translation().norm(), Eigen::AngleAxisd(d.linear()).angle() * 180.0 / std::numbers::pi};
+}
+
+// the pose of frame 1 in the camera of frame 0
+Pose Relative(const Trajectory& t) {
+  return t.T_parent_body[0].inverse() * t.T_parent_body[1];
+}
+
+TEST(SlamCommand, RecoversTheDeskPairWithEachRgbdIcpConfig) {
+  const fs::path dir = TempDir("desk_pair");
+  const fs::path dataset = Simulate(dir, "scenes/scenarios/lab_desk_pair.yaml");
+  const Trajectory truth = io::ReadTumTrajectory((dataset / "groundtruth.txt").string());
+  ASSERT_EQ(truth.size(), 2u);
+
+  for (const std::string name : {"rgbd_icp_raw", "rgbd_icp_random", "rgbd_icp_bionic"}) {
+    SCOPED_TRACE(name);
+    const fs::path result = dir / name;
+    const CommandResult r = RunRgbdlab("slam " + dataset.string() + " -c slam/configs/" + name +
+                                       ".yaml -o " + result.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+
+    // the relative pose of the two frames against the truth
+    const Trajectory estimate = io::ReadTumTrajectory((result / "trajectory.txt").string());
+    ASSERT_EQ(estimate.size(), 2u);
+    EXPECT_EQ(estimate.stamps_ns, truth.stamps_ns);
+    const PoseError e = Difference(Relative(truth), Relative(estimate));
+    const double true_angle_deg =
+        Difference(truth.T_parent_body[0], truth.T_parent_body[1]).rot_deg;
+    std::printf("[ measured ] %s: relative pose error %.2f mm, %.3f deg (true rotation %.2f deg)\n",
+                name.c_str(),
+                1000.0 * e.trans_m,
+                e.rot_deg,
+                true_angle_deg);
+    EXPECT_LT(e.trans_m, kPairTransTolM);
+    EXPECT_LT(e.rot_deg, kPairRotTolDeg);
+
+    // frames.csv: the header and one accepted row per frame
+    const auto rows = ReadCsv(result / "frames.csv");
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(rows[0],
+              (std::vector<std::string>{"timestamp",
+                                        "decision",
+                                        "fitness",
+                                        "iterations",
+                                        "points_in",
+                                        "points_used",
+                                        "time_ms"}));
+    for (size_t i = 1; i < rows.size(); ++i) {
+      ASSERT_EQ(rows[i].size(), 7u);
+      EXPECT_EQ(rows[i][1], "accepted");
+      EXPECT_GT(std::stoi(rows[i][4]), 100000);  // a 640 x 480 frame
+      std::printf("[ measured ] %s: frame %zu time %s ms, %s of %s points, %s iterations\n",
+                  name.c_str(),
+                  i - 1,
+                  rows[i][6].c_str(),
+                  rows[i][5].c_str(),
+                  rows[i][4].c_str(),
+                  rows[i][3].c_str());
+    }
+    EXPECT_GE(std::stoi(rows[2][3]), 1);
+
+    // the map is a coloured binary PLY; pipeline.yaml reads back as the config that ran
+    const io::PlyMesh map = io::ReadPly((result / "map.ply").string());
+    EXPECT_GT(map.vertices.size(), 10000u);
+    EXPECT_EQ(map.colors.size(), map.vertices.size());
+    const auto config = LoadYaml<slam::PipelineConfig>((result / "pipeline.yaml").string());
+    EXPECT_EQ(SaveYaml(config),
+              SaveYaml(LoadYaml<slam::PipelineConfig>("slam/configs/" + name + ".yaml")));
+  }
+}
+
+TEST(SlamCommand, AFailedRunLeavesTheOlderResultIntact) {
+  const fs::path dir = TempDir("atomic");
+  const fs::path dataset = Simulate(dir, "scenes/scenarios/lab_desk_pair.yaml");
+  const fs::path result = dir / "result";
+  ASSERT_EQ(RunRgbdlab("slam " + dataset.string() + " -c slam/configs/rgbd_icp_bionic.yaml -o " +
+                       result.string())
+                .exit_code,
+            0);
+  const std::string before = io::ReadTextFile((result / "trajectory.txt").string());
+
+  // the desk pair has no localizer and no odometry: 3dlm fails on its first frame
+  const CommandResult r = RunRgbdlab("slam " + dataset.string() +
+                                     " -c slam/configs/3dlm_icp.yaml -o " + result.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("localizer"));
+  EXPECT_EQ(io::ReadTextFile((result / "trajectory.txt").string()), before);
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    EXPECT_THAT(entry.path().filename().string(), ::testing::Not(HasSubstr(".partial")));
+  }
+}
+
+TEST(SlamCommand, RejectsBadArgumentsAndKeysByName) {
+  const fs::path dir = TempDir("arguments");
+  EXPECT_EQ(RunRgbdlab("slam --help").exit_code, 0);
+  EXPECT_THAT(RunRgbdlab("slam --help").output, HasSubstr("frames.csv"));
+  const CommandResult no_config = RunRgbdlab("slam " + dir.string() + " -o " + dir.string());
+  EXPECT_NE(no_config.exit_code, 0);
+  EXPECT_THAT(no_config.output, HasSubstr("-c"));
+  const CommandResult typo =
+      RunRgbdlab("slam " + dir.string() + " -c slam/configs/3dlm_icp.yaml -o " +
+                 (dir / "r").string() + " --set mapper_3dlm.icp.max_iteration=3");
+  EXPECT_NE(typo.exit_code, 0);
+  EXPECT_THAT(typo.output, HasSubstr("mapper_3dlm.icp.max_iteration"));
+  const CommandResult bad_value =
+      RunRgbdlab("slam " + dir.string() + " -c slam/configs/rgbd_icp_raw.yaml -o " +
+                 (dir / "r").string() + " --set rgbd_icp.input_filter=median");
+  EXPECT_NE(bad_value.exit_code, 0);
+  EXPECT_THAT(bad_value.output, HasSubstr("input_filter"));
+  EXPECT_FALSE(fs::exists(dir / "r"));
+}
+
+// counts of each decision in a frames.csv
+std::map<std::string, int> Decisions(const std::vector<std::vector<std::string>>& rows) {
+  std::map<std::string, int> counts;
+  for (size_t i = 1; i < rows.size(); ++i) ++counts[rows[i].at(1)];
+  return counts;
+}
+
+TEST(SlamCommand, Runs3dlmOnAWalkWithAPerturbedLocalizer) {
+  // a kinematic walk has no localizer: the test writes one, the true base pose plus noise
+  const fs::path dir = TempDir("walk_3dlm");
+  const int kFrames = 8;
+  const fs::path dataset =
+      Simulate(dir,
+               "scenes/scenarios/corridor_walk.yaml",
+               "--frames " + std::to_string(kFrames) + " --set sensor.acquisition_hz=5");
+  const Trajectory truth_base = io::ReadTumTrajectory((dataset / "groundtruth_base.txt").string());
+  const Trajectory truth_camera = io::ReadTumTrajectory((dataset / "groundtruth.txt").string());
+  ASSERT_EQ(truth_base.size(), static_cast<size_t>(kFrames));
+  Trajectory localizer = truth_base;
+  localizer.parent_frame = "map";
+  Rng rng(42);
+  for (Pose& T : localizer.T_parent_body) {
+    Pose noise = Pose::Identity();
+    noise.translation() = Eigen::Vector3d(0.015 * rng.Gaussian(), 0.015 * rng.Gaussian(), 0.0);
+    noise.linear() =
+        Eigen::AngleAxisd(0.5 * std::numbers::pi / 180.0 * rng.Gaussian(), Eigen::Vector3d::UnitZ())
+            .toRotationMatrix();
+    T = T * noise;
+  }
+  io::WriteTumTrajectory((dataset / "localizer.txt").string(), localizer, "test localizer");
+
+  const fs::path result = dir / "result";
+  const CommandResult r = RunRgbdlab("slam " + dataset.string() +
+                                     " -c slam/configs/3dlm_icp.yaml -o " + result.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::printf("[ measured ] %s", r.output.c_str());
+
+  // every frame has a row and a pose; the first starts the map
+  const auto rows = ReadCsv(result / "frames.csv");
+  ASSERT_EQ(rows.size(), static_cast<size_t>(kFrames) + 1);
+  EXPECT_EQ(rows[1][1], "accepted");
+  EXPECT_EQ(rows[1][2], "-1");
+  const auto counts = Decisions(rows);
+  EXPECT_GE(counts.count("accepted") ? counts.at("accepted") : 0, kFrames / 2);
+  EXPECT_EQ(counts.count("skipped"), 0u);
+  for (size_t i = 2; i < rows.size(); ++i) {
+    EXPECT_THAT(rows[i][1], ::testing::AnyOf("accepted", "rejected", "forced"));
+    if (rows[i][1] == "accepted") {
+      EXPECT_LT(std::stod(rows[i][2]), 0.01);
+    }
+    std::printf("[ measured ] 3dlm frame %zu: %s fitness %s, %s iterations, %s ms\n",
+                i - 1,
+                rows[i][1].c_str(),
+                rows[i][2].c_str(),
+                rows[i][3].c_str(),
+                rows[i][6].c_str());
+  }
+
+  // poses stay near the truth: the prior is off by about 2 cm and ICP must not make it worse
+  const Trajectory estimate = io::ReadTumTrajectory((result / "trajectory.txt").string());
+  ASSERT_EQ(estimate.size(), static_cast<size_t>(kFrames));
+  double worst_m = 0.0;
+  for (int i = 0; i < kFrames; ++i) {
+    worst_m = std::max(
+        worst_m, Difference(estimate.T_parent_body[i], truth_camera.T_parent_body[i]).trans_m);
+  }
+  std::printf("[ measured ] 3dlm worst camera position error %.1f mm\n", 1000.0 * worst_m);
+  EXPECT_LT(worst_m, 0.06);
+  EXPECT_GT(io::ReadPly((result / "map.ply").string()).vertices.size(), 10000u);
+}
+
+TEST(SlamCommand, Runs3dlmSacIaOnTheRobotScenario) {
+  const std::string scenario = "scenes/scenarios/corridor_3dlm.yaml";
+  if (!fs::exists(scenario)) GTEST_SKIP() << scenario << " is not there yet";
+  const fs::path dir = TempDir("robot_3dlm");
+  const int kFrames = 6;
+  const fs::path dataset = Simulate(dir, scenario, "--frames " + std::to_string(kFrames));
+  ASSERT_TRUE(fs::exists(dataset / "localizer.txt"));
+
+  const fs::path result = dir / "result";
+  const CommandResult r = RunRgbdlab("slam " + dataset.string() +
+                                     " -c slam/configs/3dlm_sacia_icp.yaml -o " + result.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::printf("[ measured ] %s", r.output.c_str());
+  const auto rows = ReadCsv(result / "frames.csv");
+  ASSERT_EQ(rows.size(), static_cast<size_t>(kFrames) + 1);
+  const auto counts = Decisions(rows);
+  EXPECT_GE(counts.count("accepted") ? counts.at("accepted") : 0, kFrames / 2);
+  EXPECT_EQ(io::ReadTumTrajectory((result / "trajectory.txt").string()).size(),
+            static_cast<size_t>(kFrames));
+}
+
+}  // namespace
+}  // namespace rgbdlab
