@@ -14,5 +14,7 @@ int SimulateMain(const CommandArgs& args);
 int AteMain(const CommandArgs& args);
 int RpeMain(const CommandArgs& args);
 int SlamMain(const CommandArgs& args);
+int SweepMain(const CommandArgs& args);
+int ReportMain(const CommandArgs& args);
 
 }  // namespace rgbdlab::apps

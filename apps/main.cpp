@@ -22,6 +22,10 @@ constexpr Command kCommands[] = {
     {"ate", "absolute trajectory error, as TUM evaluate_ate.py", rgbdlab::apps::AteMain},
     {"rpe", "relative pose error, as TUM evaluate_rpe.py --fixed_delta", rgbdlab::apps::RpeMain},
     {"slam", "run a SLAM pipeline over a dataset folder", rgbdlab::apps::SlamMain},
+    {"sweep", "run a parameter study: results.sqlite and results.csv", rgbdlab::apps::SweepMain},
+    {"report",
+     "write report.md with tables and plots for a sweep or a run",
+     rgbdlab::apps::ReportMain},
 };
 
 void PrintUsage(std::FILE* out) {

@@ -124,8 +124,12 @@ std::string CsvField(const CellValue& v) {
   if (std::holds_alternative<std::monostate>(v)) return "";
   if (const auto* n = std::get_if<long long>(&v)) return std::to_string(*n);
   if (const auto* d = std::get_if<double>(&v)) {
+    // the shortest text that reads back as the same double
     char text[40];
-    std::snprintf(text, sizeof(text), "%.17g", *d);
+    for (int digits = 15; digits <= 17; ++digits) {
+      std::snprintf(text, sizeof(text), "%.*g", digits, *d);
+      if (std::strtod(text, nullptr) == *d) break;
+    }
     return text;
   }
   const auto& s = std::get<std::string>(v);

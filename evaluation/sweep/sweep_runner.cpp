@@ -1,5 +1,6 @@
 #include "evaluation/sweep/sweep_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -38,25 +39,23 @@ std::string JoinCommand(const std::vector<std::string>& argv) {
   return line;
 }
 
-// the last non-empty line of a log: where a failing command says why
-std::string LastLogLine(const std::string& path) {
+// the last non-empty line that the process wrote after the header: where a failing command says
+// why
+std::string LastLogLine(const std::string& path, size_t header_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return "";
   in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  const std::streamoff from = size > static_cast<std::streamoff>(kLogTailBytes)
-                                  ? size - static_cast<std::streamoff>(kLogTailBytes)
-                                  : 0;
-  in.seekg(from);
+  const auto size = static_cast<size_t>(in.tellg());
+  const size_t from = std::max(header_bytes, size > kLogTailBytes ? size - kLogTailBytes : 0);
+  if (from >= size) return "";
+  in.seekg(static_cast<std::streamoff>(from));
   std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   for (auto& c : tail) {
     if (c == '\r') c = '\n';
   }
   while (!tail.empty() && (tail.back() == '\n' || tail.back() == ' ')) tail.pop_back();
   const size_t nl = tail.rfind('\n');
-  std::string line = nl == std::string::npos ? tail : tail.substr(nl + 1);
-  if (!line.empty() && line[0] == '#' && nl == std::string::npos && from == 0) return "";
-  return line;
+  return nl == std::string::npos ? tail : tail.substr(nl + 1);
 }
 
 std::string DefaultProgram() {
@@ -78,8 +77,8 @@ nlohmann::json CommandsJson(const std::vector<SweepPoint>& points,
 
 }  // namespace
 
-std::string RunMetricsPath(const std::string& run_output_dir) {
-  return (fs::path(run_output_dir) / "metrics.json").string();
+std::string RunMetricsPath(const std::string& run_dir) {
+  return (fs::path(run_dir) / "result" / "metrics.json").string();
 }
 
 std::string RunDir(const std::string& sweep_dir, const std::string& run_id) {
@@ -100,8 +99,7 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   }
   std::vector<std::vector<std::string>> argvs;
   for (const auto& p : points) {
-    argvs.push_back(
-        command(p, (fs::path(RunDir(options.sweep_dir, p.run_id)) / kRunOutputName).string()));
+    argvs.push_back(command(p, RunDir(options.sweep_dir, p.run_id)));
     if (argvs.back().empty()) throw std::invalid_argument("SweepOptions::command returned no argv");
   }
 
@@ -196,8 +194,7 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     record.wall_s = outcome.wall_s;
 
     // metrics.json, when the run wrote one
-    const std::string metrics_path =
-        RunMetricsPath((fs::path(RunDir(options.sweep_dir, p.run_id)) / kRunOutputName).string());
+    const std::string metrics_path = RunMetricsPath(RunDir(options.sweep_dir, p.run_id));
     std::string metrics_error;
     if (fs::exists(metrics_path)) {
       try {
@@ -209,7 +206,7 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
       metrics_error = "no " + metrics_path;
     }
 
-    const std::string reason = LastLogLine(jobs[j].log_path);
+    const std::string reason = LastLogLine(jobs[j].log_path, jobs[j].log_header.size());
     if (outcome.status == ProcessStatus::kTimedOut) {
       record.status = kStatusTimeout;
       record.message = DescribeOutcome(outcome, p.timeout_s);

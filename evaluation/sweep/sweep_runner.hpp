@@ -9,9 +9,9 @@
 ///   sweep.yaml          the sweep file as given (a copy)
 ///   results.sqlite      table runs (one row per finished run) and table sweep (study metadata)
 ///   results.csv         the runs table, rewritten atomically after every finished run
-///   runs/<run_id>/
-///     log.txt           the command line, then the run's stdout and stderr
-///     run/              the `rgbdlab run -o` folder: dataset/, result/, metrics.json
+///   commands.json       run_id -> the argument list of its process (checked on --resume)
+///   runs/<run_id>/      the `rgbdlab run -o` folder: dataset/, result/ (with metrics.json),
+///                       run.json, and log.txt: the command line, then its stdout and stderr
 /// ```
 
 #include <csignal>
@@ -23,11 +23,10 @@
 
 namespace rgbdlab::eval {
 
-/// The name of the `rgbdlab run -o` folder inside SWEEP_DIR/runs/<run_id>/.
-inline constexpr const char* kRunOutputName = "run";
-/// Where a run's metrics.json lies in its output folder: the one place that knows it.
-std::string RunMetricsPath(const std::string& run_output_dir);
-/// SWEEP_DIR/runs/<run_id>.
+/// Where a run's metrics.json lies in its `rgbdlab run -o` folder (RUN/result/metrics.json): the
+/// one place that knows it.
+std::string RunMetricsPath(const std::string& run_dir);
+/// SWEEP_DIR/runs/<run_id>: the folder passed to `rgbdlab run -o`.
 std::string RunDir(const std::string& sweep_dir, const std::string& run_id);
 
 /// Progress of a sweep, reported after each finished run.

@@ -124,7 +124,11 @@ std::optional<std::string> SweepSpec::Validate() const {
         return "SweepSpec::matrix.realtime values must be true or false, got '" + v + "'";
       }
     }
-    if (ClassifyKey(axis.key).second.empty()) {
+    const auto [target, rest] = ClassifyKey(axis.key);
+    if (target == OverrideTarget::kScenario && rest == "seed") {
+      return "SweepSpec::matrix." + axis.key + ": sweep seeds with `seeds: [...]`, not the matrix";
+    }
+    if (rest.empty()) {
       return "SweepSpec::matrix." + axis.key + " names no key after its prefix";
     }
   }

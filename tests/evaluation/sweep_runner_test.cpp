@@ -37,8 +37,8 @@ case $mode in
   slow) sleep 0.4 ;;
   nometrics) exit 0 ;;
 esac
-mkdir -p "$out"
-cat > "$out/metrics.json" <<JSON
+mkdir -p "$out/result"
+cat > "$out/result/metrics.json" <<JSON
 {"ate": {"rmse_m": 0.0$seed, "pairs": 1$seed, "alignment": "se3"},
  "map": {"fscore": null, "precision": 0.5},
  "integrity": 0.25,
@@ -139,7 +139,7 @@ TEST_F(SweepRunnerTest, CrashAndTimeoutBecomeFailedRowsWhileOthersComplete) {
       if (mode == "crash") {
         EXPECT_EQ(message, "exit code 1: rgbdlab run: error: simulated failure");
       } else if (mode == "segv") {
-        EXPECT_THAT(message, HasSubstr("killed by signal 11"));
+        EXPECT_EQ(message, "killed by signal 11 (Segmentation fault)");
       } else if (mode == "nometrics") {
         EXPECT_THAT(message, HasSubstr("exit code 0, but no "));
       }
@@ -165,9 +165,8 @@ TEST_F(SweepRunnerTest, SqliteRowsEqualTheMetricsJsonFiles) {
   const auto table = Table();
   ASSERT_EQ(table.size(), 3u);
   for (const auto& p : ExpandSweep(spec)) {
-    const fs::path metrics =
-        fs::path(RunDir(Options().sweep_dir, p.run_id)) / kRunOutputName / "metrics.json";
-    const auto flat = FlattenMetrics(nlohmann::json::parse(io::ReadTextFile(metrics.string())));
+    const std::string metrics = RunMetricsPath(RunDir(Options().sweep_dir, p.run_id));
+    const auto flat = FlattenMetrics(nlohmann::json::parse(io::ReadTextFile(metrics)));
     ASSERT_EQ(flat.size(), 10u);
     const auto& row = table.at(p.run_id);
     EXPECT_EQ(std::get<std::string>(row.at("status")), "ok");

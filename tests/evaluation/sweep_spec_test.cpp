@@ -151,6 +151,7 @@ TEST(SweepSpec, RejectsInvalid) {
   EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], matrix: {a: 1}}"), HasSubstr("matrix.a"));
   EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], matrix: [a]}"), HasSubstr("matrix"));
   EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], timeout_s: 0}"), HasSubstr("timeout_s"));
+  EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], matrix: {seed: [1]}}"), HasSubstr("seeds"));
   EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], timeout_s: x}"), HasSubstr("timeout_s"));
   EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], seeds: [-1]}"), HasSubstr("seeds"));
   EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], set: [novalue]}"), HasSubstr("novalue"));
