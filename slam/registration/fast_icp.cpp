@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -271,7 +272,12 @@ IcpResult AlignIcpFast(const PointCloud& source,
     Pose delta = Pose::Identity();
     if (point_to_plane) {
       const Matrix6d JTJ = total.JTJ.selfadjointView<Eigen::Upper>();
-      const Vector6d x = JTJ.ldlt().solve(-total.JTr);
+      // minimum-norm step: directions the geometry does not constrain (a single wall, a
+      // corridor's axis) are left alone instead of taking a huge step along them
+      Eigen::CompleteOrthogonalDecomposition<Matrix6d> solver;
+      solver.setThreshold(1e-10);
+      solver.compute(JTJ);
+      const Vector6d x = solver.solve(-total.JTr);
       if (x.allFinite()) {
         delta.linear() = ExpSo3(x.head<3>());
         delta.translation() = x.tail<3>();

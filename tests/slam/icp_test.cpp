@@ -202,6 +202,18 @@ TEST(AlignIcpFast, ProjectiveAssociationAlignsTwoDepthFrames) {
                std::invalid_argument);
 }
 
+TEST(AlignIcpFast, PointToPlaneTakesNoHugeStepOnASinglePlane) {
+  // one wall: only the offset along its normal is observable
+  std::vector<testing::Patch> wall = {{{0, 0, 2}, {1.5, 0, 0}, {0, 1.0, 0}}};
+  const PointCloud target = testing::SamplePatches(wall, 1e4, 0.0, 0.02, 1);
+  const PointCloud source = testing::Transformed(testing::SamplePatches(wall, 1e4, 0.0, 0.02, 2),
+                                                 Pose(Eigen::Translation3d(0.01, 0.0, -0.05)));
+  const IcpResult r = AlignIcpFast(source, target, Pose::Identity());
+  EXPECT_TRUE(r.converged);
+  EXPECT_NEAR(r.T_target_source.translation().z(), 0.05, 1e-3);
+  EXPECT_LT(r.T_target_source.translation().head<2>().norm(), 0.01);
+}
+
 TEST(AlignIcpFast, StopsAtMaxIterationsLikePcl) {
   const Pair pair = MakePair(KnownOffset(0));
   const IcpConfig icp{.max_iterations = 3};
