@@ -283,6 +283,11 @@ def mean_std(values):
     return float(np.mean(v)), (float(np.std(v, ddof=1)) if len(v) > 1 else None)
 
 
+def varies(rows, column):
+    """Whether a metric takes more than one value over the rows."""
+    return len(set(number(r.get(column)) for r in rows if number(r.get(column)) is not None)) > 1
+
+
 def numeric_keys(rows, keys):
     out = []
     for k in keys:
@@ -302,7 +307,7 @@ def findings(rows, ok, keys, num_keys, metrics):
     for r in rows:
         statuses[r.get("status")] = statuses.get(r.get("status"), 0) + 1
     parts = ["%d %s" % (n, s) for s, n in sorted(statuses.items(), key=lambda x: -x[1])]
-    out.append("%d runs: %s." % (len(rows), ", ".join(parts)))
+    out.append("%d run%s: %s." % (len(rows), "" if len(rows) == 1 else "s", ", ".join(parts)))
     bad = [r for r in rows if r.get("status") != "ok"]
     if bad:
         out.append("Not ok: " + "; ".join("%s (%s: %s)" % (r["run_id"], r.get("status"),
@@ -327,24 +332,45 @@ def findings(rows, ok, keys, num_keys, metrics):
         out.append("%s ranges from %s (best, %s) to %s (worst, %s)." % (
             LABELS[c], fmt(best[0]), best[1], fmt(worst[0]), worst[1]))
 
-    # trends with each swept numeric key, over all ok runs (seeds and other keys pooled)
+    # trends with each swept numeric key, within each line of the plots (the other keys, the
+    # scenario and the pipeline held fixed; seeds pooled)
     for k in num_keys:
-        for c in [m for m in PLOTTED if m in metrics][:5]:
-            pts = [(number(r.get(k)), number(r.get(c))) for r in ok]
-            pts = [(x, y) for x, y in pts if x is not None and y is not None]
-            rho = spearman([p[0] for p in pts], [p[1] for p in pts])
-            if rho is None:
+        lines = {}
+        for r in ok:
+            lines.setdefault(group_label(r, [o for o in keys if o != k]), []).append(r)
+        for c in [m for m in PLOTTED if m in metrics and varies(ok, m)][:5]:
+            rhos = {}
+            for label, members in lines.items():
+                pts = [(number(r.get(k)), number(r.get(c))) for r in members]
+                pts = [(x, y) for x, y in pts if x is not None and y is not None]
+                rho = spearman([p[0] for p in pts], [p[1] for p in pts])
+                if rho is not None:
+                    rhos[label] = (rho, pts)
+            if not rhos:
                 continue
-            xs = sorted(set(p[0] for p in pts))
-            lo = np.mean([y for x, y in pts if x == xs[0]])
-            hi = np.mean([y for x, y in pts if x == xs[-1]])
-            if abs(rho) >= 0.5:
-                out.append("%s %s with %s (Spearman rho = %.2f): mean %s at %s = %s, %s at %s." % (
-                    LABELS[c], "rises" if rho > 0 else "falls", k, rho, fmt(lo), k, fmt(xs[0]),
-                    fmt(hi), fmt(xs[-1])))
+            ends = []
+            for label, (rho, pts) in sorted(rhos.items()):
+                xs = sorted(set(p[0] for p in pts))
+                lo = np.mean([y for x, y in pts if x == xs[0]])
+                hi = np.mean([y for x, y in pts if x == xs[-1]])
+                means = [np.mean([y for x, y in pts if x == v]) for v in xs]
+                best = xs[int(np.argmin(means) if LOWER_IS_BETTER[c] else np.argmax(means))]
+                ends.append("%s%s at %s to %s at %s (rho %.2f, best mean at %s)" % (
+                    "" if len(rhos) == 1 else label + ": ", fmt(lo), fmt(xs[0]), fmt(hi),
+                    fmt(xs[-1]), rho, fmt(best)))
+            signs = set(np.sign(rho) if abs(rho) >= 0.5 else 0 for rho, _ in rhos.values())
+            if signs == {1}:
+                verdict = "rises with %s" % k
+            elif signs == {-1}:
+                verdict = "falls with %s" % k
+            elif signs == {0}:
+                verdict = "shows no monotonic trend with %s" % k
             else:
-                out.append("%s shows no clear trend with %s (Spearman rho = %.2f)." % (
-                    LABELS[c], k, rho))
+                verdict = "moves differently with %s in different lines" % k
+            if len(rhos) > 1 and len(signs) == 1 and 0 not in signs:
+                verdict += " in every line"
+            out.append("%s %s (Spearman rank correlation over runs): %s." % (
+                LABELS[c], verdict, "; ".join(ends)))
 
     # pipelines side by side
     pipelines = sorted(set(r.get("pipeline") for r in ok if r.get("pipeline")))
@@ -352,14 +378,22 @@ def findings(rows, ok, keys, num_keys, metrics):
         for c in [m for m in ("ate_rmse_m", "map_fscore", "timing_frame_ms_mean") if m in metrics]:
             means = []
             for p in pipelines:
-                m, _ = mean_std([number(r.get(c)) for r in ok if r.get("pipeline") == p])
+                m, sd = mean_std([number(r.get(c)) for r in ok if r.get("pipeline") == p])
                 if m is not None:
-                    means.append((m, short(p)))
+                    means.append((m, short(p), sd))
             if len(means) < 2:
                 continue
-            means.sort(reverse=not LOWER_IS_BETTER[c])
-            out.append("By pipeline, mean %s: %s; %s is best." % (
-                LABELS[c], ", ".join("%s %s" % (n, fmt(m)) for m, n in means), means[0][1]))
+            means.sort(key=lambda x: x[0], reverse=not LOWER_IS_BETTER[c])
+            sentence = "By pipeline, mean %s: %s; %s is best" % (
+                LABELS[c], ", ".join("%s %s" % (n, fmt(m)) for m, n, _ in means), means[0][1])
+            # an ordering inside the seed-to-seed spread is not a result
+            (m0, n0, s0), (m1, n1, s1) = means[0], means[1]
+            spread = max(x for x in (s0, s1, 0.0) if x is not None)
+            if spread > 0 and abs(m0 - m1) < spread:
+                sentence += (", but its lead over %s (%s) is smaller than the spread of their runs "
+                             "(std up to %s), so the ordering is not established" % (
+                                 n1, fmt(abs(m0 - m1)), fmt(spread)))
+            out.append(sentence + ".")
 
     # seeds: how much of the spread is chance
     groups = groups_over_seeds(ok, keys)
@@ -428,15 +462,23 @@ def metrics_tables(rep, rows, keys, metrics):
 
 
 def parameter_plots(rep, ok, keys, num_keys, metrics):
-    shown = [m for m in PLOTTED if m in metrics]
+    shown = [m for m in PLOTTED if m in metrics and varies(ok, m)]
+    if not shown:
+        rep.add("Every headline metric has the same value in every run: nothing to plot.")
+        rep.add()
+        return
+    cols = min(len(shown), 4)
+    nrows = (len(shown) + cols - 1) // cols
     for k in num_keys:
         others = [o for o in keys if o != k]
-        fig, axes = plt.subplots(1, len(shown), figsize=(3.6 * len(shown), 3.2), squeeze=False)
+        fig, axes = plt.subplots(nrows, cols, figsize=(3.8 * cols, 3.2 * nrows), squeeze=False)
+        for ax in axes.flat[len(shown):]:
+            ax.axis("off")
         lines = {}
         for r in ok:
             label = group_label(r, others)
             lines.setdefault(label, []).append(r)
-        for ax, c in zip(axes[0], shown):
+        for ax, c in zip(axes.flat, shown):
             for label, members in sorted(lines.items()):
                 xs = sorted(set(number(r.get(k)) for r in members))
                 means, stds = [], []

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <thread>
 
@@ -15,6 +16,7 @@
 namespace rgbdlab::eval {
 namespace {
 
+namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 struct Running {
@@ -31,6 +33,8 @@ double Seconds(Clock::duration d) {
 }
 
 void WriteHeader(const ProcessJob& job) {
+  std::error_code ec;
+  fs::create_directories(fs::path(job.log_path).parent_path(), ec);
   std::FILE* f = std::fopen(job.log_path.c_str(), "w");
   if (f == nullptr) {
     throw std::runtime_error(job.log_path + ": cannot create log file: " + std::strerror(errno));

@@ -160,11 +160,11 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
       ++summary.skipped;
       continue;
     }
-    // a run folder without a row is what an interrupted run left: start it afresh
+    // a run folder without a row is what an interrupted run left: start it afresh (the backend
+    // creates the folder when the run starts)
     const fs::path run_dir = RunDir(options.sweep_dir, points[i].run_id);
     fs::remove_all(run_dir, ec);
-    fs::create_directories(run_dir, ec);
-    if (ec) throw std::runtime_error(run_dir.string() + ": cannot create folder: " + ec.message());
+    if (ec) throw std::runtime_error(run_dir.string() + ": cannot remove: " + ec.message());
     ProcessJob job;
     job.argv = argvs[i];
     job.log_path = (run_dir / "log.txt").string();

@@ -41,9 +41,10 @@ std::vector<std::string> ReadPaths(const YAML::Node& node,
   std::vector<std::string> paths;
   auto add = [&](const YAML::Node& item) {
     if (!item.IsScalar() || item.Scalar().empty()) Fail(where, key, "expected a path");
+    // absolute, so that the run commands work from any folder and read well in logs
     const fs::path p = item.Scalar();
-    paths.push_back(p.is_absolute() || base_dir.empty() ? p.string()
-                                                        : (fs::path(base_dir) / p).string());
+    const fs::path resolved = p.is_absolute() || base_dir.empty() ? p : fs::path(base_dir) / p;
+    paths.push_back(fs::absolute(resolved).lexically_normal().string());
   };
   if (node.IsScalar()) {
     add(node);

@@ -30,8 +30,8 @@ struct MatrixAxis {
   std::vector<std::string> values;  ///< In file order. @pre non-empty.
 };
 
-/// The parsed sweep file. Paths are absolute or relative to the current directory (the loader
-/// resolves them against the sweep file's folder).
+/// The parsed sweep file. Scenario and pipeline paths are absolute (the loader resolves relative
+/// ones against the sweep file's folder).
 struct SweepSpec {
   std::string name;                    ///< Study name; default: the file's stem.
   std::string source_path;             ///< The sweep file it was read from ("" if from text).

@@ -92,7 +92,7 @@ matrix:
 set: [sensor.acquisition_hz=2, pipeline.voxel_m=0.05]
 )",
                                         "study.yaml",
-                                        "");
+                                        "/base");
   const auto points = ExpandSweep(spec);
   ASSERT_EQ(points.size(), 1u);
   const SweepPoint& p = points[0];
@@ -105,9 +105,9 @@ set: [sensor.acquisition_hz=2, pipeline.voxel_m=0.05]
   EXPECT_THAT(RunCommandLine(p, "/bin/rgbdlab", "/out/run"),
               ElementsAre("/bin/rgbdlab",
                           "run",
-                          "s.yaml",
+                          "/base/s.yaml",
                           "-c",
-                          "p.yaml",
+                          "/base/p.yaml",
                           "-o",
                           "/out/run",
                           "--realtime",
@@ -168,8 +168,9 @@ TEST(SweepSpec, LoadResolvesPathsAgainstTheSweepFile) {
   const SweepSpec spec = LoadSweepSpec(file.string());
   EXPECT_EQ(spec.name, "my_study");
   EXPECT_EQ(spec.source_path, file.string());
-  EXPECT_THAT(spec.scenarios, ElementsAre((dir / "../s.yaml").string(), "/abs/s.yaml"));
-  EXPECT_THAT(spec.pipelines, ElementsAre((dir / "p.yaml").string()));
+  EXPECT_THAT(spec.scenarios,
+              ElementsAre(fs::absolute(dir.parent_path() / "s.yaml").string(), "/abs/s.yaml"));
+  EXPECT_THAT(spec.pipelines, ElementsAre(fs::absolute(dir / "p.yaml").string()));
   EXPECT_THROW(LoadSweepSpec((dir / "missing.yaml").string()), std::exception);
 }
 
