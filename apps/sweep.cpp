@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -114,19 +115,24 @@ int SweepMain(const CommandArgs& argv) {
   options.resume = args->Has("--resume");
   options.retry_failed = args->Has("--retry-failed");
   options.stop_requested = &g_stop;
-  Progress progress("sweep " + spec.name + ": runs", 0);
-  options.on_progress = [&progress](const eval::SweepProgress& p) {
+  std::optional<Progress> progress;  // made at the first finished run, which knows the total
+  options.on_progress = [&](const eval::SweepProgress& p) {
+    if (!progress) progress.emplace("sweep " + spec.name + ": runs", p.total);
     if (p.last_status != eval::kStatusOk) {
-      std::fprintf(stderr, "\nsweep: %s: %s\n", p.last_run_id.c_str(), p.last_status.c_str());
+      std::fprintf(stderr,
+                   "sweep: %s: %s: %s\n",
+                   p.last_run_id.c_str(),
+                   p.last_status.c_str(),
+                   p.last_message.c_str());
     }
-    progress.Update(p.done);
+    progress->Update(p.done);
   };
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const eval::SweepSummary summary = eval::RunSweep(spec, options);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  progress.Finish();
+  if (progress) progress->Finish();
 
   std::printf("sweep %s: %d runs: %d ok, %d failed, %d timed out, %d already done; %.1f s; %s\n",
               spec.name.c_str(),

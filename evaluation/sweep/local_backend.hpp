@@ -15,7 +15,7 @@ namespace rgbdlab::eval {
 /// One process to run.
 struct ProcessJob {
   std::vector<std::string> argv;  ///< argv[0] is the program (searched in PATH if it has no '/').
-  std::string log_path;  ///< stdout and stderr go here (truncated first; its folder is created).
+  std::string log_path;    ///< stdout and stderr go here (truncated first; its folder is created).
   std::string log_header;  ///< Written to the log before the process starts ("" = none).
   double timeout_s = 0.0;  ///< Wall-clock limit [s]; <= 0 = none.
 };

@@ -232,6 +232,7 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     if (record.status != kStatusOk) ++progress.failed;
     progress.last_run_id = record.run_id;
     progress.last_status = record.status;
+    progress.last_message = record.message;
     if (options.on_progress) options.on_progress(progress);
   });
   summary.interrupted = !finished;

@@ -36,6 +36,7 @@ struct SweepProgress {
   int failed = 0;  ///< Of `done`, those that failed or timed out.
   std::string last_run_id;
   std::string last_status;
+  std::string last_message;  ///< Why the last run failed ("" when ok).
 };
 
 /// Options of RunSweep().
