@@ -28,8 +28,9 @@ namespace {
 constexpr int kTileW = 8;
 constexpr int kTileH = 2;
 constexpr int kPacket = kTileW * kTileH;
-// a shadow ray stops this fraction of its length short of the surface it tests
-constexpr float kShadowRayEndFraction = 1e-3f;
+// a surface point is shadowed when an occluder's projector column is this far left of its own
+// [px]: rounding of the hit depths must not shadow a surface lit at a steep angle
+constexpr float kShadowTolerancePx = 1e-2f;
 // image rows per parallel task
 constexpr int kRowsPerTask = 8;
 // random streams of a frame, mixed with the seed
@@ -58,6 +59,7 @@ struct Workspace {
   std::vector<float> z_rgb;             // depth along each rgb ray (unregistered scratch)
   std::vector<std::uint16_t> ids_rgb;
   std::vector<std::uint32_t> zbuffer;  // registration, float bits
+  std::vector<float> depth_of_raw;     // reported depth of each raw disparity [m]
 
   void Resize(size_t n_ir, size_t n_rgb) {
     for (auto* v : {&z_ir, &cos_ir, &inv, &inv_edges, &row_min, &row_max, &depth_ir}) {
@@ -102,16 +104,23 @@ struct RayCamera {
   Eigen::Vector3f origin;
   Eigen::Matrix3f R;
   CameraIntrinsics K;
+  float cx, cy, inv_fx, inv_fy;
 
   Eigen::Vector3f Direction(int u, int v) const {
-    const Eigen::Vector3f d_camera(
-        static_cast<float>((u - K.cx) / K.fx), static_cast<float>((v - K.cy) / K.fy), 1.0f);
-    return R * d_camera;
+    const float x = (static_cast<float>(u) - cx) * inv_fx;
+    const float y = (static_cast<float>(v) - cy) * inv_fy;
+    return R.col(2) + x * R.col(0) + y * R.col(1);
   }
 };
 
 RayCamera MakeRayCamera(const Pose& T_world_camera, const CameraIntrinsics& K) {
-  return {T_world_camera.translation().cast<float>(), T_world_camera.linear().cast<float>(), K};
+  return {T_world_camera.translation().cast<float>(),
+          T_world_camera.linear().cast<float>(),
+          K,
+          static_cast<float>(K.cx),
+          static_cast<float>(K.cy),
+          static_cast<float>(1.0 / K.fx),
+          static_cast<float>(1.0 / K.fy)};
 }
 
 // runs body(row_begin, row_end) over [0, rows) on the arena's threads
@@ -122,6 +131,24 @@ void ParallelRows(tbb::task_arena& arena, int rows, int grain, const Body& body)
                       [&](const tbb::blocked_range<int>& r) { body(r.begin(), r.end()); });
   });
 }
+
+// the random numbers of one image row: splitmix64 from DeriveSeed(stream seed, row), so rows draw
+// the same numbers whichever thread runs them; seeding is free, unlike mt19937_64's 312 words
+class RowRng {
+ public:
+  explicit RowRng(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t Bits() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  /// Uniform in [0, 1) with 53 random bits.
+  double Uniform() { return static_cast<double>(Bits() >> 11) * 0x1.0p-53; }
+
+ private:
+  std::uint64_t state_;
+};
 
 // standard normal draws by inverse-CDF lookup: a uniform 32-bit draw picks a point of the
 // normal's quantile function, tabulated at 4096 probabilities and linearly interpolated. Five
@@ -168,7 +195,7 @@ class NormalQuantiles {
   double x_[kN + 1];
 };
 
-// two standard normal draws per 64-bit word of an Rng
+// two standard normal draws per 64-bit word of a RowRng
 class NormalDraws {
  public:
   explicit NormalDraws(std::uint64_t seed) : rng_(seed), table_(NormalQuantiles::Get()) {}
@@ -184,7 +211,7 @@ class NormalDraws {
   }
 
  private:
-  Rng rng_;
+  RowRng rng_;
   const NormalQuantiles& table_;
   std::uint64_t spare_bits_ = 0;
   bool has_spare_ = false;
@@ -193,7 +220,7 @@ class NormalDraws {
 // three approximately normal draws from one 64-bit word, each the sum of three 7-bit uniforms
 // (Irwin-Hall, n = 3) scaled to unit variance: for the RGB sensor's noise, where a Box-Muller
 // draw per channel would cost more than the ray casting
-void ApproxGaussian3(Rng& rng, float out[3]) {
+void ApproxGaussian3(RowRng& rng, float out[3]) {
   const std::uint64_t bits = rng.Bits();
   for (int c = 0; c < 3; ++c) {
     const std::uint64_t b = bits >> (21 * c);
@@ -227,16 +254,32 @@ void FillPacket(const RayCamera& camera, int u0, int v0, RTCRayHit16* rh, int* v
   }
 }
 
-// step 1: ir rays and shadow rays from the projector to each hit; the pixels with a return are
-// those hit, lit by the projector, not too grazing and in range
+// the projector's shadow in image space. The projector sits at +b along x of the ir camera with
+// parallel optical axes, so the pair is rectified: the projector ray to the surface point of pixel
+// (u, v) lies in image row v, at projector column u_p = u - f b / Z. A point is in shadow iff a
+// pixel right of it (u_j > u) has u_p,j <= u_p: an occluder on its projector ray, nearer the
+// projector. One right-to-left scan per row with the running minimum of u_p; the shadow behind a
+// step from Z_fg to Z_bg is then f b (1/Z_fg - 1/Z_bg) px wide. Assumption: only surfaces the ir
+// camera sees cast shadows (an occluder outside its view, or hidden from it, is ignored).
+void ShadowRow(float fb_px_m, const float* z, float* inv, int width) {
+  float min_projector_col = std::numeric_limits<float>::infinity();
+  for (int u = width - 1; u >= 0; --u) {
+    if (z[u] == 0.0f) continue;  // nothing hit: no surface, no occluder
+    const float projector_col = static_cast<float>(u) - fb_px_m / z[u];
+    if (min_projector_col <= projector_col - kShadowTolerancePx) inv[u] = 0.0f;
+    min_projector_col = std::min(min_projector_col, projector_col);
+  }
+}
+
+// step 1: ir rays; the pixels with a return are those hit, not too grazing, in range and lit by
+// the projector
 void CastIrRays(const KinectConfig& config,
                 const WorldSnapshot& world,
                 const Pose& T_world_ir,
                 tbb::task_arena& arena,
                 Workspace* ws) {
   const RayCamera ir = MakeRayCamera(T_world_ir, config.ir_intrinsics);
-  const Eigen::Vector3f projector =
-      (T_world_ir * Eigen::Vector3d(config.projector_baseline_m, 0.0, 0.0)).cast<float>();
+  const float fb_px_m = static_cast<float>(ir.K.fx * config.projector_baseline_m);
   const float cos_max =
       static_cast<float>(std::cos(config.max_incidence_deg * std::numbers::pi / 180.0));
   const float min_z = static_cast<float>(config.min_depth_m);
@@ -257,28 +300,10 @@ void CastIrRays(const KinectConfig& config,
         FillPacket(ir, u0, v0, &rh, valid);
         rtcIntersect16(valid, scene, &context, &rh);
 
-        // hits: depth, incidence, id; the candidates for a return get a shadow ray
-        RTCRay8 shadow[2];  // two 8-wide packets: rtcOccluded16 hangs on instanced scenes here
-        alignas(32) int lit[2][8];
-        size_t index[kPacket];
+        // hits: depth, incidence, id, and 1/Z of the candidates for a return
         for (int k = 0; k < kPacket; ++k) {
-          // inactive lanes get a finite, empty ray too: Embree's packet code reads every lane
-          lit[k / 8][k % 8] = 0;
-          shadow[k / 8].org_x[k % 8] = projector.x();
-          shadow[k / 8].org_y[k % 8] = projector.y();
-          shadow[k / 8].org_z[k % 8] = projector.z();
-          shadow[k / 8].dir_x[k % 8] = 0.0f;
-          shadow[k / 8].dir_y[k % 8] = 0.0f;
-          shadow[k / 8].dir_z[k % 8] = 1.0f;
-          shadow[k / 8].tnear[k % 8] = 0.0f;
-          shadow[k / 8].tfar[k % 8] = 0.0f;
-          shadow[k / 8].time[k % 8] = 0.0f;
-          shadow[k / 8].mask[k % 8] = static_cast<unsigned>(-1);
-          shadow[k / 8].id[k % 8] = static_cast<unsigned>(k);
-          shadow[k / 8].flags[k % 8] = 0;
           if (valid[k] == 0) continue;
           const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-          index[k] = i;
           ws->z_ir[i] = 0.0f;
           ws->cos_ir[i] = 0.0f;
           ws->ids_ir[i] = 0;
@@ -295,20 +320,14 @@ void CastIrRays(const KinectConfig& config,
           ws->ids_ir[i] = objects[object].id;
           if (z < min_z || z > max_z || cos_incidence < cos_max) continue;
           ws->inv[i] = 1.0f / z;
-          const Eigen::Vector3f to_hit = ir.origin + z * d - projector;
-          shadow[k / 8].dir_x[k % 8] = to_hit.x();
-          shadow[k / 8].dir_y[k % 8] = to_hit.y();
-          shadow[k / 8].dir_z[k % 8] = to_hit.z();
-          shadow[k / 8].tfar[k % 8] = 1.0f - kShadowRayEndFraction;
-          lit[k / 8][k % 8] = -1;
         }
-        if (!config.projector_shadow) continue;
-        rtcOccluded8(lit[0], scene, &context, &shadow[0]);
-        rtcOccluded8(lit[1], scene, &context, &shadow[1]);
-        for (int k = 0; k < kPacket; ++k) {
-          // Embree sets tfar to -inf for occluded rays: the projector does not see the point
-          if (lit[k / 8][k % 8] != 0 && shadow[k / 8].tfar[k % 8] < 0.0f) ws->inv[index[k]] = 0.0f;
-        }
+      }
+
+      // the projector's shadow, once the tile row's image rows are complete
+      if (!config.projector_shadow) continue;
+      for (int v = v0; v < std::min(v0 + kTileH, H); ++v) {
+        const size_t row = static_cast<size_t>(v) * W;
+        ShadowRow(fb_px_m, &ws->z_ir[row], &ws->inv[row], W);
       }
     }
   });
@@ -388,7 +407,7 @@ void ApplyEdgeEffects(const KinectConfig& config,
   const std::vector<float>& inv = ws->inv;
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
-      std::optional<Rng> rng;  // made on the row's first edge pixel
+      RowRng rng(DeriveSeed(edge_seed, static_cast<std::uint64_t>(v)));
       const int y0 = std::max(0, v - r);
       const int y1 = std::min(H - 1, v + r);
       for (int u = 0; u < W; ++u) {
@@ -417,13 +436,24 @@ void ApplyEdgeEffects(const KinectConfig& config,
           continue;
         }
         if (support >= e.mixed_support) continue;
-        if (!rng) rng.emplace(DeriveSeed(edge_seed, static_cast<std::uint64_t>(v)));
-        if (rng->Uniform() < e.mixed_probability) {
+        if (rng.Uniform() < e.mixed_probability) {
           ws->inv_edges[i] = sum / static_cast<float>(returns);  // a mixed pixel
         }
       }
     }
   });
+}
+
+// the depth [m] the device reports for each raw disparity, 0 off the grid or out of range
+const std::vector<float>& DepthOfRawTable(const KinectConfig& config, Workspace* ws) {
+  const KinectQuantisationConfig& q = config.quantisation;
+  ws->depth_of_raw.resize(static_cast<size_t>(q.raw_invalid));
+  for (int raw = 0; raw < q.raw_invalid; ++raw) {
+    const double z = DepthOfRawDisparity(q, raw);
+    const bool in_range = z >= config.min_depth_m && z <= config.max_depth_m;
+    ws->depth_of_raw[raw] = in_range ? static_cast<float>(z) : 0.0f;
+  }
+  return ws->depth_of_raw;
 }
 
 // step 2c: lateral noise near edges, axial noise in 1/Z, quantisation; depth [m] in the ir camera
@@ -446,6 +476,7 @@ void FormDepth(const KinectConfig& config,
   const auto angle = [](float cos_incidence) {
     return std::acos(static_cast<double>(std::min(1.0f, cos_incidence)));
   };
+  const std::vector<float>& depth_of_raw = DepthOfRawTable(config, ws);
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       NormalDraws gaussian(DeriveSeed(depth_seed, static_cast<std::uint64_t>(v)));
@@ -466,15 +497,19 @@ void FormDepth(const KinectConfig& config,
         if (d == 0.0) continue;
         // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share
         if (noise.axial) {
-          const double z = 1.0 / d;
           const float c = ws->cos_ir[i];
-          const double theta = c < cos_theta0 ? angle(c) : 0.0;
-          const double sigma_d = AxialSigmaM(noise, z, theta) * d * d;  // sigma_z / z^2
+          const double sigma_d = c < cos_theta0 ? AxialSigmaM(noise, 1.0 / d, angle(c)) * d * d
+                                                : AxialInverseDepthSigma(noise, d);
           const double var = sigma_d * sigma_d - quantisation_var;
           if (var > 0.0) d += std::sqrt(var) * gaussian();
         }
-        // 11-bit raw disparity and whole millimetres
-        const double z = q.enabled ? QuantiseInverseDepth(q, d) : (d > 0.0 ? 1.0 / d : 0.0);
+        // 11-bit raw disparity and whole millimetres, by table
+        if (q.enabled) {
+          const long raw = RawDisparity(q, d);
+          if (raw >= 0 && raw < q.raw_invalid) ws->depth_ir[own] = depth_of_raw[raw];
+          continue;
+        }
+        const double z = d > 0.0 ? 1.0 / d : 0.0;
         if (z < config.min_depth_m || z > config.max_depth_m) continue;
         ws->depth_ir[own] = static_cast<float>(z);
       }
@@ -511,10 +546,9 @@ void CastRgbRays(const KinectConfig& config,
     for (int tv = begin; tv < end; ++tv) {
       const int v0 = tv * kTileH;
       // sensor noise: one generator per image row, drawn left to right
-      std::optional<Rng> rngs[kTileH];
-      for (int r = 0; r < kTileH && rgb_sigma > 0.0f; ++r) {
-        rngs[r].emplace(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0 + r)));
-      }
+      static_assert(kTileH == 2);
+      RowRng rngs[kTileH] = {RowRng(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0))),
+                             RowRng(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0 + 1)))};
       for (int u0 = 0; u0 < W; u0 += kTileW) {
         RTCRayHit16 rh;
         alignas(64) int valid[kPacket];
@@ -543,7 +577,7 @@ void CastRgbRays(const KinectConfig& config,
           }
           if (rgb_sigma > 0.0f) {
             float n[3];
-            ApproxGaussian3(*rngs[k / kTileW], n);
+            ApproxGaussian3(rngs[k / kTileW], n);
             colour += rgb_sigma * Eigen::Vector3f(n[0], n[1], n[2]);
           }
           for (int c = 0; c < 3; ++c) rgb->rgb[3 * i + c] = ToByte(colour[c]);

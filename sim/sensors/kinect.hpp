@@ -5,9 +5,9 @@
 /// light, depth-to-RGB registration, and per-pixel truth.
 ///
 /// A capture, in order (KinectSensor::Capture):
-///  1. IR rays (Embree 16-ray packets over 8x2 pixel tiles): depth, incidence angle, object id; a
-///  shadow
-///     ray from the projector (+x, `projector_baseline_m`) to every hit.
+///  1. IR rays (Embree 16-ray packets over 8x2 pixel tiles): depth, incidence angle, object id;
+///     the projector's (+x, `projector_baseline_m`) shadow found in image space, one scan per row
+///     (the pair is rectified; only surfaces the IR camera sees cast shadows).
 ///  2. Depth formation in the IR camera: range and grazing-angle dropout, correlation-window edge
 ///     effects, lateral noise (the pixel reports a neighbour's disparity), axial noise in 1/Z,
 ///     quantisation to 11-bit raw disparity and whole millimetres.
@@ -15,8 +15,8 @@
 ///     noise-free depth and object ids of the RGB camera.
 ///  4. Registration: measured IR depth re-projected into the RGB camera, nearest surface wins.
 ///
-/// Determinism: every random number comes from an `Rng` seeded by DeriveSeed of (seed, stream,
-/// frame_index) and the image row, so the bytes do not depend on the thread count.
+/// Determinism: every random number comes from a per-row generator seeded by DeriveSeed of (seed,
+/// stream, frame_index) and the image row, so the bytes do not depend on the thread count.
 
 #include <cstdint>
 #include <memory>

@@ -24,6 +24,14 @@ inline double AxialSigmaM(const KinectNoiseConfig& noise, double z_m, double the
   return sigma;
 }
 
+/// The axial noise in 1/Z [1/m] below theta_0, without a division: sigma_z(z, 0) / z^2 written in
+/// d = 1/Z, a d^2 + b (1 - z0 d)^2. `inv_depth_per_m` > 0.
+inline double AxialInverseDepthSigma(const KinectNoiseConfig& noise, double inv_depth_per_m) {
+  const double d = inv_depth_per_m;
+  const double e = 1.0 - noise.axial_z0_m * d;
+  return noise.axial_a_m * d * d + noise.axial_b_per_m * e * e;
+}
+
 /// Lateral noise [px] ([Nguyen] eq. (3)): sigma_L = a + b theta / (pi/2 - theta).
 inline double LateralSigmaPx(const KinectNoiseConfig& noise, double theta_rad) {
   return noise.lateral_a_px + noise.lateral_b_px * theta_rad / (std::numbers::pi / 2.0 - theta_rad);
@@ -43,16 +51,22 @@ inline long RawDisparity(const KinectQuantisationConfig& q, double inv_depth_per
   return static_cast<long>(raw < 0.0 ? raw - 0.5 : raw + 0.5);
 }
 
-/// Snaps an inverse depth [1/m] to the raw 11-bit disparity grid and returns the depth [m] the
-/// device reports (whole millimetres when `round_to_mm`), or 0 when the raw value is off the grid.
-inline double QuantiseInverseDepth(const KinectQuantisationConfig& q, double inv_depth_per_m) {
-  const long raw = RawDisparity(q, inv_depth_per_m);
-  if (raw < 0 || raw >= q.raw_invalid) return 0.0;
+/// The depth [m] the device reports for a raw disparity in [0, raw_invalid) (whole millimetres
+/// when `round_to_mm`), or 0 when its inverse depth is not positive.
+inline double DepthOfRawDisparity(const KinectQuantisationConfig& q, long raw) {
   const double inv = q.offset_inv_m - static_cast<double>(raw) * q.step_inv_m;
   if (!(inv > 0.0)) return 0.0;
   const double z_m = 1.0 / inv;
   // whole millimetres, half up (z > 0)
   return q.round_to_mm ? static_cast<double>(static_cast<long>(z_m * 1000.0 + 0.5)) * 1e-3 : z_m;
+}
+
+/// Snaps an inverse depth [1/m] to the raw 11-bit disparity grid and returns the depth [m] the
+/// device reports (whole millimetres when `round_to_mm`), or 0 when the raw value is off the grid.
+inline double QuantiseInverseDepth(const KinectQuantisationConfig& q, double inv_depth_per_m) {
+  const long raw = RawDisparity(q, inv_depth_per_m);
+  if (raw < 0 || raw >= q.raw_invalid) return 0.0;
+  return DepthOfRawDisparity(q, raw);
 }
 
 }  // namespace rgbdlab::sim

@@ -2,7 +2,9 @@
 //
 // BM_EmbreeBareRays is the limit: one primary ray per pixel in 8x2 packets (16 rays), rows in
 // parallel, no other work. BM_KinectFrame is the whole default frame (shadow rays, noise, edges,
-// RGB rays, registration, truth). Goal: >= 60 frames/s on 2 cores and >= 0.3 x BM_EmbreeBareRays.
+// RGB rays, registration, truth). Both report items/s = frames/s; the
+// MeasureProcessCPUTime variants divide by process CPU time instead of wall time. Goal: >= 60
+// frames/s on 2 cores and >= 0.3 x BM_EmbreeBareRays.
 //
 // Run from the repository root (scenes/corridor.yaml); without it a C++ corridor stands in.
 
@@ -98,7 +100,9 @@ void BM_EmbreeBareRays(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
+// frames/s in wall time, and frames per process-CPU second (steady on a loaded machine)
 BENCHMARK(BM_EmbreeBareRays)->ArgName("threads")->Arg(0)->Arg(1)->UseRealTime();
+BENCHMARK(BM_EmbreeBareRays)->ArgName("threads")->Arg(0)->Arg(1)->MeasureProcessCPUTime();
 
 void BM_KinectFrame(benchmark::State& state) {
   const WorldModel& world = Corridor();
@@ -112,6 +116,7 @@ void BM_KinectFrame(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_KinectFrame)->ArgName("threads")->Arg(0)->Arg(1)->UseRealTime();
+BENCHMARK(BM_KinectFrame)->ArgName("threads")->Arg(0)->Arg(1)->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace rgbdlab::sim

@@ -38,6 +38,23 @@ TEST(InverseDepthSigma, IsSigmaZOverZSquared) {
   EXPECT_DOUBLE_EQ(InverseDepthSigma(0.004, 2.0), 0.001);
 }
 
+TEST(AxialInverseDepthSigma, IsTheFrontalAxialSigmaOverZSquared) {
+  const KinectNoiseConfig noise;
+  for (const double z : {0.5, 1.0, 2.5, 7.0}) {
+    EXPECT_NEAR(AxialInverseDepthSigma(noise, 1.0 / z),
+                InverseDepthSigma(AxialSigmaM(noise, z, 0.0), z),
+                1e-15);
+  }
+}
+
+TEST(DepthOfRawDisparity, IsWhatQuantisationReportsOnTheGrid) {
+  const KinectQuantisationConfig q;
+  for (const long raw : {0L, 100L, 700L, 1000L}) {
+    const double inv = q.offset_inv_m - static_cast<double>(raw) * q.step_inv_m;
+    EXPECT_EQ(DepthOfRawDisparity(q, raw), QuantiseInverseDepth(q, inv)) << raw;
+  }
+}
+
 TEST(QuantiseInverseDepth, ReportsWholeMillimetresOnTheRawGrid) {
   const KinectQuantisationConfig q;
   const double z = QuantiseInverseDepth(q, 1.0 / 2.0);
