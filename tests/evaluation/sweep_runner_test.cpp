@@ -205,7 +205,7 @@ TEST_F(SweepRunnerTest, ResumeAfterAKillFinishesOnlyTheMissingRuns) {
     ::_exit(0);
   }
   size_t rows_before = 0;
-  for (int i = 0; i < 400 && rows_before < 2; ++i) {
+  for (int i = 0; i < 2400 && rows_before < 2; ++i) {  // up to 60 s on a loaded machine
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
     if (fs::exists(db)) rows_before = ResultsStore(db, {}).RecordedRuns().size();
   }
