@@ -7,9 +7,13 @@ add_executable(rgbdlab
   ate.cpp
   rpe.cpp
   slam.cpp
+  dataset_export.cpp
+  result_folder.cpp
+  evaluate.cpp
+  run.cpp
 )
 target_link_libraries(rgbdlab PRIVATE
-  rgbdlab::core rgbdlab::sim rgbdlab::evaluation_metrics rgbdlab::slam_pipeline opencv_imgproc opencv_imgcodecs)
+  rgbdlab::core rgbdlab::sim rgbdlab::evaluation_metrics rgbdlab::slam_pipeline rgbdlab::evaluation_evaluate opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(rgbdlab PRIVATE RGBDLAB_VERSION="${PROJECT_VERSION}")
 rgbdlab_target_defaults(rgbdlab)
 # the sweep and report subcommands; report finds reports/make_report.py in this source tree

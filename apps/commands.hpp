@@ -14,6 +14,8 @@ int SimulateMain(const CommandArgs& args);
 int AteMain(const CommandArgs& args);
 int RpeMain(const CommandArgs& args);
 int SlamMain(const CommandArgs& args);
+int EvaluateMain(const CommandArgs& args);
+int RunMain(const CommandArgs& args);
 int SweepMain(const CommandArgs& args);
 int ReportMain(const CommandArgs& args);
 

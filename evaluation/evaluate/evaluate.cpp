@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -25,6 +26,8 @@ namespace fs = std::filesystem;
 // an estimate whose first pose is this close to the truth's is taken to be in the world frame
 constexpr double kWorldFrameMaxOffsetM = 0.5;
 constexpr double kWorldFrameMaxAngleDeg = 30.0;
+// length of the pose axes whose tips the map alignment fits, with the origins [m]
+constexpr double kAxisLeverM = 1.0;
 
 std::string PathIn(const std::string& folder, const std::string& name) {
   return (fs::path(folder) / name).string();
@@ -201,6 +204,45 @@ std::optional<std::string> EvaluateConfig::Validate() const {
   return std::nullopt;
 }
 
+MapAlignment FitMapAlignment(const Trajectory& truth,
+                             const Trajectory& estimate,
+                             const AteConfig& ate_config,
+                             const AteResult& ate) {
+  MapAlignment out;
+  const std::vector<PosePair> pairs = AssociateTum(truth, estimate, ate_config);
+  if (pairs.empty()) {
+    out.message = "no estimate pose lies within max_difference_s of a truth pose";
+    return out;
+  }
+  if (ate_config.alignment == "none") return out;
+  if (ate_config.alignment == "sim3") {
+    if (!ate.ok()) {
+      out.message = "sim3 needs the ATE's scale: " + ate.message;
+      return out;
+    }
+    out.scale = ate.scale;
+  }
+
+  // each pose gives its origin and the tips of its axes, so orientation counts as position does
+  const Eigen::Index n = static_cast<Eigen::Index>(pairs.size());
+  Eigen::Matrix3Xd p_map(3, 4 * n);
+  Eigen::Matrix3Xd p_world(3, 4 * n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Pose& T_map_camera = estimate.T_parent_body[pairs[static_cast<size_t>(k)].est];
+    const Pose& T_world_camera = truth.T_parent_body[pairs[static_cast<size_t>(k)].gt];
+    const Eigen::Vector3d origin_map = out.scale * T_map_camera.translation();
+    p_map.col(4 * k) = origin_map;
+    p_world.col(4 * k) = T_world_camera.translation();
+    for (int a = 0; a < 3; ++a) {
+      p_map.col(4 * k + 1 + a) = origin_map + kAxisLeverM * T_map_camera.linear().col(a);
+      p_world.col(4 * k + 1 + a) =
+          T_world_camera.translation() + kAxisLeverM * T_world_camera.linear().col(a);
+    }
+  }
+  out.T_world_map.matrix() = Eigen::umeyama(p_map, p_world, false);
+  return out;
+}
+
 std::string ResolveMapFrame(const std::string& map_frame,
                             const Trajectory& truth,
                             const Trajectory& estimate) {
@@ -319,16 +361,20 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
       SelectTruthViews(dataset_dir, truth, config.max_truth_frames);
 
   // the map in the world frame
-  if (evaluation.map_frame == "map" && !evaluation.ate.ok()) {
-    evaluation.map_message =
-        "the map is in the map frame and the ATE alignment failed: " + evaluation.ate.message;
-    return evaluation;
+  Pose T_world_map = Pose::Identity();
+  double scale = 1.0;
+  if (evaluation.map_frame == "map") {
+    const MapAlignment alignment = FitMapAlignment(truth, estimate, config.ate, evaluation.ate);
+    if (!alignment.ok()) {
+      evaluation.map_message =
+          "the map is in the map frame and cannot be aligned: " + alignment.message;
+      return evaluation;
+    }
+    T_world_map = alignment.T_world_map;
+    scale = alignment.scale;
   }
   PointCloud map_world;
   map_world.reserve(map_ply.vertices.size());
-  const Pose T_world_map =
-      evaluation.map_frame == "map" ? evaluation.ate.T_world_map : Pose::Identity();
-  const double scale = evaluation.map_frame == "map" ? evaluation.ate.scale : 1.0;
   for (const Eigen::Vector3f& p : map_ply.vertices) {
     map_world.push_back(T_world_map.linear() * (scale * p.cast<double>()) +
                         T_world_map.translation());

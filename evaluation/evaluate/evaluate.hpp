@@ -10,8 +10,9 @@
 ///   2. every k-th truth frame (truth/depth/<stamp>.png at its groundtruth.txt pose, the
 ///      calibration's depth intrinsics) marks the samples it saw; k is chosen so that at most
 ///      `max_truth_frames` frames are used (all frames of a short run);
-///   3. the map is moved into the world frame: when it is in the SLAM map frame (see MapFrame)
-///      with the ATE alignment T_world_map (and scale for sim3), otherwise as it is;
+///   3. the map is moved into the world frame: as it is when it is in the world already, else
+///      (SLAM map frame, see EvaluateConfig::map_frame) by the alignment of the ATE's pose pairs,
+///      fitted on positions and orientations (FitMapAlignment);
 ///   4. precision, recall, F-score and accuracy at `tau_m` (ScoreMap); integrity = recall;
 ///   5. ghost points: scene.ply has no dynamic triangles, so the dynamic surface is taken from the
 ///      truth labels: truth-depth pixels whose label is a dynamic object of objects.yaml,
@@ -79,6 +80,26 @@ struct Evaluation {
   DecisionStats decisions;
   TimingStats timing;
 };
+
+/// How a map-frame estimate is moved onto the truth: p_world = s R p_map + t.
+struct MapAlignment {
+  Pose T_world_map = Pose::Identity();  ///< R and t.
+  double scale = 1.0;                   ///< s: the ATE's scale for "sim3", otherwise 1.
+  std::string message;                  ///< Empty on success, otherwise why there is none.
+
+  bool ok() const { return message.empty(); }
+};
+
+/// Fits the map alignment on the pose pairs that the ATE associates (AssociateTum with
+/// `ate_config`): Horn / Umeyama on each pair's camera origin and the tips of its three axes
+/// 1 m out. The ATE's own alignment fits positions only, which leaves the rotation undetermined
+/// when the camera barely moves (a turntable turns the Kinect about a point), while a map needs
+/// it; one pair is enough here. "none" gives the identity; "sim3" scales the estimate by
+/// `ate.scale` first (and fails when the ATE failed).
+MapAlignment FitMapAlignment(const Trajectory& truth,
+                             const Trajectory& estimate,
+                             const AteConfig& ate_config,
+                             const AteResult& ate);
 
 /// Returns "map" or "world" for `map_frame` "auto" from the two trajectories, without
 /// result.json (see EvaluateConfig::map_frame); other values are returned as they are.

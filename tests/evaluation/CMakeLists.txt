@@ -13,3 +13,7 @@ rgbdlab_add_test(evaluate_test DEPS rgbdlab::evaluation_evaluate)
 rgbdlab_add_test(sweep_command_test DEPS rgbdlab::evaluation_sweep)
 target_compile_definitions(sweep_command_test PRIVATE RGBDLAB_BINARY="$<TARGET_FILE:rgbdlab>")
 add_dependencies(sweep_command_test rgbdlab)
+# `rgbdlab evaluate` on a dataset the real binary simulates
+rgbdlab_add_test(evaluate_sim_test DEPS rgbdlab::evaluation_evaluate)
+target_compile_definitions(evaluate_sim_test PRIVATE RGBDLAB_BINARY="$<TARGET_FILE:rgbdlab>")
+add_dependencies(evaluate_sim_test rgbdlab)

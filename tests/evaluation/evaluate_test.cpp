@@ -206,6 +206,40 @@ TEST(ResolveMapFrame, FollowsTheStartOfTheEstimate) {
   EXPECT_EQ(ResolveMapFrame("map", truth, truth), "map");
 }
 
+TEST(FitMapAlignment, RecoversTheMapFrameOfACameraThatOnlyTurns) {
+  // a turntable: the camera turns about its own centre, so its positions say nothing of rotation
+  const Pose T_world_map = Pose(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())) *
+                           Eigen::Translation3d(0.75, -0.2, 0.95);
+  Trajectory truth;
+  Trajectory estimate;
+  for (int i = 0; i < 10; ++i) {
+    const Pose T_map_camera(Eigen::AngleAxisd(0.01 * i, Eigen::Vector3d::UnitY()));
+    estimate.Append(100'000'000LL * i, T_map_camera);
+    truth.Append(100'000'000LL * i, T_world_map * T_map_camera);
+  }
+  const AteConfig config;
+  const AteResult ate = ComputeAte(truth, estimate, config);
+  const MapAlignment a = FitMapAlignment(truth, estimate, config, ate);
+  ASSERT_TRUE(a.ok()) << a.message;
+  EXPECT_NEAR((a.T_world_map.matrix() - T_world_map.matrix()).norm(), 0.0, 1e-9);
+  EXPECT_EQ(a.scale, 1.0);
+
+  // one pair is enough
+  Trajectory one_truth;
+  Trajectory one_estimate;
+  one_truth.Append(0, truth.T_parent_body[3]);
+  one_estimate.Append(0, estimate.T_parent_body[3]);
+  const MapAlignment b =
+      FitMapAlignment(one_truth, one_estimate, config, ComputeAte(one_truth, one_estimate, config));
+  ASSERT_TRUE(b.ok()) << b.message;
+  EXPECT_NEAR((b.T_world_map.matrix() - T_world_map.matrix()).norm(), 0.0, 1e-9);
+
+  // no pairs: no alignment
+  Trajectory late = estimate;
+  for (TimestampNs& t : late.stamps_ns) t += 50'000'000'000LL;
+  EXPECT_FALSE(FitMapAlignment(truth, late, config, ComputeAte(truth, late, config)).ok());
+}
+
 // a TUM-like dataset: groundtruth and images lists only, no truth files or scene.ply
 struct TumLikeFolders {
   fs::path dataset;

@@ -1,3 +1,6 @@
 rgbdlab_add_test(simulate_test DEPS rgbdlab::core)
 target_compile_definitions(simulate_test PRIVATE RGBDLAB_BINARY="$<TARGET_FILE:rgbdlab>")
 add_dependencies(simulate_test rgbdlab)
+rgbdlab_add_test(run_test DEPS rgbdlab::core)
+target_compile_definitions(run_test PRIVATE RGBDLAB_BINARY="$<TARGET_FILE:rgbdlab>")
+add_dependencies(run_test rgbdlab)

@@ -1,0 +1,113 @@
+#include "apps/result_folder.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <system_error>
+
+#include <unistd.h>
+
+#include "core/config_io.hpp"
+#include "core/io/file_io.hpp"
+#include "core/io/ply_io.hpp"
+#include "core/io/trajectory_io.hpp"
+
+namespace rgbdlab::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+}  // namespace
+
+StagedFolder::StagedFolder(std::string path)
+    : path_(std::move(path)), staging_(path_ + ".partial" + std::to_string(::getpid())) {
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+  fs::create_directories(staging_, ec);
+  if (ec) throw std::runtime_error(staging_ + ": cannot create folder: " + ec.message());
+}
+
+StagedFolder::~StagedFolder() {
+  std::error_code ec;
+  if (!committed_) fs::remove_all(staging_, ec);
+}
+
+std::string StagedFolder::File(const std::string& name) const {
+  return (fs::path(staging_) / name).string();
+}
+
+void StagedFolder::Commit() {
+  std::error_code ec;
+  const std::string old = path_ + ".old" + std::to_string(::getpid());
+  const bool had_old = fs::exists(path_);
+  if (had_old) {
+    fs::rename(path_, old, ec);
+    if (ec) throw std::runtime_error(path_ + ": cannot move the old result aside: " + ec.message());
+  }
+  fs::rename(staging_, path_, ec);
+  if (ec) {
+    std::error_code ignored;
+    if (had_old) fs::rename(old, path_, ignored);
+    throw std::runtime_error(path_ + ": cannot move the new result into place: " + ec.message());
+  }
+  if (had_old) fs::remove_all(old, ec);
+  committed_ = true;
+}
+
+std::string FramesCsv(const std::vector<slam::FrameStats>& frames) {
+  std::string text = "timestamp,decision,fitness,iterations,points_in,points_used,time_ms\n";
+  char line[256];
+  for (const slam::FrameStats& f : frames) {
+    std::snprintf(line,
+                  sizeof(line),
+                  "%s,%s,%.9g,%d,%d,%d,%.3f\n",
+                  io::FormatNsAsSeconds(f.stamp_ns).c_str(),
+                  slam::ToString(f.decision),
+                  f.fitness,
+                  f.iterations,
+                  f.points_in,
+                  f.points_used,
+                  f.time_ms);
+    text += line;
+  }
+  return text;
+}
+
+std::string FramesSummary(const std::vector<slam::FrameStats>& frames) {
+  std::map<std::string, int> counts;
+  double total_ms = 0.0;
+  int timed = 0;
+  for (const slam::FrameStats& f : frames) {
+    ++counts[slam::ToString(f.decision)];
+    if (f.time_ms >= 0.0) {
+      total_ms += f.time_ms;
+      ++timed;
+    }
+  }
+  std::string text = std::to_string(frames.size()) + " frames (";
+  bool first = true;
+  for (const auto& [decision, count] : counts) {
+    text += (first ? "" : ", ") + std::to_string(count) + " " + decision;
+    first = false;
+  }
+  char mean[64];
+  std::snprintf(mean, sizeof(mean), "), %.1f ms per frame", timed > 0 ? total_ms / timed : 0.0);
+  return text + mean;
+}
+
+void WriteResultFiles(const StagedFolder& folder,
+                      const slam::Estimate& estimate,
+                      const std::vector<slam::FrameStats>& frames,
+                      const slam::PipelineConfig& config,
+                      const std::string& config_path) {
+  io::WriteTumTrajectory(folder.File("trajectory.txt"),
+                         estimate.trajectory,
+                         "depth camera in the map frame, rgbdlab slam " + config.type);
+  io::WritePlyPoints(folder.File("map.ply"), estimate.map.points, estimate.map.colors);
+  io::WriteFileAtomic(folder.File("frames.csv"), FramesCsv(frames));
+  io::WriteFileAtomic(folder.File("pipeline.yaml"),
+                      "# " + config_path + " with every default filled in\n" + SaveYaml(config));
+}
+
+}  // namespace rgbdlab::apps

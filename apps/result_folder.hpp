@@ -1,0 +1,54 @@
+#pragma once
+
+/// The result folder of INTERFACE.md (trajectory.txt, map.ply, frames.csv, pipeline.yaml), written
+/// beside its destination and moved into place at the end. Shared by `rgbdlab slam` and
+/// `rgbdlab run`.
+
+#include <string>
+#include <vector>
+
+#include "slam/mapping/frame_stats.hpp"
+#include "slam/pipeline/pipeline.hpp"
+
+namespace rgbdlab::apps {
+
+/// A folder written beside its destination and moved into place by Commit(), so a failed run
+/// leaves an older result untouched (as io::DatasetWriter does for datasets).
+class StagedFolder {
+ public:
+  /// @throws std::exception if the staging folder cannot be created.
+  explicit StagedFolder(std::string path);
+  ~StagedFolder();  ///< Removes the staging folder unless Commit() ran.
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+
+  /// Path of `name` inside the staging folder.
+  std::string File(const std::string& name) const;
+  /// Swaps the staging folder into place; an old folder goes only once the new one is there.
+  /// @throws std::exception naming the path if a rename fails.
+  void Commit();
+
+  const std::string& path() const { return path_; }
+  const std::string& staging_path() const { return staging_; }
+
+ private:
+  std::string path_;
+  std::string staging_;
+  bool committed_ = false;
+};
+
+/// RESULT/frames.csv: the header and one row per input frame (INTERFACE.md).
+std::string FramesCsv(const std::vector<slam::FrameStats>& frames);
+
+/// One line: how many frames got which decision, and the mean time per frame.
+std::string FramesSummary(const std::vector<slam::FrameStats>& frames);
+
+/// Writes trajectory.txt, map.ply, frames.csv and pipeline.yaml into `folder` (not committed).
+/// `config_path` names the config file in pipeline.yaml's header comment.
+void WriteResultFiles(const StagedFolder& folder,
+                      const slam::Estimate& estimate,
+                      const std::vector<slam::FrameStats>& frames,
+                      const slam::PipelineConfig& config,
+                      const std::string& config_path);
+
+}  // namespace rgbdlab::apps
