@@ -297,6 +297,11 @@ def numeric_keys(rows, keys):
     return out
 
 
+def categorical_keys(rows, keys, num_keys):
+    """Swept keys that are not numeric but take several values among the rows."""
+    return [k for k in keys if k not in num_keys and len(set(str(r.get(k)) for r in rows)) >= 2]
+
+
 def present_metrics(rows):
     return [c for c, _, _ in METRICS if any(number(r.get(c)) is not None for r in rows)]
 
@@ -371,6 +376,21 @@ def findings(rows, ok, keys, num_keys, metrics):
                 verdict += " in every line"
             out.append("%s %s (Spearman rank correlation over runs): %s." % (
                 LABELS[c], verdict, "; ".join(ends)))
+
+    # each categorical key: mean per value, other keys and seeds pooled
+    for k in categorical_keys(ok, keys, num_keys):
+        values = sorted(set(str(r.get(k)) for r in ok))
+        for c in [m for m in PLOTTED if m in metrics and varies(ok, m)][:4]:
+            means = []
+            for v in values:
+                m, _ = mean_std([number(r.get(c)) for r in ok if str(r.get(k)) == v])
+                if m is not None:
+                    means.append((m, v))
+            if len(means) < 2:
+                continue
+            best = (min if LOWER_IS_BETTER[c] else max)(means)
+            out.append("Mean %s by %s: %s; best with %s = %s." % (
+                LABELS[c], k, ", ".join("%s %s" % (v, fmt(m)) for m, v in means), k, best[1]))
 
     # pipelines side by side
     pipelines = sorted(set(r.get("pipeline") for r in ok if r.get("pipeline")))
@@ -494,6 +514,41 @@ def parameter_plots(rep, ok, keys, num_keys, metrics):
             axes[0][0].legend(fontsize=7)
         name = "param_" + "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in k) + ".png"
         rep.figure(fig, name, "metrics versus " + k)
+
+
+def category_plots(rep, ok, keys, cat_keys, metrics):
+    shown = [m for m in PLOTTED if m in metrics and varies(ok, m)]
+    if not shown:
+        return
+    cols = min(len(shown), 4)
+    nrows = (len(shown) + cols - 1) // cols
+    for k in cat_keys:
+        values = sorted(set(str(r.get(k)) for r in ok))
+        lines = {}
+        for r in ok:
+            lines.setdefault(group_label(r, [o for o in keys if o != k]), []).append(r)
+        width = 0.8 / max(len(lines), 1)
+        fig, axes = plt.subplots(nrows, cols, figsize=(3.8 * cols, 3.2 * nrows), squeeze=False)
+        for ax in axes.flat[len(shown):]:
+            ax.axis("off")
+        for ax, c in zip(axes.flat, shown):
+            for n, (label, members) in enumerate(sorted(lines.items())):
+                means, stds = [], []
+                for v in values:
+                    m, sd = mean_std([number(r.get(c)) for r in members if str(r.get(k)) == v])
+                    means.append(np.nan if m is None else m)
+                    stds.append(0.0 if sd is None else sd)
+                ax.bar(np.arange(len(values)) + n * width, means, width, yerr=stds, capsize=3,
+                       label=label)
+            ax.set_xticks(np.arange(len(values)) + width * (len(lines) - 1) / 2)
+            ax.set_xticklabels(values)
+            ax.set_xlabel(k)
+            ax.set_title(LABELS[c], fontsize=9)
+            ax.grid(alpha=0.3, axis="y")
+        if len(lines) > 1:
+            axes[0][0].legend(fontsize=7)
+        name = "param_" + "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in k) + ".png"
+        rep.figure(fig, name, "metrics by " + k)
 
 
 def frame_time_plot(rep, ok):
@@ -627,13 +682,15 @@ def main():
         rep.add()
         rep.table(["run", "status", "message"], [[r["run_id"], r.get("status"), r.get("message") or ""]
                                                  for r in bad])
-    if num_keys and metrics:
+    cat_keys = categorical_keys(ok, keys, num_keys)
+    if (num_keys or cat_keys) and metrics:
         rep.add("## Metrics versus parameters")
         rep.add()
-        rep.add("Mean over seeds with the standard deviation as error bars; one line per "
-                "combination of the other keys.")
+        rep.add("Mean over seeds with the standard deviation as error bars; one line (or bar) per "
+                "combination of the other keys, scenario and pipeline.")
         rep.add()
         parameter_plots(rep, ok, keys, num_keys, metrics)
+        category_plots(rep, ok, keys, cat_keys, metrics)
     rep.add("## Per-frame time")
     rep.add()
     frame_time_plot(rep, ok)
