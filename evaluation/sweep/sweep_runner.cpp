@@ -125,7 +125,12 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
       if (fs::exists(meta_path)) {
         const nlohmann::json old = nlohmann::json::parse(io::ReadTextFile(meta_path));
         for (const auto& [id, status] : recorded) {
-          if (old.contains(id) && commands.contains(id) && old[id] != commands[id]) {
+          if (!commands.contains(id)) {
+            throw std::invalid_argument(options.sweep_dir + ": run " + id +
+                                        " is recorded but not in this sweep (the sweep file "
+                                        "changed); use a new folder");
+          }
+          if (old.contains(id) && old[id] != commands[id]) {
             throw std::invalid_argument(
                 options.sweep_dir + ": run " + id +
                 " was recorded with a different command line (the sweep file changed); use a "

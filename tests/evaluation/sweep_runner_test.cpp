@@ -258,6 +258,16 @@ TEST_F(SweepRunnerTest, ResumeRefusesAChangedCommandLine) {
   EXPECT_THROW(RunSweep(changed, resume), std::exception);
 }
 
+TEST_F(SweepRunnerTest, ResumeRefusesRowsThatAreNotInTheSweep) {
+  RunSweep(Spec("ok", "1, 2"), Options());
+  SweepOptions resume = Options();
+  resume.resume = true;
+  // one more seed is fine: every recorded id is still a point
+  EXPECT_EQ(RunSweep(Spec("ok", "1, 2, 3"), resume).skipped, 2);
+  // a seed fewer leaves a row that no point matches
+  EXPECT_THROW(RunSweep(Spec("ok", "1"), resume), std::exception);
+}
+
 TEST_F(SweepRunnerTest, StopRequestKillsRunningJobsAndRecordsNothingForThem) {
   static volatile std::sig_atomic_t stop = 0;
   stop = 0;
