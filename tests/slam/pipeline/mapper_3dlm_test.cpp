@@ -21,6 +21,9 @@ using ::testing::HasSubstr;
 // did not see: about 0.5 cm on these noise-free frames, so the tolerances leave room for that
 constexpr double kTransTolM = 0.015;
 constexpr double kRotTolDeg = 0.3;
+// SAC-IA + ICP from a prior 40 cm and 15 degrees off (measured: 1.4 cm, 0.7 degrees)
+constexpr double kSacIaTransTolM = 0.05;
+constexpr double kSacIaRotTolDeg = 2.0;
 
 // an axis-aligned box [lo, hi] in the world (z up)
 struct Box {
@@ -171,6 +174,39 @@ TEST(Mapper3dlm, IcpMovesAnOffsetLocalizerPoseTowardsTheTruth) {
   const Pose error = T_estimate.inverse() * T_true;
   EXPECT_LT(error.translation().norm(), prior_error.translation().norm());
   EXPECT_LT(Eigen::AngleAxisd(error.linear()).angle() * 180.0 / std::numbers::pi, kRotTolDeg);
+}
+
+TEST(Mapper3dlm, SacIaRescuesACloudThatIcpAloneCannotAlign) {
+  const std::vector<Pose> truth = Drive(2);
+  for (const std::string registration : {"icp", "sac_ia_icp"}) {
+    Mapper3dlmConfig config = FastConfig();
+    config.registration = registration;
+    Mapper3dlm mapper(config);
+    SensorFrame first = Render(0, truth[0]);
+    first.T_map_body_localizer = truth[0];
+    mapper.Process(first);
+    // the localizer is 40 cm and 15 degrees off: beyond ICP's 15 cm gate
+    SensorFrame second = Render(1, truth[1]);
+    second.T_map_body_localizer = truth[1] * Planar(0.3, 0.25, 15.0);
+    const FrameStats stats = mapper.Process(second);
+    const Pose error = mapper.trajectory().T_parent_body[1].inverse() * (truth[1] * BodyCamera());
+    std::printf("[ measured ] %s: %s fitness %.5f, error %.1f mm %.2f deg\n",
+                registration.c_str(),
+                ToString(stats.decision),
+                stats.fitness,
+                1000 * error.translation().norm(),
+                Eigen::AngleAxisd(error.linear()).angle() * 180.0 / std::numbers::pi);
+    if (registration == "icp") {
+      EXPECT_EQ(stats.decision, FrameDecision::kRejected);
+      EXPECT_GT(error.translation().norm(), 0.2);
+    } else {
+      EXPECT_EQ(stats.decision, FrameDecision::kAccepted);
+      EXPECT_LT(stats.fitness, 0.01);
+      EXPECT_LT(error.translation().norm(), kSacIaTransTolM);
+      EXPECT_LT(Eigen::AngleAxisd(error.linear()).angle() * 180.0 / std::numbers::pi,
+                kSacIaRotTolDeg);
+    }
+  }
 }
 
 TEST(Mapper3dlm, ForcesTheFourthUnacceptableCloudAtItsPriorPose) {
