@@ -157,14 +157,40 @@ TEST(Simulate, BadScenariosAreOneLineErrorsNamingFileAndKey) {
   EXPECT_THAT(r.output, testing::HasSubstr("sensor.noise.axial_sigma"));
 }
 
+TEST(Simulate, RobotRunsGiveByteIdenticalDatasetsWithOdometryAndLocalizer) {
+  const fs::path dir = TempDir("robot");
+  const std::string args =
+      "simulate scenes/scenarios/corridor_3dlm.yaml --frames 4 --set sensor.acquisition_hz=2 "
+      "--preview-frames 0 -o ";
+  ASSERT_EQ(RunRgbdlab(args + (dir / "a").string()).exit_code, 0);
+  ASSERT_EQ(RunRgbdlab(args + (dir / "b").string() + " --threads 1").exit_code, 0);
+  auto a = ReadTree(dir / "a");
+  auto b = ReadTree(dir / "b");
+  for (const char* f : {"odometry.txt", "localizer.txt", "groundtruth_base.txt"}) {
+    EXPECT_TRUE(a.count(f)) << f;
+  }
+  a.erase("meta.json");
+  b.erase("meta.json");
+  EXPECT_TRUE(a == b) << "two runs of the same robot scenario and seed differ";
+  // the robot drives along +x at about its configured speed (0.1 m/s in corridor_3dlm.yaml)
+  const Trajectory base = io::ReadTumTrajectory((dir / "a/groundtruth_base.txt").string());
+  ASSERT_EQ(base.size(), 4u);
+  EXPECT_GT(base.T_parent_body.back().translation().x(),
+            base.T_parent_body.front().translation().x());
+  const auto meta = nlohmann::json::parse(io::ReadTextFile((dir / "a/meta.json").string()));
+  EXPECT_EQ(meta["speed"]["samples"], 4);
+  EXPECT_TRUE(meta["speed"]["linear_mean_mps"].is_number());
+}
+
 TEST(Simulate, TrajectoryRigFollowsATumFileRelativeToTheScenario) {
   const fs::path dir = TempDir("trajectory");
   // the body moves 0.3 m along x in 1 s, starting at a non-zero stamp
   io::WriteFileAtomic((dir / "path.txt").string(),
                       "100.0 0.8 0 0.95 0 0 0 1\n101.0 1.1 0 0.95 0 0 0 1\n");
-  io::WriteFileAtomic((dir / "scenario.yaml").string(),
-                      "scene: " + fs::absolute("scenes/lab_desk.yaml").string() +
-                          "\nsensor: {acquisition_hz: 10}\nrig: {type: trajectory, file: path.txt}\n");
+  io::WriteFileAtomic(
+      (dir / "scenario.yaml").string(),
+      "scene: " + fs::absolute("scenes/lab_desk.yaml").string() +
+          "\nsensor: {acquisition_hz: 10}\nrig: {type: trajectory, file: path.txt}\n");
   const CommandResult r = RunRgbdlab("simulate " + (dir / "scenario.yaml").string() + " -o " +
                                      (dir / "out").string() + " --preview-frames 0");
   ASSERT_EQ(r.exit_code, 0) << r.output;
