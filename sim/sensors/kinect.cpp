@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <mutex>
 #include <numbers>
@@ -58,8 +57,7 @@ struct Workspace {
   std::vector<float> depth_ir;          // measured depth in the ir camera [m]
   std::vector<float> z_rgb;             // depth along each rgb ray (unregistered scratch)
   std::vector<std::uint16_t> ids_rgb;
-  std::vector<std::uint32_t> zbuffer;  // registration, float bits
-  std::vector<float> depth_of_raw;     // reported depth of each raw disparity [m]
+  std::vector<float> depth_of_raw;  // reported depth of each raw disparity [m]
 
   void Resize(size_t n_ir, size_t n_rgb) {
     for (auto* v : {&z_ir, &cos_ir, &inv, &inv_edges, &row_min, &row_max, &depth_ir}) {
@@ -69,7 +67,6 @@ struct Workspace {
     near_edge.resize(n_ir);
     z_rgb.resize(n_rgb);
     ids_rgb.resize(n_rgb);
-    zbuffer.resize(n_rgb);
   }
 };
 
@@ -105,12 +102,6 @@ struct RayCamera {
   Eigen::Matrix3f R;
   CameraIntrinsics K;
   float cx, cy, inv_fx, inv_fy;
-
-  Eigen::Vector3f Direction(int u, int v) const {
-    const float x = (static_cast<float>(u) - cx) * inv_fx;
-    const float y = (static_cast<float>(v) - cy) * inv_fy;
-    return R.col(2) + x * R.col(0) + y * R.col(1);
-  }
 };
 
 RayCamera MakeRayCamera(const Pose& T_world_camera, const CameraIntrinsics& K) {
@@ -195,6 +186,37 @@ class NormalQuantiles {
   double x_[kN + 1];
 };
 
+// the angle factor theta / (pi/2 - theta) of [Nguyen] eq. (2) and (3) as a function of cos theta,
+// tabulated over [0, 1] and linearly interpolated (relative error < 1e-5 where there are
+// returns, cos theta >= cos 82 deg): no acos per pixel
+class AngleRatio {
+ public:
+  static const AngleRatio& Get() {
+    static const AngleRatio table;
+    return table;
+  }
+  double operator()(float cos_incidence) const {
+    const float x = std::clamp(cos_incidence, 0.0f, 1.0f) * static_cast<float>(kN);
+    const int i = std::min(static_cast<int>(x), kN - 1);
+    const double frac = static_cast<double>(x) - i;
+    return r_[i] + frac * (r_[i + 1] - r_[i]);
+  }
+
+ private:
+  static constexpr int kN = 4096;
+
+  AngleRatio() {
+    for (int i = 0; i <= kN; ++i) {
+      // theta = 90 deg (cos 0) would be infinite: take half a step in
+      const double c = std::max(static_cast<double>(i), 0.5) / kN;
+      const double theta = std::acos(c);
+      r_[i] = theta / (std::numbers::pi / 2.0 - theta);
+    }
+  }
+
+  double r_[kN + 1];
+};
+
 // two standard normal draws per 64-bit word of a RowRng
 class NormalDraws {
  public:
@@ -231,18 +253,25 @@ void ApproxGaussian3(RowRng& rng, float out[3]) {
 }
 
 // fills one packet's rays for the tile whose top-left pixel is (u0, v0), and the lane validity
+// (plain scalar code per lane on local copies, which the packet's float stores cannot alias, so
+// that the compiler vectorises it)
 void FillPacket(const RayCamera& camera, int u0, int v0, RTCRayHit16* rh, int* valid) {
+  const Eigen::Matrix3f R = camera.R;
+  const Eigen::Vector3f o = camera.origin;
+  const float cx = camera.cx, cy = camera.cy, inv_fx = camera.inv_fx, inv_fy = camera.inv_fy;
+  const int width = camera.K.width, height = camera.K.height;
   for (int k = 0; k < kPacket; ++k) {
     const int u = u0 + k % kTileW;
     const int v = v0 + k / kTileW;
-    valid[k] = (u < camera.K.width && v < camera.K.height) ? -1 : 0;
-    const Eigen::Vector3f d = camera.Direction(u, v);
-    rh->ray.org_x[k] = camera.origin.x();
-    rh->ray.org_y[k] = camera.origin.y();
-    rh->ray.org_z[k] = camera.origin.z();
-    rh->ray.dir_x[k] = d.x();
-    rh->ray.dir_y[k] = d.y();
-    rh->ray.dir_z[k] = d.z();
+    valid[k] = (u < width && v < height) ? -1 : 0;
+    const float x = (static_cast<float>(u) - cx) * inv_fx;
+    const float y = (static_cast<float>(v) - cy) * inv_fy;
+    rh->ray.org_x[k] = o.x();
+    rh->ray.org_y[k] = o.y();
+    rh->ray.org_z[k] = o.z();
+    rh->ray.dir_x[k] = R(0, 2) + x * R(0, 0) + y * R(0, 1);
+    rh->ray.dir_y[k] = R(1, 2) + x * R(1, 0) + y * R(1, 1);
+    rh->ray.dir_z[k] = R(2, 2) + x * R(2, 0) + y * R(2, 1);
     rh->ray.tnear[k] = 0.0f;
     rh->ray.tfar[k] = std::numeric_limits<float>::infinity();
     rh->ray.time[k] = 0.0f;
@@ -311,10 +340,11 @@ void CastIrRays(const KinectConfig& config,
           const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
           if (object < 0) continue;
           const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-          const Eigen::Vector3f normal = world.NormalWorld(
-              object, Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+          const Eigen::Vector3f n = world.R_world_object(object) *
+                                    Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
           const float z = rh.ray.tfar[k];
-          const float cos_incidence = std::abs(normal.dot(d)) / d.norm();
+          const float cos_incidence =
+              std::abs(n.dot(d)) / std::sqrt(n.squaredNorm() * d.squaredNorm());
           ws->z_ir[i] = z;
           ws->cos_ir[i] = cos_incidence;
           ws->ids_ir[i] = objects[object].id;
@@ -470,12 +500,10 @@ void FormDepth(const KinectConfig& config,
   const double quantisation_var = q.enabled && noise.axial_sigma_includes_quantisation
                                       ? q.step_inv_m * q.step_inv_m / 12.0
                                       : 0.0;
-  // below theta_0 the axial sigma does not depend on the angle: skip the acos
+  // below theta_0 the axial sigma does not depend on the angle
   const float cos_theta0 =
       static_cast<float>(std::cos(noise.axial_angle_from_deg * std::numbers::pi / 180.0));
-  const auto angle = [](float cos_incidence) {
-    return std::acos(static_cast<double>(std::min(1.0f, cos_incidence)));
-  };
+  const AngleRatio& angle_ratio = AngleRatio::Get();
   const std::vector<float>& depth_of_raw = DepthOfRawTable(config, ws);
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
@@ -486,7 +514,8 @@ void FormDepth(const KinectConfig& config,
         size_t i = own;
         // lateral noise moves depth edges: the pixel reports the disparity sigma_L px away
         if (lateral && ws->near_edge[own] != 0) {
-          const double sigma_px = LateralSigmaPx(noise, angle(ws->cos_ir[own]));
+          const double sigma_px =
+              noise.lateral_a_px + noise.lateral_b_px * angle_ratio(ws->cos_ir[own]);
           const long du = RoundToLong(sigma_px * gaussian());
           const long dv = RoundToLong(sigma_px * gaussian());
           const long su = std::clamp<long>(u + du, 0, W - 1);
@@ -498,8 +527,8 @@ void FormDepth(const KinectConfig& config,
         // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share
         if (noise.axial) {
           const float c = ws->cos_ir[i];
-          const double sigma_d = c < cos_theta0 ? AxialSigmaM(noise, 1.0 / d, angle(c)) * d * d
-                                                : AxialInverseDepthSigma(noise, d);
+          const double sigma_d =
+              AxialInverseDepthSigma(noise, d, c < cos_theta0 ? angle_ratio(c) : 0.0);
           const double var = sigma_d * sigma_d - quantisation_var;
           if (var > 0.0) d += std::sqrt(var) * gaussian();
         }
@@ -533,6 +562,7 @@ void CastRgbRays(const KinectConfig& config,
   rgb->width = W;
   rgb->height = H;
   rgb->rgb.resize(3 * static_cast<size_t>(W) * H);
+  std::uint8_t* const out = rgb->rgb.data();  // byte stores alias everything: keep it in a local
   const float rgb_sigma = static_cast<float>(config.noise.rgb_sigma);
   const RTCScene scene = world.embree_scene().get();
   const scenes::Scene& scene_model = world.model().scene();
@@ -562,16 +592,21 @@ void CastRgbRays(const KinectConfig& config,
           ids_out[i] = 0;
           const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
           if (object >= 0) {
-            z_out[i] = rh.ray.tfar[k];
+            const float z = rh.ray.tfar[k];
+            z_out[i] = z;
             ids_out[i] = scene_model.objects[object].id;
-            // lambertian shading with the normal turned towards the camera
+            // lambertian shading with the normal turned towards the camera (n unnormalised)
             const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-            Eigen::Vector3f normal = world.NormalWorld(
-                object, Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
-            if (normal.dot(d) > 0.0f) normal = -normal;
-            const float light = ambient + (1.0f - ambient) * std::max(0.0f, normal.dot(to_light));
-            // the texture level of the pixel's footprint on a fronto-parallel surface, z / f
-            const float footprint_m = rh.ray.tfar[k] * inv_focal;
+            const Eigen::Vector3f n =
+                world.R_world_object(object) *
+                Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
+            const float n_dot_d = n.dot(d);
+            const float inv_norm_n = 1.0f / std::sqrt(n.squaredNorm());
+            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * n.dot(to_light) * inv_norm_n;
+            const float light = ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l);
+            // the texture level of the pixel's footprint on the surface, z / (f cos theta)
+            const float cos_incidence = std::abs(n_dot_d) * inv_norm_n / d.norm();
+            const float footprint_m = z * inv_focal / std::max(cos_incidence, 1e-3f);
             colour = (255.0f * light) *
                      world.Albedo(object, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprint_m);
           }
@@ -580,59 +615,60 @@ void CastRgbRays(const KinectConfig& config,
             ApproxGaussian3(rngs[k / kTileW], n);
             colour += rgb_sigma * Eigen::Vector3f(n[0], n[1], n[2]);
           }
-          for (int c = 0; c < 3; ++c) rgb->rgb[3 * i + c] = ToByte(colour[c]);
+          for (int c = 0; c < 3; ++c) out[3 * i + c] = ToByte(colour[c]);
         }
       }
     }
   });
 }
 
-// step 4: forward re-projection of ir depth into the rgb camera, nearest surface wins
-DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
+// step 4: forward re-projection of ir depth into the rgb camera, nearest surface wins: one pass
+// over the ir image with an atomic minimum into the output (the result does not depend on the
+// order), then empty cells (+inf) to 0
+DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, const Workspace& ws) {
   const CameraIntrinsics& Ki = config.ir_intrinsics;
   const CameraIntrinsics& Kr = config.rgb_intrinsics;
   const Eigen::Isometry3d T_rgb_ir = config.T_ir_rgb.inverse();
   const Eigen::Matrix3f R = T_rgb_ir.linear().cast<float>();
   const Eigen::Vector3f t = T_rgb_ir.translation().cast<float>();
   const bool round_mm = config.quantisation.enabled && config.quantisation.round_to_mm;
-  constexpr std::uint32_t kEmpty = 0x7F800000u;  // +inf; bit patterns of positive floats sort
-  std::fill(ws->zbuffer.begin(), ws->zbuffer.end(), kEmpty);
+  const float fx = static_cast<float>(Kr.fx), fy = static_cast<float>(Kr.fy);
+  const float cx = static_cast<float>(Kr.cx), cy = static_cast<float>(Kr.cy);
+  constexpr float kEmpty = std::numeric_limits<float>::infinity();
+  static_assert(std::atomic_ref<float>::is_always_lock_free);
+  DepthImage out{
+      Kr.width, Kr.height, std::vector<float>(static_cast<size_t>(Kr.width) * Kr.height, kEmpty)};
+  float* const zbuffer = out.depth_m.data();
   ParallelRows(arena, Ki.height, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       const float y = static_cast<float>((v - Ki.cy) / Ki.fy);
+      const float* depth = &ws.depth_ir[static_cast<size_t>(v) * Ki.width];
       for (int u = 0; u < Ki.width; ++u) {
-        const float z = ws->depth_ir[static_cast<size_t>(v) * Ki.width + u];
+        const float z = depth[u];
         if (z == 0.0f) continue;
         const Eigen::Vector3f p_ir(static_cast<float>((u - Ki.cx) / Ki.fx) * z, y * z, z);
         const Eigen::Vector3f p_rgb = R * p_ir + t;
         if (!(p_rgb.z() > 0.0f)) continue;
-        const float ur =
-            static_cast<float>(Kr.fx) * p_rgb.x() / p_rgb.z() + static_cast<float>(Kr.cx);
-        const float vr =
-            static_cast<float>(Kr.fy) * p_rgb.y() / p_rgb.z() + static_cast<float>(Kr.cy);
+        const float inv_z = 1.0f / p_rgb.z();
+        const float ur = fx * p_rgb.x() * inv_z + cx;
+        const float vr = fy * p_rgb.y() * inv_z + cy;
         if (!(ur > -0.5f && vr > -0.5f && ur < Kr.width - 0.5f && vr < Kr.height - 0.5f)) continue;
         const size_t cell_index =
             static_cast<size_t>(vr + 0.5f) * Kr.width + static_cast<size_t>(ur + 0.5f);
         const float z_rgb =
             round_mm ? static_cast<float>(RoundToLong(p_rgb.z() * 1000.0) * 1e-3) : p_rgb.z();
-        std::uint32_t bits;
-        std::memcpy(&bits, &z_rgb, sizeof bits);
-        std::atomic_ref<std::uint32_t> cell(ws->zbuffer[cell_index]);
-        std::uint32_t current = cell.load(std::memory_order_relaxed);
-        while (bits < current &&
-               !cell.compare_exchange_weak(current, bits, std::memory_order_relaxed)) {
+        std::atomic_ref<float> cell(zbuffer[cell_index]);
+        float current = cell.load(std::memory_order_relaxed);
+        while (z_rgb < current &&
+               !cell.compare_exchange_weak(current, z_rgb, std::memory_order_relaxed)) {
         }
       }
     }
   });
-  DepthImage out;
-  out.width = Kr.width;
-  out.height = Kr.height;
-  out.depth_m.resize(ws->zbuffer.size());
-  for (size_t i = 0; i < ws->zbuffer.size(); ++i) {
-    const std::uint32_t bits = ws->zbuffer[i] == kEmpty ? 0u : ws->zbuffer[i];
-    std::memcpy(&out.depth_m[i], &bits, sizeof(float));
-  }
+  ParallelRows(arena, Kr.height, kRowsPerTask, [&](int begin, int end) {
+    float* const first = zbuffer + static_cast<size_t>(begin) * Kr.width;
+    std::replace(first, first + static_cast<size_t>(end - begin) * Kr.width, kEmpty, 0.0f);
+  });
   return out;
 }
 
@@ -688,7 +724,7 @@ KinectCapture KinectSensor::Capture(const Pose& T_world_ir,
   // registration: depth re-projected into the rgb camera, or all left in the ir camera
   const int Wi = c.ir_intrinsics.width, Hi = c.ir_intrinsics.height;
   if (c.register_depth) {
-    capture.depth = RegisterToRgb(c, arena, ws.get());
+    capture.depth = RegisterToRgb(c, arena, *ws);
   } else {
     capture.depth = {Wi, Hi, ws->depth_ir};
     capture.truth_depth = {Wi, Hi, ws->z_ir};

@@ -24,12 +24,18 @@ inline double AxialSigmaM(const KinectNoiseConfig& noise, double z_m, double the
   return sigma;
 }
 
-/// The axial noise in 1/Z [1/m] below theta_0, without a division: sigma_z(z, 0) / z^2 written in
-/// d = 1/Z, a d^2 + b (1 - z0 d)^2. `inv_depth_per_m` > 0.
-inline double AxialInverseDepthSigma(const KinectNoiseConfig& noise, double inv_depth_per_m) {
+/// The axial noise in 1/Z [1/m], sigma_z(z, theta) / z^2 written in d = 1/Z without a division or
+/// an acos: a d^2 + b (1 - z0 d)^2, plus c d^2.5 r^2 beyond theta_0, where `angle_ratio` r is
+/// theta / (pi/2 - theta) (pass 0 below theta_0). `inv_depth_per_m` > 0.
+inline double AxialInverseDepthSigma(const KinectNoiseConfig& noise,
+                                     double inv_depth_per_m,
+                                     double angle_ratio = 0.0) {
   const double d = inv_depth_per_m;
   const double e = 1.0 - noise.axial_z0_m * d;
-  return noise.axial_a_m * d * d + noise.axial_b_per_m * e * e;
+  double sigma = noise.axial_a_m * d * d + noise.axial_b_per_m * e * e;
+  if (angle_ratio > 0.0)
+    sigma += noise.axial_c_m * std::sqrt(d) * d * d * angle_ratio * angle_ratio;
+  return sigma;
 }
 
 /// Lateral noise [px] ([Nguyen] eq. (3)): sigma_L = a + b theta / (pi/2 - theta).

@@ -1,6 +1,5 @@
 #include "sim/world/world_model.hpp"
 
-#include <bit>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -93,9 +92,7 @@ WorldModel::WorldModel(scenes::Scene scene)
     const auto& texture = object.material.texture;
     if (texture && !texture->empty() && !object.mesh.uvs.empty()) {
       look.mipmap = MipmapOf(*texture, &mipmap_of_texture);
-      look.uvs = object.mesh.uvs.data();
-      look.triangles = object.mesh.triangles.data();
-      look.texels_per_m = TexelDensity(object.mesh, *texture);
+      look.triangles = TexturedTriangles(object.mesh, *texture);
     }
     if (object.dynamic) {
       // a sub-scene in the object frame, placed per snapshot
@@ -114,23 +111,43 @@ WorldModel::WorldModel(scenes::Scene scene)
   device_->ThrowIfError("rtcCommitScene (static scene)");
 }
 
+namespace {
+
+// an RGB8 image (height x width x 3) as RGBA8 words in 4x4 tiles (WorldModel::MipLevel), padded
+std::vector<std::uint32_t> Tiled(const std::uint8_t* rgb, int width, int height) {
+  const int tiles_x = (width + 3) / 4, tiles_y = (height + 3) / 4;
+  std::vector<std::uint32_t> tiles(16 * static_cast<size_t>(tiles_x) * tiles_y, 0);
+  for (int row = 0; row < height; ++row) {
+    for (int col = 0; col < width; ++col) {
+      const std::uint8_t* p = rgb + 3 * (static_cast<size_t>(row) * width + col);
+      const size_t tile = static_cast<size_t>(row / 4) * tiles_x + static_cast<size_t>(col / 4);
+      tiles[16 * tile + 4 * (row % 4) + (col % 4)] =
+          p[0] | (static_cast<std::uint32_t>(p[1]) << 8) | (static_cast<std::uint32_t>(p[2]) << 16);
+    }
+  }
+  return tiles;
+}
+
+}  // namespace
+
 const WorldModel::Mipmap* WorldModel::MipmapOf(const RgbImage& texture,
                                                std::map<const RgbImage*, const Mipmap*>* made) {
   if (const auto it = made->find(&texture); it != made->end()) return it->second;
-  auto mipmap = std::make_unique<Mipmap>();
-  mipmap->levels.push_back({texture.rgb.data(), texture.width, texture.height});
-  // halve with a 2x2 box filter until one side is a single texel
-  while (mipmap->levels.back().width > 1 && mipmap->levels.back().height > 1) {
-    const MipLevel& fine = mipmap->levels.back();
+  // halve with a 2x2 box filter until one side is a single texel (RGB8, row-major)
+  struct Linear {
+    std::vector<std::uint8_t> rgb;
+    int width, height;
+  };
+  std::vector<Linear> linear{{texture.rgb, texture.width, texture.height}};
+  while (linear.back().width > 1 && linear.back().height > 1) {
+    const Linear& fine = linear.back();
     const int w = fine.width / 2, h = fine.height / 2;
-    std::vector<std::uint8_t>& coarse =
-        mipmap->storage.emplace_back(3 * static_cast<size_t>(w) * h);
+    std::vector<std::uint8_t> coarse(3 * static_cast<size_t>(w) * h);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         for (int c = 0; c < 3; ++c) {
           const auto at = [&](int xx, int yy) {
-            return static_cast<int>(
-                fine.texels[3 * (static_cast<size_t>(yy) * fine.width + xx) + c]);
+            return static_cast<int>(fine.rgb[3 * (static_cast<size_t>(yy) * fine.width + xx) + c]);
           };
           const int sum = at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) +
                           at(2 * x + 1, 2 * y + 1);
@@ -139,7 +156,14 @@ const WorldModel::Mipmap* WorldModel::MipmapOf(const RgbImage& texture,
         }
       }
     }
-    mipmap->levels.push_back({coarse.data(), w, h});
+    linear.push_back({std::move(coarse), w, h});
+  }
+  // every level in tiles
+  auto mipmap = std::make_unique<Mipmap>();
+  for (const Linear& level : linear) {
+    const std::vector<std::uint32_t>& tiles =
+        mipmap->storage.emplace_back(Tiled(level.rgb.data(), level.width, level.height));
+    mipmap->levels.push_back({tiles.data(), level.width, level.height, (level.width + 3) / 4});
   }
   const Mipmap* result = mipmap.get();
   mipmaps_.push_back(std::move(mipmap));
@@ -147,21 +171,22 @@ const WorldModel::Mipmap* WorldModel::MipmapOf(const RgbImage& texture,
   return result;
 }
 
-std::vector<float> WorldModel::TexelDensity(const scenes::TriangleMesh& mesh,
-                                            const RgbImage& texture) {
-  std::vector<float> density(mesh.triangles.size(), 0.0f);
+std::vector<WorldModel::TexturedTriangle> WorldModel::TexturedTriangles(
+    const scenes::TriangleMesh& mesh, const RgbImage& texture) {
+  std::vector<TexturedTriangle> triangles(mesh.triangles.size());
   const float texels = static_cast<float>(texture.width) * static_cast<float>(texture.height);
   for (size_t i = 0; i < mesh.triangles.size(); ++i) {
     const Eigen::Vector3i& t = mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) triangles[i].uv[k] = mesh.uvs[t[k]];
     const float area_m2 = 0.5f * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
                                      .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
                                      .norm();
     const Eigen::Vector2f a = mesh.uvs[t[1]] - mesh.uvs[t[0]];
     const Eigen::Vector2f b = mesh.uvs[t[2]] - mesh.uvs[t[0]];
     const float area_uv = 0.5f * std::abs(a.x() * b.y() - a.y() * b.x());
-    if (area_m2 > 0.0f) density[i] = std::sqrt(area_uv * texels / area_m2);
+    if (area_m2 > 0.0f) triangles[i].texels_per_m = std::sqrt(area_uv * texels / area_m2);
   }
-  return density;
+  return triangles;
 }
 
 WorldModel::~WorldModel() = default;
@@ -201,37 +226,6 @@ WorldSnapshot::~WorldSnapshot() = default;
 
 const EmbreeScene& WorldSnapshot::embree_scene() const {
   return top_ ? *top_ : *model_->static_scene_;
-}
-
-Eigen::Vector3f WorldSnapshot::Albedo(
-    int object_index, unsigned prim_id, float u, float v, float footprint_m) const {
-  const WorldModel::Appearance& look = model_->appearance_[object_index];
-  if (look.mipmap == nullptr) return look.diffuse_rgb;
-  // the level whose texels are about the pixel's footprint: log2 of texels per pixel
-  const auto& levels = look.mipmap->levels;
-  const float texels_per_pixel = footprint_m * look.texels_per_m[prim_id];
-  const int level = std::min(static_cast<int>(levels.size()) - 1,
-                             static_cast<int>(std::bit_width(
-                                 static_cast<unsigned>(std::min(texels_per_pixel, 65535.0f)))) -
-                                 1);
-  const WorldModel::MipLevel& texture = levels[std::max(level, 0)];
-  // barycentric interpolation of the vertex uvs
-  const Eigen::Vector3i& t = look.triangles[prim_id];
-  const Eigen::Vector2f uv =
-      (1.0f - u - v) * look.uvs[t[0]] + u * look.uvs[t[1]] + v * look.uvs[t[2]];
-  // nearest texel, repeating; OBJ convention (scenes/scene.hpp): v up, v = 0 the last image row
-  const auto wrap = [](float x, int n) {
-    float f = x - static_cast<float>(static_cast<long>(x));  // fractional part, in (-1, 1)
-    if (f < 0.0f) f += 1.0f;
-    const int i = static_cast<int>(f * static_cast<float>(n));
-    return i < n ? i : n - 1;
-  };
-  const int col = wrap(uv.x(), texture.width);
-  const int row = texture.height - 1 - wrap(uv.y(), texture.height);
-  const std::uint8_t* texel =
-      texture.texels + 3 * (static_cast<size_t>(row) * texture.width + static_cast<size_t>(col));
-  constexpr float kScale = 1.0f / 255.0f;
-  return Eigen::Vector3f(texel[0] * kScale, texel[1] * kScale, texel[2] * kScale);
 }
 
 std::optional<RayHit> WorldSnapshot::CastRay(const Eigen::Vector3d& origin_world,

@@ -11,6 +11,7 @@
 /// Sensors trace the snapshot's Embree scene directly (sim/world/embree_scene.hpp, from `.cpp`
 /// files only) and resolve hits to objects, normals and albedo through the snapshot.
 
+#include <bit>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -60,25 +61,37 @@ class WorldModel {
   friend class WorldSnapshot;
   struct Mipmap;
   const Mipmap* MipmapOf(const RgbImage& texture, std::map<const RgbImage*, const Mipmap*>* made);
-  static std::vector<float> TexelDensity(const scenes::TriangleMesh& mesh, const RgbImage& texture);
+  // what Albedo() needs of one textured triangle, in one place (one cache line or less)
+  struct TexturedTriangle {
+    Eigen::Vector2f uv[3];      // of its vertices
+    float texels_per_m = 0.0f;  // level-0 texels per metre of surface
+  };
+  static std::vector<TexturedTriangle> TexturedTriangles(const scenes::TriangleMesh& mesh,
+                                                         const RgbImage& texture);
 
-  // a texture and its box-filtered halvings (level 0 is the texture itself)
+  // a texture and its box-filtered halvings (level 0 is the texture itself), each stored as
+  // RGBA8 words in 4x4 tiles of 64 bytes, so that a pixel's neighbours in any direction on the
+  // surface read the same cache line (texture reads are the RGB camera's cache misses)
   struct MipLevel {
-    const std::uint8_t* texels = nullptr;  // (height x width x 3)
+    const std::uint32_t* tiles = nullptr;  // (height / 4 x tiles_x) tiles of 4x4 texels
     int width = 0;
     int height = 0;
+    int tiles_x = 0;
+    // the word of texel (col, row), R in the low byte
+    std::uint32_t Texel(int col, int row) const {
+      const size_t tile = static_cast<size_t>(row >> 2) * tiles_x + static_cast<size_t>(col >> 2);
+      return tiles[16 * tile + 4 * (row & 3) + (col & 3)];
+    }
   };
   struct Mipmap {
-    std::vector<std::vector<std::uint8_t>> storage;  // levels 1..n
+    std::vector<std::vector<std::uint32_t>> storage;  // per level
     std::vector<MipLevel> levels;
   };
-  // what Albedo() needs of an object, flattened (pointers into scene_, which never changes)
+  // what Albedo() needs of an object, flattened
   struct Appearance {
     Eigen::Vector3f diffuse_rgb;
     const Mipmap* mipmap = nullptr;  // null: no texture or no uvs
-    const Eigen::Vector2f* uvs = nullptr;
-    const Eigen::Vector3i* triangles = nullptr;
-    std::vector<float> texels_per_m;  // per triangle: level-0 texels per metre of surface
+    std::vector<TexturedTriangle> triangles;
   };
 
   scenes::Scene scene_;
@@ -119,12 +132,18 @@ class WorldSnapshot {
   Eigen::Vector3f NormalWorld(int object_index, const Eigen::Vector3f& Ng) const {
     return (R_world_object_[object_index] * Ng).normalized();
   }
+  /// Rotation of an object's frame into the world (identity for static objects, whose geometry
+  /// is in world coordinates): maps Embree's `Ng` to the world frame.
+  const Eigen::Matrix3f& R_world_object(int object_index) const {
+    return R_world_object_[object_index];
+  }
 
   /// Diffuse albedo in [0, 1] at a hit: the texture at the interpolated uv (nearest texel,
   /// repeating, in the OBJ convention of scenes::TriangleMesh: v up, (0, 0) the bottom-left
   /// corner), else the material's colour. `u`, `v` are Embree's barycentrics of triangle `prim_id`.
   /// `footprint_m` is the size of the pixel on the surface [m]: the texture is read from the
   /// box-filtered level whose texels are about that size (0: the full-resolution texture).
+  /// Inline: it runs once per RGB pixel.
   Eigen::Vector3f Albedo(
       int object_index, unsigned prim_id, float u, float v, float footprint_m = 0.0f) const;
 
@@ -143,5 +162,36 @@ class WorldSnapshot {
   std::unique_ptr<EmbreeScene> top_;             ///< Null when nothing moves.
   std::vector<Eigen::Matrix3f> R_world_object_;  ///< Per object; identity for static ones.
 };
+
+inline Eigen::Vector3f WorldSnapshot::Albedo(
+    int object_index, unsigned prim_id, float u, float v, float footprint_m) const {
+  const WorldModel::Appearance& look = model_->appearance_[object_index];
+  if (look.mipmap == nullptr) return look.diffuse_rgb;
+  // the level whose texels are about the pixel's footprint: log2 of texels per pixel
+  const auto& levels = look.mipmap->levels;
+  const WorldModel::TexturedTriangle& t = look.triangles[prim_id];
+  const float texels_per_pixel = footprint_m * t.texels_per_m;
+  const int level = std::min(static_cast<int>(levels.size()) - 1,
+                             static_cast<int>(std::bit_width(
+                                 static_cast<unsigned>(std::min(texels_per_pixel, 65535.0f)))) -
+                                 1);
+  const WorldModel::MipLevel& texture = levels[std::max(level, 0)];
+  // barycentric interpolation of the vertex uvs
+  const Eigen::Vector2f uv = (1.0f - u - v) * t.uv[0] + u * t.uv[1] + v * t.uv[2];
+  // nearest texel, repeating; OBJ convention (scenes/scene.hpp): v up, v = 0 the last image row
+  const auto wrap = [](float x, int n) {
+    float f = x - static_cast<float>(static_cast<long>(x));  // fractional part, in (-1, 1)
+    if (f < 0.0f) f += 1.0f;
+    const int i = static_cast<int>(f * static_cast<float>(n));
+    return i < n ? i : n - 1;
+  };
+  const int col = wrap(uv.x(), texture.width);
+  const int row = texture.height - 1 - wrap(uv.y(), texture.height);
+  const std::uint32_t texel = texture.Texel(col, row);
+  constexpr float kScale = 1.0f / 255.0f;
+  return Eigen::Vector3f(static_cast<float>(texel & 0xFF) * kScale,
+                         static_cast<float>((texel >> 8) & 0xFF) * kScale,
+                         static_cast<float>((texel >> 16) & 0xFF) * kScale);
+}
 
 }  // namespace rgbdlab::sim

@@ -38,11 +38,16 @@ TEST(InverseDepthSigma, IsSigmaZOverZSquared) {
   EXPECT_DOUBLE_EQ(InverseDepthSigma(0.004, 2.0), 0.001);
 }
 
-TEST(AxialInverseDepthSigma, IsTheFrontalAxialSigmaOverZSquared) {
+TEST(AxialInverseDepthSigma, IsTheAxialSigmaOverZSquared) {
   const KinectNoiseConfig noise;
+  const double theta = 75 * kDeg;
+  const double r = theta / (std::numbers::pi / 2 - theta);
   for (const double z : {0.5, 1.0, 2.5, 7.0}) {
     EXPECT_NEAR(AxialInverseDepthSigma(noise, 1.0 / z),
                 InverseDepthSigma(AxialSigmaM(noise, z, 0.0), z),
+                1e-15);
+    EXPECT_NEAR(AxialInverseDepthSigma(noise, 1.0 / z, r),
+                InverseDepthSigma(AxialSigmaM(noise, z, theta), z),
                 1e-15);
   }
 }
