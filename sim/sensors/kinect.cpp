@@ -601,12 +601,14 @@ void CastRgbRays(const KinectConfig& config,
                 world.R_world_object(object) *
                 Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
             const float n_dot_d = n.dot(d);
-            const float inv_norm_n = 1.0f / std::sqrt(n.squaredNorm());
-            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * n.dot(to_light) * inv_norm_n;
+            const float norm_n = std::sqrt(n.squaredNorm());
+            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * n.dot(to_light) / norm_n;
             const float light = ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l);
-            // the texture level of the pixel's footprint on the surface, z / (f cos theta)
-            const float cos_incidence = std::abs(n_dot_d) * inv_norm_n / d.norm();
-            const float footprint_m = z * inv_focal / std::max(cos_incidence, 1e-3f);
+            // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
+            // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
+            const float norm_d = std::sqrt(d.squaredNorm());
+            const float footprint_m = z * inv_focal * norm_n * norm_d /
+                                      std::max(std::abs(n_dot_d), 1e-3f * norm_n * norm_d);
             colour = (255.0f * light) *
                      world.Albedo(object, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprint_m);
           }
@@ -639,6 +641,7 @@ DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, con
   DepthImage out{
       Kr.width, Kr.height, std::vector<float>(static_cast<size_t>(Kr.width) * Kr.height, kEmpty)};
   float* const zbuffer = out.depth_m.data();
+  const float cx_ir = static_cast<float>(Ki.cx), inv_fx_ir = static_cast<float>(1.0 / Ki.fx);
   ParallelRows(arena, Ki.height, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       const float y = static_cast<float>((v - Ki.cy) / Ki.fy);
@@ -646,7 +649,8 @@ DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, con
       for (int u = 0; u < Ki.width; ++u) {
         const float z = depth[u];
         if (z == 0.0f) continue;
-        const Eigen::Vector3f p_ir(static_cast<float>((u - Ki.cx) / Ki.fx) * z, y * z, z);
+        const float x = (static_cast<float>(u) - cx_ir) * inv_fx_ir;
+        const Eigen::Vector3f p_ir(x * z, y * z, z);
         const Eigen::Vector3f p_rgb = R * p_ir + t;
         if (!(p_rgb.z() > 0.0f)) continue;
         const float inv_z = 1.0f / p_rgb.z();

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -142,7 +143,7 @@ class WorldSnapshot {
   /// repeating, in the OBJ convention of scenes::TriangleMesh: v up, (0, 0) the bottom-left
   /// corner), else the material's colour. `u`, `v` are Embree's barycentrics of triangle `prim_id`.
   /// `footprint_m` is the size of the pixel on the surface [m]: the texture is read from the
-  /// box-filtered level whose texels are about that size (0: the full-resolution texture).
+  /// box-filtered level whose texels are nearest that size in log scale (0: full resolution).
   /// Inline: it runs once per RGB pixel.
   Eigen::Vector3f Albedo(
       int object_index, unsigned prim_id, float u, float v, float footprint_m = 0.0f) const;
@@ -167,10 +168,11 @@ inline Eigen::Vector3f WorldSnapshot::Albedo(
     int object_index, unsigned prim_id, float u, float v, float footprint_m) const {
   const WorldModel::Appearance& look = model_->appearance_[object_index];
   if (look.mipmap == nullptr) return look.diffuse_rgb;
-  // the level whose texels are about the pixel's footprint: log2 of texels per pixel
+  // the level whose texels are about the pixel's footprint: log2 of texels per pixel, rounded
+  // to the nearest level as OpenGL's NEAREST_MIPMAP_NEAREST does (floor of log2(x sqrt 2))
   const auto& levels = look.mipmap->levels;
   const WorldModel::TexturedTriangle& t = look.triangles[prim_id];
-  const float texels_per_pixel = footprint_m * t.texels_per_m;
+  const float texels_per_pixel = footprint_m * t.texels_per_m * std::numbers::sqrt2_v<float>;
   const int level = std::min(static_cast<int>(levels.size()) - 1,
                              static_cast<int>(std::bit_width(
                                  static_cast<unsigned>(std::min(texels_per_pixel, 65535.0f)))) -
