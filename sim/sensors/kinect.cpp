@@ -1,13 +1,13 @@
 #include "sim/sensors/kinect.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <mutex>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -36,6 +36,8 @@ constexpr int kRowsPerTask = 8;
 constexpr std::uint64_t kStreamEdges = 1;
 constexpr std::uint64_t kStreamDepth = 2;
 constexpr std::uint64_t kStreamRgb = 3;
+// registration: an ir pixel that lands in no rgb cell
+constexpr std::uint32_t kNoCell = std::numeric_limits<std::uint32_t>::max();
 
 // std::lround without the library call: half away from zero (|x| well inside long's range)
 long RoundToLong(double x) {
@@ -57,13 +59,18 @@ struct Workspace {
   std::vector<float> depth_ir;          // measured depth in the ir camera [m]
   std::vector<float> z_rgb;             // depth along each rgb ray (unregistered scratch)
   std::vector<std::uint16_t> ids_rgb;
-  std::vector<float> depth_of_raw;  // reported depth of each raw disparity [m]
+  std::vector<float> depth_of_raw;            // reported depth of each raw disparity [m]
+  std::vector<std::uint32_t> reg_cell;        // registration: rgb cell of each ir pixel, or kNoCell
+  std::vector<float> reg_z;                   // and its depth there [m]
+  std::vector<std::pair<int, int>> reg_rows;  // rgb rows [first, last] each ir row reaches
 
   void Resize(size_t n_ir, size_t n_rgb) {
     for (auto* v : {&z_ir, &cos_ir, &inv, &inv_edges, &row_min, &row_max, &depth_ir}) {
       v->resize(n_ir);
     }
     ids_ir.resize(n_ir);
+    reg_cell.resize(n_ir);
+    reg_z.resize(n_ir);
     near_edge.resize(n_ir);
     z_rgb.resize(n_rgb);
     ids_rgb.resize(n_rgb);
@@ -624,10 +631,9 @@ void CastRgbRays(const KinectConfig& config,
   });
 }
 
-// step 4: forward re-projection of ir depth into the rgb camera, nearest surface wins: one pass
-// over the ir image with an atomic minimum into the output (the result does not depend on the
-// order), then empty cells (+inf) to 0
-DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, const Workspace& ws) {
+// step 4a: where each ir pixel's measured point lands in the rgb camera (cell index, or
+// kNoCell) and its depth there, plus the range of rgb rows each ir row reaches
+void ProjectToRgb(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
   const CameraIntrinsics& Ki = config.ir_intrinsics;
   const CameraIntrinsics& Kr = config.rgb_intrinsics;
   const Eigen::Isometry3d T_rgb_ir = config.T_ir_rgb.inverse();
@@ -636,42 +642,61 @@ DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, con
   const bool round_mm = config.quantisation.enabled && config.quantisation.round_to_mm;
   const float fx = static_cast<float>(Kr.fx), fy = static_cast<float>(Kr.fy);
   const float cx = static_cast<float>(Kr.cx), cy = static_cast<float>(Kr.cy);
-  constexpr float kEmpty = std::numeric_limits<float>::infinity();
-  static_assert(std::atomic_ref<float>::is_always_lock_free);
-  DepthImage out{
-      Kr.width, Kr.height, std::vector<float>(static_cast<size_t>(Kr.width) * Kr.height, kEmpty)};
-  float* const zbuffer = out.depth_m.data();
   const float cx_ir = static_cast<float>(Ki.cx), inv_fx_ir = static_cast<float>(1.0 / Ki.fx);
+  ws->reg_rows.resize(static_cast<size_t>(Ki.height));
   ParallelRows(arena, Ki.height, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       const float y = static_cast<float>((v - Ki.cy) / Ki.fy);
-      const float* depth = &ws.depth_ir[static_cast<size_t>(v) * Ki.width];
+      const size_t row = static_cast<size_t>(v) * Ki.width;
+      int lo = Kr.height, hi = -1;
       for (int u = 0; u < Ki.width; ++u) {
-        const float z = depth[u];
+        ws->reg_cell[row + u] = kNoCell;
+        const float z = ws->depth_ir[row + u];
         if (z == 0.0f) continue;
         const float x = (static_cast<float>(u) - cx_ir) * inv_fx_ir;
-        const Eigen::Vector3f p_ir(x * z, y * z, z);
-        const Eigen::Vector3f p_rgb = R * p_ir + t;
+        const Eigen::Vector3f p_rgb = R * Eigen::Vector3f(x * z, y * z, z) + t;
         if (!(p_rgb.z() > 0.0f)) continue;
         const float inv_z = 1.0f / p_rgb.z();
         const float ur = fx * p_rgb.x() * inv_z + cx;
         const float vr = fy * p_rgb.y() * inv_z + cy;
         if (!(ur > -0.5f && vr > -0.5f && ur < Kr.width - 0.5f && vr < Kr.height - 0.5f)) continue;
-        const size_t cell_index =
-            static_cast<size_t>(vr + 0.5f) * Kr.width + static_cast<size_t>(ur + 0.5f);
-        const float z_rgb =
+        const int row_rgb = static_cast<int>(vr + 0.5f);
+        lo = std::min(lo, row_rgb);
+        hi = std::max(hi, row_rgb);
+        ws->reg_cell[row + u] =
+            static_cast<std::uint32_t>(row_rgb * Kr.width + static_cast<int>(ur + 0.5f));
+        ws->reg_z[row + u] =
             round_mm ? static_cast<float>(RoundToLong(p_rgb.z() * 1000.0) * 1e-3) : p_rgb.z();
-        std::atomic_ref<float> cell(zbuffer[cell_index]);
-        float current = cell.load(std::memory_order_relaxed);
-        while (z_rgb < current &&
-               !cell.compare_exchange_weak(current, z_rgb, std::memory_order_relaxed)) {
-        }
       }
+      ws->reg_rows[v] = {lo, hi};
     }
   });
+}
+
+// step 4b: the z-buffer, in parallel over bands of rgb rows: each band takes the points that land
+// in it from the ir rows that reach it, nearest wins (no atomics; the minimum does not depend on
+// the order); cells nothing lands in are 0
+DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, const Workspace& ws) {
+  const CameraIntrinsics& Ki = config.ir_intrinsics;
+  const CameraIntrinsics& Kr = config.rgb_intrinsics;
+  constexpr float kEmpty = std::numeric_limits<float>::infinity();
+  DepthImage out{
+      Kr.width, Kr.height, std::vector<float>(static_cast<size_t>(Kr.width) * Kr.height)};
+  float* const zbuffer = out.depth_m.data();
   ParallelRows(arena, Kr.height, kRowsPerTask, [&](int begin, int end) {
-    float* const first = zbuffer + static_cast<size_t>(begin) * Kr.width;
-    std::replace(first, first + static_cast<size_t>(end - begin) * Kr.width, kEmpty, 0.0f);
+    const std::uint32_t first = static_cast<std::uint32_t>(begin * Kr.width);
+    const std::uint32_t last = static_cast<std::uint32_t>(end * Kr.width);
+    std::fill(zbuffer + first, zbuffer + last, kEmpty);
+    for (int v = 0; v < Ki.height; ++v) {
+      if (ws.reg_rows[v].second < begin || ws.reg_rows[v].first >= end) continue;
+      const size_t row = static_cast<size_t>(v) * Ki.width;
+      for (int u = 0; u < Ki.width; ++u) {
+        const std::uint32_t cell = ws.reg_cell[row + u];
+        if (cell < first || cell >= last) continue;  // kNoCell is in no band
+        zbuffer[cell] = std::min(zbuffer[cell], ws.reg_z[row + u]);
+      }
+    }
+    std::replace(zbuffer + first, zbuffer + last, kEmpty, 0.0f);
   });
   return out;
 }
@@ -728,6 +753,7 @@ KinectCapture KinectSensor::Capture(const Pose& T_world_ir,
   // registration: depth re-projected into the rgb camera, or all left in the ir camera
   const int Wi = c.ir_intrinsics.width, Hi = c.ir_intrinsics.height;
   if (c.register_depth) {
+    ProjectToRgb(c, arena, ws.get());
     capture.depth = RegisterToRgb(c, arena, *ws);
   } else {
     capture.depth = {Wi, Hi, ws->depth_ir};
