@@ -36,4 +36,8 @@ function(rgbdlab_add_benchmark name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
   rgbdlab_target_defaults(${name})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+  # ctest runs every benchmark once as a smoke test; real numbers come from a quiet machine
+  add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0.01
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name}_smoke PROPERTIES TIMEOUT 600)
 endfunction()
