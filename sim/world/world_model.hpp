@@ -11,6 +11,7 @@
 /// Sensors trace the snapshot's Embree scene directly (sim/world/embree_scene.hpp, from `.cpp`
 /// files only) and resolve hits to objects, normals and albedo through the snapshot.
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <map>

@@ -1,10 +1,10 @@
 // Kinect emulator speed on the corridor scene at 640x480; items/s = frames/s.
 //
 // BM_EmbreeBareRays is the limit: one primary ray per pixel in 8x2 packets (16 rays), rows in
-// parallel, no other work. BM_KinectFrame is the whole default frame (shadow rays, noise, edges,
-// RGB rays, registration, truth). Both report items/s = frames/s; the
-// MeasureProcessCPUTime variants divide by process CPU time instead of wall time. Goal: >= 60
-// frames/s on 2 cores and >= 0.3 x BM_EmbreeBareRays.
+// parallel, no other work. BM_KinectFrame is the whole default frame (projector shadow, noise,
+// edges, RGB rays, registration, truth). Both report items/s = frames/s; the MeasureProcessCPUTime
+// variants divide by process CPU time instead of wall time. Goal: >= 60 frames/s on 2 cores and >=
+// 0.3 x BM_EmbreeBareRays.
 //
 // Run from the repository root (scenes/corridor.yaml); without it a C++ corridor stands in.
 
