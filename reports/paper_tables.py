@@ -1,0 +1,307 @@
+#!/usr/bin/env python3
+"""Paper tables beside the papers' numbers, for the studies in evaluation/studies/paper*.yaml.
+
+    python3 reports/paper_tables.py SWEEP_DIR [-o TABLES.md]
+
+prints (or writes) markdown tables that put a sweep's results beside the numbers typed in from
+the paper texts in /work/shared/papers/ (paper000 Table I and II, paper001 Tables 5.4, 5.5, 5.14).
+make_report.py may import it and call `sections(name, ok_rows)` (rows as make_report.load_sweep
+returns them: dicts of the runs table with "_dir" = the run folder); it returns a list of
+markdown lines, empty for a study it does not know. Only the standard library is used.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sqlite3
+import sys
+
+# ---------------------------------------------------------------------------------------------
+# the papers' numbers (typed in from the texts)
+
+# Paper 000, Table I: registration time [s], iterations, percentage error [%].
+P000_TABLE_I = {
+    "rgbd_icp_raw": ("original point cloud", 72.14, 29, 1.4085),
+    "rgbd_icp_random": ("after random filter", 66.39, 26, 1.3002),
+    "rgbd_icp_bionic": ("after bionic filter", 53.04, 21, 1.1079),
+}
+# Paper 000, Table II: integrity and articulation per scanning speed [deg/s].
+P000_TABLE_II = {
+    "rgbd_icp_raw": {45: ("< 50 %", "average"), 30: ("70 %", "average"), 15: ("> 95 %", "average")},
+    "rgbd_icp_random": {45: ("> 50 %", "good"), 30: ("80 %", "good"), 15: ("> 95 %", "good")},
+    "rgbd_icp_bionic": {45: ("> 50 %", "distinction"), 30: ("90 %", "distinction"),
+                        15: ("> 95 %", "distinction")},
+}
+# Paper 001, Table 5.1: T -> (v_Rovmax m/s, v_Rotmax deg/s, f_Acq fps).
+P001_TESTS = {"T1": (0.1, 20, 1), "T2": (0.2, 20, 1), "T3": (0.1, 40, 1), "T4": (0.2, 40, 1),
+              "T5": (0.1, 20, 2), "T6": (0.2, 20, 2), "T7": (0.1, 40, 2), "T8": (0.2, 40, 2)}
+# Tables 5.4 (SAC-IA + ICP) and 5.5 (ICP only): accepted / rejected / forced [%], T1..T8.
+P001_DECISIONS = {
+    "3dlm_sacia_icp": {"accepted": [78.4, 51.7, 75.1, 50.4, 89.0, 78.8, 86.0, 75.8],
+                       "rejected": [16.6, 36.7, 19.6, 37.6, 8.3, 16.2, 10.9, 18.6],
+                       "forced": [5.0, 11.7, 5.3, 12.0, 2.7, 5.0, 3.1, 5.5]},
+    "3dlm_icp": {"accepted": [74.3, 36.7, 65.3, 39.3, 86.1, 67.2, 83.6, 67.4],
+                 "rejected": [19.9, 48.3, 26.7, 46.2, 10.6, 24.9, 13.1, 25.0],
+                 "forced": [5.8, 15.0, 8.0, 14.5, 3.3, 7.9, 3.3, 7.6]},
+}
+# Table 5.14: registration time mean / std [s], T1..T8.
+P001_TIME = {
+    "3dlm_icp": ([1.18, 0.76, 1.15, 0.78, 1.60, 1.16, 1.68, 1.26],
+                 [0.61, 0.56, 0.80, 0.58, 0.80, 0.73, 1.01, 1.03]),
+    "3dlm_sacia_icp": ([3.22, 4.32, 4.11, 4.47, 2.89, 3.20, 3.78, 3.35],
+                       [2.94, 3.27, 3.66, 3.58, 1.95, 2.58, 3.27, 3.05]),
+}
+
+# ---------------------------------------------------------------------------------------------
+# helpers
+
+
+def stem(path):
+    return os.path.splitext(os.path.basename(path or ""))[0]
+
+
+def num(v):
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def fmt(v, digits=3):
+    if v is None:
+        return "n/a"
+    return "%.*g" % (digits, v)
+
+
+def mean_std(values):
+    values = [v for v in values if v is not None]
+    if not values:
+        return None, None
+    m = sum(values) / len(values)
+    s = math.sqrt(sum((v - m) ** 2 for v in values) / len(values)) if len(values) > 1 else 0.0
+    return m, s
+
+
+def ms(values, digits=3):
+    m, s = mean_std(values)
+    if m is None:
+        return "n/a"
+    return fmt(m, digits) if len(values) < 2 else "%s ± %s" % (fmt(m, digits), fmt(s, 2))
+
+
+def table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return out + [""]
+
+
+def frames(row):
+    path = os.path.join(row.get("_dir", ""), "result", "frames.csv")
+    if not os.path.isfile(path):
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def read_tum(path):
+    poses = []
+    if not os.path.isfile(path):
+        return poses
+    with open(path) as f:
+        for line in f:
+            p = line.split()
+            if len(p) >= 8 and not p[0].startswith("#"):
+                poses.append([float(x) for x in p[:8]])
+    return poses
+
+
+def pose_matrix(p):
+    x, y, z, w = p[4:8]
+    n = math.sqrt(x * x + y * y + z * z + w * w) or 1.0
+    x, y, z, w = x / n, y / n, z / n, w / n
+    r = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    return r, list(p[1:4])
+
+
+def relative(a, b):
+    """a^-1 b for (R, t) pairs."""
+    ra, ta = a
+    rb, tb = b
+    rat = [[ra[j][i] for j in range(3)] for i in range(3)]
+    r = [[sum(rat[i][k] * rb[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    d = [tb[i] - ta[i] for i in range(3)]
+    t = [sum(rat[i][k] * d[k] for k in range(3)) for i in range(3)]
+    return r, t
+
+
+def angle_deg(r):
+    c = max(-1.0, min(1.0, (r[0][0] + r[1][1] + r[2][2] - 1) / 2))
+    return math.degrees(math.acos(c))
+
+
+def pair_error(row):
+    """Paper 000 experiment I: (true rotation deg, rotation error deg, translation error m) of
+    the second frame relative to the first, from groundtruth.txt and trajectory.txt."""
+    gt = read_tum(os.path.join(row.get("_dir", ""), "dataset", "groundtruth.txt"))
+    est = read_tum(os.path.join(row.get("_dir", ""), "result", "trajectory.txt"))
+    if len(gt) < 2 or len(est) < 2:
+        return None, None, None
+    g = relative(pose_matrix(gt[0]), pose_matrix(gt[1]))
+    e = relative(pose_matrix(est[0]), pose_matrix(est[1]))
+    err = relative(g, e)
+    return angle_deg(g[0]), angle_deg(err[0]), math.sqrt(sum(v * v for v in err[1]))
+
+
+def matrix_value(row, key):
+    for k in (key, "scenario." + key):
+        if k in row and row[k] is not None:
+            return num(row[k])
+    return None
+
+
+# ---------------------------------------------------------------------------------------------
+# the studies
+
+
+def paper000_static(rows):
+    out = ["## Paper 000, Table I beside this study", "",
+           "Paper: registration time, iterations and percentage error of the two-frame ICP. Here: "
+           "the second frame's processing time and ICP iterations from `frames.csv`, and the "
+           "relative-pose error of the pair against the truth (the paper does not define its "
+           "percentage error; here it is the rotation error as a percentage of the true rotation). "
+           "Mean ± std over seeds; times from a loaded 2-core machine.", ""]
+    body = []
+    for pipe, (label, p_time, p_iter, p_err) in P000_TABLE_I.items():
+        sel = [r for r in rows if stem(r.get("pipeline")) == pipe]
+        if not sel:
+            continue
+        times, iters, pct, rot, trans, used = [], [], [], [], [], []
+        for r in sel:
+            fr = frames(r)
+            if len(fr) >= 2:
+                times.append(num(fr[1].get("time_ms")) and num(fr[1].get("time_ms")) / 1000.0)
+                iters.append(num(fr[1].get("iterations")))
+                used.append(num(fr[1].get("points_used")))
+            true_deg, rot_err, t_err = pair_error(r)
+            if true_deg:
+                pct.append(100.0 * rot_err / true_deg)
+                rot.append(rot_err)
+                trans.append(t_err * 1000.0)
+        body.append([label + " (`%s`)" % pipe, len(sel), "%s (%s)" % (ms(times), p_time),
+                     "%s (%s)" % (ms(iters), p_iter), "%s (%s)" % (ms(pct), p_err),
+                     ms(rot), ms(trans), ms(used, 5)])
+    if not body:
+        return []
+    out += table(["ICP input", "n", "time [s] (paper)", "iterations (paper)",
+                  "rotation error [%] (paper: percentage error)", "rotation error [deg]",
+                  "translation error [mm]", "points used"], body)
+    return out
+
+
+def paper000_turntable(rows):
+    out = ["## Paper 000, Table II beside this study", "",
+           "Paper: integrity and articulation of the 90 deg crosswise scan. Here: `integrity` "
+           "(map recall of the observed surface), map precision as the stand-in for articulation, "
+           "and the frames dropped in real time. Paper values in brackets.", ""]
+    body = []
+    for pipe, speeds in P000_TABLE_II.items():
+        for rate in (45, 30, 15):
+            sel = [r for r in rows if stem(r.get("pipeline")) == pipe
+                   and stem(r.get("scenario")).endswith("_%d" % rate)]
+            if not sel:
+                continue
+            p_int, p_art = speeds[rate]
+            integ = [num(r.get("integrity")) for r in sel]
+            integ = [100 * v for v in integ if v is not None]
+            body.append([pipe, rate, "%s (%s)" % (ms(integ), p_int),
+                         "%s (%s)" % (ms([num(r.get("map_precision")) for r in sel]), p_art),
+                         ms([num(r.get("decisions_dropped_pct")) for r in sel]),
+                         ms([num(r.get("ate_rmse_m")) for r in sel])])
+    if not body:
+        return []
+    out += table(["pipeline", "deg/s", "integrity [%] (paper)", "precision (paper: articulation)",
+                  "dropped [%]", "ATE RMSE [m]"], body)
+    return out
+
+
+def paper001_3dlm(rows):
+    out = ["## Paper 001, Tables 5.4, 5.5 and 5.14 beside this study", "",
+           "Accepted / rejected / forced clouds [%] and mean ± std registration time per test "
+           "T1..T8 (Table 5.1); paper values in brackets (Table 5.4 SAC-IA + ICP, Table 5.5 ICP "
+           "only, Table 5.14 times). Times here are whole-frame times from a loaded 2-core "
+           "machine.", ""]
+    body = []
+    for pipe in ("3dlm_icp", "3dlm_sacia_icp"):
+        for i, (t, (v, w, f)) in enumerate(P001_TESTS.items()):
+            sel = [r for r in rows if stem(r.get("pipeline")) == pipe
+                   and matrix_value(r, "robot.max_linear_mps") == v
+                   and matrix_value(r, "robot.max_angular_dps") == w
+                   and matrix_value(r, "sensor.acquisition_hz") == f]
+            if not sel:
+                continue
+            d = P001_DECISIONS[pipe]
+            tm, ts = P001_TIME[pipe]
+            cells = [pipe, t, len(sel)]
+            for k in ("accepted", "rejected", "forced"):
+                cells.append("%s (%s)" % (ms([num(r.get("decisions_%s_pct" % k)) for r in sel]),
+                                          d[k][i]))
+            tmean = [num(r.get("timing_frame_ms_mean")) for r in sel]
+            tstd = [num(r.get("timing_frame_ms_std")) for r in sel]
+            cells.append("%s (%s)" % (ms([x / 1000 for x in tmean if x is not None]), tm[i]))
+            cells.append("%s (%s)" % (ms([x / 1000 for x in tstd if x is not None]), ts[i]))
+            cells.append(ms([num(r.get("ate_rmse_m")) for r in sel]))
+            body.append(cells)
+    if not body:
+        return []
+    out += table(["pipeline", "test", "n", "accepted [%]", "rejected [%]", "forced [%]",
+                  "time mean [s]", "time std [s]", "ATE RMSE [m]"], body)
+    return out
+
+
+STUDIES = {"paper000_static": paper000_static, "lab_desk_pair_filters": paper000_static,
+           "paper000_turntable": paper000_turntable, "paper001_3dlm": paper001_3dlm}
+
+
+def sections(name, ok_rows):
+    """Markdown lines for the study `name` (empty when it is not one of the papers' studies)."""
+    fn = STUDIES.get(name)
+    return fn(ok_rows) if fn else []
+
+
+def load_sweep(sweep_dir):
+    db = sqlite3.connect("file:" + os.path.join(sweep_dir, "results.sqlite") + "?mode=ro", uri=True)
+    db.row_factory = sqlite3.Row
+    meta = {r["key"]: r["value"] for r in db.execute("SELECT key, value FROM sweep")}
+    rows = [dict(r) for r in db.execute("SELECT * FROM runs ORDER BY run_index, run_id")]
+    db.close()
+    for row in rows:
+        row["_dir"] = os.path.join(sweep_dir, "runs", row["run_id"])
+    return meta.get("name") or os.path.basename(os.path.normpath(sweep_dir)), rows
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("sweep", help="sweep folder (results.sqlite)")
+    ap.add_argument("-o", "--output", help="markdown file to write (default: stdout)")
+    args = ap.parse_args()
+    if not os.path.isfile(os.path.join(args.sweep, "results.sqlite")):
+        sys.exit("paper_tables.py: %s: no results.sqlite" % args.sweep)
+    name, rows = load_sweep(args.sweep)
+    lines = sections(name, [r for r in rows if r.get("status") == "ok"])
+    if not lines:
+        sys.exit("paper_tables.py: %s: study %s has no paper table" % (args.sweep, json.dumps(name)))
+    text = "\n".join(lines) + "\n"
+    if args.output:
+        with open(args.output, "w") as f:
+            f.write(text)
+    else:
+        sys.stdout.write(text)
+
+
+if __name__ == "__main__":
+    main()
