@@ -681,12 +681,11 @@ DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, con
   const CameraIntrinsics& Kr = config.rgb_intrinsics;
   constexpr float kEmpty = std::numeric_limits<float>::infinity();
   DepthImage out{
-      Kr.width, Kr.height, std::vector<float>(static_cast<size_t>(Kr.width) * Kr.height)};
+      Kr.width, Kr.height, std::vector<float>(static_cast<size_t>(Kr.width) * Kr.height, kEmpty)};
   float* const zbuffer = out.depth_m.data();
   ParallelRows(arena, Kr.height, kRowsPerTask, [&](int begin, int end) {
     const std::uint32_t first = static_cast<std::uint32_t>(begin * Kr.width);
     const std::uint32_t last = static_cast<std::uint32_t>(end * Kr.width);
-    std::fill(zbuffer + first, zbuffer + last, kEmpty);
     for (int v = 0; v < Ki.height; ++v) {
       if (ws.reg_rows[v].second < begin || ws.reg_rows[v].first >= end) continue;
       const size_t row = static_cast<size_t>(v) * Ki.width;
