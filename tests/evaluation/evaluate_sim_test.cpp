@@ -20,6 +20,7 @@
 #include "core/io/ply_io.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "evaluation/evaluate/evaluate.hpp"
+#include "tests/testing/command.hpp"
 
 namespace rgbdlab::eval {
 namespace {
@@ -33,21 +34,8 @@ constexpr double kTauM = 0.05;   // INTERFACE.md's default
 constexpr double kIntegrityTol = 0.05;
 constexpr double kPerfectRecall = 0.95;  // of a map of every 5th truth-depth pixel
 
-struct CommandResult {
-  int exit_code = 0;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult RunRgbdlab(const std::string& args) {
-  const std::string command = std::string(RGBDLAB_BINARY) + " " + args + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using test::CommandResult;
+using test::RunRgbdlab;
 
 // lines of `output` that report an error: one per failure
 int ErrorLines(const std::string& output) {

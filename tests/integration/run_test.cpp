@@ -14,6 +14,7 @@
 
 #include "core/io/file_io.hpp"
 #include "core/io/trajectory_io.hpp"
+#include "tests/testing/command.hpp"
 
 namespace rgbdlab {
 namespace {
@@ -25,21 +26,8 @@ constexpr int kFrames = 10;
 constexpr const char* kScenario = "scenes/scenarios/lab_turntable_45.yaml";
 constexpr const char* kPipeline = "slam/configs/rgbd_icp_raw.yaml";
 
-struct CommandResult {
-  int exit_code = 0;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult RunRgbdlab(const std::string& args) {
-  const std::string command = std::string(RGBDLAB_BINARY) + " " + args + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using test::CommandResult;
+using test::RunRgbdlab;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / "rgbdlab_run_test" / name;

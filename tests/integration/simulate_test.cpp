@@ -15,27 +15,15 @@
 #include "core/io/image_io.hpp"
 #include "core/io/ply_io.hpp"
 #include "core/io/trajectory_io.hpp"
+#include "tests/testing/command.hpp"
 
 namespace rgbdlab {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = 0;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult RunRgbdlab(const std::string& args) {
-  const std::string command = std::string(RGBDLAB_BINARY) + " " + args + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using test::CommandResult;
+using test::RunRgbdlab;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / "rgbdlab_simulate_test" / name;

@@ -20,6 +20,7 @@
 #include "core/io/trajectory_io.hpp"
 #include "core/random.hpp"
 #include "slam/pipeline/pipeline.hpp"
+#include "tests/testing/command.hpp"
 
 namespace rgbdlab {
 namespace {
@@ -31,21 +32,8 @@ constexpr double kPairTransTolM = 0.01;     // 1 cm on the desk pair
 constexpr double kPairRotTolDeg = 0.5;      // ... and 0.5 degrees
 constexpr double kWalkPositionTolM = 0.15;  // 3DLM on the corridor walk (see the test)
 
-struct CommandResult {
-  int exit_code = 0;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult RunRgbdlab(const std::string& args) {
-  const std::string command = std::string(RGBDLAB_BINARY) + " " + args + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using test::CommandResult;
+using test::RunRgbdlab;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / "rgbdlab_slam_command_test" / name;

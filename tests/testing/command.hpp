@@ -1,0 +1,33 @@
+#pragma once
+
+/// Runs the real `rgbdlab` binary from an end-to-end test. The test target defines
+/// RGBDLAB_BINARY as the binary's path ("$<TARGET_FILE:rgbdlab>") and depends on it.
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace rgbdlab::test {
+
+/// What a command printed and how it ended.
+struct CommandResult {
+  int exit_code = 0;
+  std::string output;  ///< stdout and stderr together.
+};
+
+/// Runs `rgbdlab ARGS` through the shell and waits for it.
+inline CommandResult RunRgbdlab(const std::string& args) {
+  const std::string command = std::string(RGBDLAB_BINARY) + " " + args + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return {-1, "popen failed"};
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+}  // namespace rgbdlab::test
