@@ -207,7 +207,10 @@ def paper000_turntable(rows):
     out = ["## Paper 000, Table II beside this study", "",
            "Paper: integrity and articulation of the 90 deg crosswise scan. Here: `integrity` "
            "(map recall of the observed surface), map precision as the stand-in for articulation, "
-           "and the frames dropped in real time. Paper values in brackets.", ""]
+           "and the frames dropped in real time. Paper values in brackets. The runs are real time: "
+           "which frames are kept depends on the speed and load of the machine (a frame takes "
+           "seconds on a loaded 2-core machine against 33 ms between frames), so these numbers "
+           "are not reproducible across machines.", ""]
     body = []
     for pipe, speeds in P000_TABLE_II.items():
         for rate in (45, 30, 15):
