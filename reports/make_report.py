@@ -28,6 +28,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paper_tables  # noqa: E402  (the papers' numbers, beside which the paper studies are shown)
+
 # headline metrics: column, label, whether lower is better
 METRICS = [
     ("ate_rmse_m", "ATE RMSE [m]", True),
@@ -676,6 +679,8 @@ def main():
     else:
         rep.add("No metrics: no run finished.")
         rep.add()
+    for line in paper_tables.sections(name, ok):
+        rep.add(line)
     bad = [r for r in rows if r.get("status") != "ok"]
     if bad:
         rep.add("### Failed runs")
