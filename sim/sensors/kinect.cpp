@@ -59,7 +59,6 @@ struct Workspace {
   std::vector<float> depth_ir;          // measured depth in the ir camera [m]
   std::vector<float> z_rgb;             // depth along each rgb ray (unregistered scratch)
   std::vector<std::uint16_t> ids_rgb;
-  std::vector<float> depth_of_raw;            // reported depth of each raw disparity [m]
   std::vector<std::uint32_t> reg_cell;        // registration: rgb cell of each ir pixel, or kNoCell
   std::vector<float> reg_z;                   // and its depth there [m]
   std::vector<std::pair<int, int>> reg_rows;  // rgb rows [first, last] each ir row reaches
@@ -481,20 +480,10 @@ void ApplyEdgeEffects(const KinectConfig& config,
   });
 }
 
-// the depth [m] the device reports for each raw disparity, 0 off the grid or out of range
-const std::vector<float>& DepthOfRawTable(const KinectConfig& config, Workspace* ws) {
-  const KinectQuantisationConfig& q = config.quantisation;
-  ws->depth_of_raw.resize(static_cast<size_t>(q.raw_invalid));
-  for (int raw = 0; raw < q.raw_invalid; ++raw) {
-    const double z = DepthOfRawDisparity(q, raw);
-    const bool in_range = z >= config.min_depth_m && z <= config.max_depth_m;
-    ws->depth_of_raw[raw] = in_range ? static_cast<float>(z) : 0.0f;
-  }
-  return ws->depth_of_raw;
-}
-
-// step 2c: lateral noise near edges, axial noise in 1/Z, quantisation; depth [m] in the ir camera
+// step 2c: lateral noise near edges, axial noise in 1/Z, quantisation by `depth_of_raw` (the
+// reported depth of each raw disparity); depth [m] in the ir camera
 void FormDepth(const KinectConfig& config,
+               const std::vector<float>& depth_of_raw,
                std::uint64_t depth_seed,
                tbb::task_arena& arena,
                Workspace* ws) {
@@ -511,7 +500,6 @@ void FormDepth(const KinectConfig& config,
   const float cos_theta0 =
       static_cast<float>(std::cos(noise.axial_angle_from_deg * std::numbers::pi / 180.0));
   const AngleRatio& angle_ratio = AngleRatio::Get();
-  const std::vector<float>& depth_of_raw = DepthOfRawTable(config, ws);
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       NormalDraws gaussian(DeriveSeed(depth_seed, static_cast<std::uint64_t>(v)));
@@ -553,6 +541,40 @@ void FormDepth(const KinectConfig& config,
   });
 }
 
+// the normal of a triangle in the world frame (unnormalised, as Embree's Ng), its norm, and the
+// cosine to the light before it is turned towards the camera: the same for all its pixels
+struct TriangleLight {
+  Eigen::Vector3f n = Eigen::Vector3f::Zero();
+  float norm_n = 1.0f;
+  float n_dot_l = 0.0f;
+};
+
+// the TriangleLight of the last triangle hit, recomputed only when the hit triangle changes
+// (neighbouring pixels mostly see the same one)
+class LastTriangleLight {
+ public:
+  const TriangleLight& Of(const WorldSnapshot& world,
+                          int object,
+                          const RTCRayHit16& rh,
+                          int k,
+                          const Eigen::Vector3f& to_light) {
+    const unsigned prim = rh.hit.primID[k];
+    if (object == object_ && prim == prim_) return light_;
+    object_ = object;
+    prim_ = prim;
+    light_.n = world.R_world_object(object) *
+               Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
+    light_.norm_n = std::sqrt(light_.n.squaredNorm());
+    light_.n_dot_l = light_.n.dot(to_light) / light_.norm_n;
+    return light_;
+  }
+
+ private:
+  int object_ = -1;
+  unsigned prim_ = 0;
+  TriangleLight light_;
+};
+
 // step 3: rgb rays: texture or colour times diffuse light, plus sensor noise; and the
 // noise-free depth and object id of every rgb pixel
 void CastRgbRays(const KinectConfig& config,
@@ -580,6 +602,7 @@ void CastRgbRays(const KinectConfig& config,
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    LastTriangleLight lights;
     for (int tv = begin; tv < end; ++tv) {
       const int v0 = tv * kTileH;
       // sensor noise: one generator per image row, drawn left to right
@@ -604,18 +627,15 @@ void CastRgbRays(const KinectConfig& config,
             ids_out[i] = scene_model.objects[object].id;
             // lambertian shading with the normal turned towards the camera (n unnormalised)
             const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-            const Eigen::Vector3f n =
-                world.R_world_object(object) *
-                Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
-            const float n_dot_d = n.dot(d);
-            const float norm_n = std::sqrt(n.squaredNorm());
-            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * n.dot(to_light) / norm_n;
+            const TriangleLight& t = lights.Of(world, object, rh, k, to_light);
+            const float n_dot_d = t.n.dot(d);
+            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
             const float light = ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l);
             // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
             // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
             const float norm_d = std::sqrt(d.squaredNorm());
-            const float footprint_m = z * inv_focal * norm_n * norm_d /
-                                      std::max(std::abs(n_dot_d), 1e-3f * norm_n * norm_d);
+            const float footprint_m = z * inv_focal * t.norm_n * norm_d /
+                                      std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
             colour = (255.0f * light) *
                      world.Albedo(object, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprint_m);
           }
@@ -676,13 +696,17 @@ void ProjectToRgb(const KinectConfig& config, tbb::task_arena& arena, Workspace*
 // step 4b: the z-buffer, in parallel over bands of rgb rows: each band takes the points that land
 // in it from the ir rows that reach it, nearest wins (no atomics; the minimum does not depend on
 // the order); cells nothing lands in are 0
-DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, const Workspace& ws) {
+void RegisterToRgb(const KinectConfig& config,
+                   tbb::task_arena& arena,
+                   const Workspace& ws,
+                   DepthImage* out) {
   const CameraIntrinsics& Ki = config.ir_intrinsics;
   const CameraIntrinsics& Kr = config.rgb_intrinsics;
   constexpr float kEmpty = std::numeric_limits<float>::infinity();
-  DepthImage out{
-      Kr.width, Kr.height, std::vector<float>(static_cast<size_t>(Kr.width) * Kr.height, kEmpty)};
-  float* const zbuffer = out.depth_m.data();
+  out->width = Kr.width;
+  out->height = Kr.height;
+  out->depth_m.assign(static_cast<size_t>(Kr.width) * Kr.height, kEmpty);
+  float* const zbuffer = out->depth_m.data();
   ParallelRows(arena, Kr.height, kRowsPerTask, [&](int begin, int end) {
     const std::uint32_t first = static_cast<std::uint32_t>(begin * Kr.width);
     const std::uint32_t last = static_cast<std::uint32_t>(end * Kr.width);
@@ -697,7 +721,27 @@ DepthImage RegisterToRgb(const KinectConfig& config, tbb::task_arena& arena, con
     }
     std::replace(zbuffer + first, zbuffer + last, kEmpty, 0.0f);
   });
-  return out;
+}
+
+// `*image` as (width x height) copy of `pixels`, in its own capacity
+template <typename Image, typename Pixel>
+void AssignImage(int width, int height, const std::vector<Pixel>& pixels, Image* image,
+                 std::vector<Pixel> Image::*data) {
+  image->width = width;
+  image->height = height;
+  (image->*data).assign(pixels.begin(), pixels.end());
+}
+
+// the depth [m] the device reports for each raw disparity, 0 off the grid or out of range
+std::vector<float> DepthOfRawTable(const KinectConfig& config) {
+  const KinectQuantisationConfig& q = config.quantisation;
+  std::vector<float> depth_of_raw(static_cast<size_t>(q.raw_invalid));
+  for (int raw = 0; raw < q.raw_invalid; ++raw) {
+    const double z = DepthOfRawDisparity(q, raw);
+    const bool in_range = z >= config.min_depth_m && z <= config.max_depth_m;
+    depth_of_raw[raw] = in_range ? static_cast<float>(z) : 0.0f;
+  }
+  return depth_of_raw;
 }
 
 }  // namespace
@@ -707,6 +751,7 @@ KinectSensor::KinectSensor(const KinectConfig& config, const WorldModel& world, 
   if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
   if (threads < 0) throw std::invalid_argument("KinectSensor: threads must be >= 0");
   workers_ = std::make_unique<Workers>(threads);
+  depth_of_raw_ = DepthOfRawTable(config_);
 }
 
 KinectSensor::~KinectSensor() = default;
@@ -715,6 +760,16 @@ KinectCapture KinectSensor::Capture(const Pose& T_world_ir,
                                     TimestampNs t_ns,
                                     std::uint64_t seed,
                                     std::uint64_t frame_index) const {
+  KinectCapture capture;
+  Capture(T_world_ir, t_ns, seed, frame_index, &capture);
+  return capture;
+}
+
+void KinectSensor::Capture(const Pose& T_world_ir,
+                           TimestampNs t_ns,
+                           std::uint64_t seed,
+                           std::uint64_t frame_index,
+                           KinectCapture* out) const {
   const KinectConfig& c = config_;
   tbb::task_arena& arena = workers_->arena;
   std::unique_ptr<Workspace> ws = workers_->Take();
@@ -731,38 +786,39 @@ KinectCapture KinectSensor::Capture(const Pose& T_world_ir,
   if (c.edges.enabled) {
     ApplyEdgeEffects(c, DeriveSeed(seed, kStreamEdges, frame_index), arena, ws.get());
   }
-  FormDepth(c, DeriveSeed(seed, kStreamDepth, frame_index), arena, ws.get());
+  FormDepth(c, depth_of_raw_, DeriveSeed(seed, kStreamDepth, frame_index), arena, ws.get());
 
-  // rgb camera: colour, and the truth of the rgb camera (kept when registered)
-  KinectCapture capture;
+  // rgb camera: colour, and the truth of the rgb camera (kept when registered); every pixel is
+  // written, so the reused images need no clearing
   const int Wr = c.rgb_intrinsics.width, Hr = c.rgb_intrinsics.height;
   if (c.register_depth) {
-    capture.truth_depth = {Wr, Hr, std::vector<float>(n_rgb)};
-    capture.labels = {Wr, Hr, std::vector<std::uint16_t>(n_rgb)};
+    out->truth_depth.width = out->labels.width = Wr;
+    out->truth_depth.height = out->labels.height = Hr;
+    out->truth_depth.depth_m.resize(n_rgb);
+    out->labels.ids.resize(n_rgb);
   }
   CastRgbRays(c,
               world,
               T_world_ir * c.T_ir_rgb,
               DeriveSeed(seed, kStreamRgb, frame_index),
               arena,
-              &capture.rgb,
-              c.register_depth ? capture.truth_depth.depth_m.data() : ws->z_rgb.data(),
-              c.register_depth ? capture.labels.ids.data() : ws->ids_rgb.data());
+              &out->rgb,
+              c.register_depth ? out->truth_depth.depth_m.data() : ws->z_rgb.data(),
+              c.register_depth ? out->labels.ids.data() : ws->ids_rgb.data());
 
   // registration: depth re-projected into the rgb camera, or all left in the ir camera
   const int Wi = c.ir_intrinsics.width, Hi = c.ir_intrinsics.height;
   if (c.register_depth) {
     ProjectToRgb(c, arena, ws.get());
-    capture.depth = RegisterToRgb(c, arena, *ws);
+    RegisterToRgb(c, arena, *ws, &out->depth);
   } else {
-    capture.depth = {Wi, Hi, ws->depth_ir};
-    capture.truth_depth = {Wi, Hi, ws->z_ir};
-    capture.labels = {Wi, Hi, ws->ids_ir};
+    AssignImage(Wi, Hi, ws->depth_ir, &out->depth, &DepthImage::depth_m);
+    AssignImage(Wi, Hi, ws->z_ir, &out->truth_depth, &DepthImage::depth_m);
+    AssignImage(Wi, Hi, ws->ids_ir, &out->labels, &LabelImage::ids);
   }
-  capture.intrinsics = depth_intrinsics();
-  capture.T_ir_camera = T_ir_camera();
+  out->intrinsics = depth_intrinsics();
+  out->T_ir_camera = T_ir_camera();
   workers_->Give(std::move(ws));
-  return capture;
 }
 
 }  // namespace rgbdlab::sim

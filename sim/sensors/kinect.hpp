@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "core/types.hpp"
 #include "sim/sensors/kinect_config.hpp"
@@ -58,6 +59,12 @@ class KinectSensor {
                         TimestampNs t_ns,
                         std::uint64_t seed,
                         std::uint64_t frame_index) const;
+  /// As above, into `*out`, reusing the capacity of its images (no allocation once warm).
+  void Capture(const Pose& T_world_ir,
+               TimestampNs t_ns,
+               std::uint64_t seed,
+               std::uint64_t frame_index,
+               KinectCapture* out) const;
 
   const KinectConfig& config() const { return config_; }
   /// True when depth is registered to the RGB camera.
@@ -79,6 +86,7 @@ class KinectSensor {
   KinectConfig config_;
   const WorldModel& world_;
   std::unique_ptr<Workers> workers_;
+  std::vector<float> depth_of_raw_;  ///< Reported depth [m] of each raw disparity, 0 = none.
 };
 
 }  // namespace rgbdlab::sim

@@ -109,8 +109,9 @@ void BM_KinectFrame(benchmark::State& state) {
   const KinectSensor kinect(KinectConfig{}, world, Threads(state));
   const Pose T_world_ir = Camera();
   std::uint64_t frame = 0;
+  KinectCapture capture;  // reused: its images keep their capacity, as a simulator's would
   for (auto _ : state) {
-    KinectCapture capture = kinect.Capture(T_world_ir, 0, 1, frame++);
+    kinect.Capture(T_world_ir, 0, 1, frame++, &capture);
     benchmark::DoNotOptimize(capture.depth.depth_m.data());
   }
   state.SetItemsProcessed(state.iterations());
