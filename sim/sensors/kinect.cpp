@@ -306,6 +306,42 @@ void ShadowRow(float fb_px_m, const float* z, float* inv, int width) {
   }
 }
 
+// the normal of a triangle in the world frame (unnormalised, as Embree's Ng), its norm, and the
+// cosine to `to_light` before it is turned towards the camera: the same for all its pixels
+struct TriangleLight {
+  Eigen::Vector3f n = Eigen::Vector3f::Zero();
+  float squared_norm_n = 1.0f;
+  float norm_n = 1.0f;
+  float n_dot_l = 0.0f;
+};
+
+// the TriangleLight of the last triangle hit, recomputed only when the hit triangle changes
+// (neighbouring pixels mostly see the same one)
+class LastTriangleLight {
+ public:
+  const TriangleLight& Of(const WorldSnapshot& world,
+                          int object,
+                          const RTCRayHit16& rh,
+                          int k,
+                          const Eigen::Vector3f& to_light) {
+    const unsigned prim = rh.hit.primID[k];
+    if (object == object_ && prim == prim_) return light_;
+    object_ = object;
+    prim_ = prim;
+    light_.n = world.R_world_object(object) *
+               Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
+    light_.squared_norm_n = light_.n.squaredNorm();
+    light_.norm_n = std::sqrt(light_.squared_norm_n);
+    light_.n_dot_l = light_.n.dot(to_light) / light_.norm_n;
+    return light_;
+  }
+
+ private:
+  int object_ = -1;
+  unsigned prim_ = 0;
+  TriangleLight light_;
+};
+
 // step 1: ir rays; the pixels with a return are those hit, not too grazing, in range and lit by
 // the projector
 void CastIrRays(const KinectConfig& config,
@@ -323,10 +359,12 @@ void CastIrRays(const KinectConfig& config,
   const int H = ir.K.height;
   const RTCScene scene = world.embree_scene().get();
   const auto& objects = world.model().scene().objects;
+  const Eigen::Vector3f no_light = Eigen::Vector3f::Zero();  // the ir rays need the normal only
   ParallelRows(arena, (H + kTileH - 1) / kTileH, kRowsPerTask / kTileH, [&](int begin, int end) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    LastTriangleLight normals;
     for (int tv = begin; tv < end; ++tv) {
       const int v0 = tv * kTileH;
       for (int u0 = 0; u0 < W; u0 += kTileW) {
@@ -346,11 +384,10 @@ void CastIrRays(const KinectConfig& config,
           const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
           if (object < 0) continue;
           const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-          const Eigen::Vector3f n = world.R_world_object(object) *
-                                    Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
+          const TriangleLight& t = normals.Of(world, object, rh, k, no_light);
           const float z = rh.ray.tfar[k];
           const float cos_incidence =
-              std::abs(n.dot(d)) / std::sqrt(n.squaredNorm() * d.squaredNorm());
+              std::abs(t.n.dot(d)) / std::sqrt(t.squared_norm_n * d.squaredNorm());
           ws->z_ir[i] = z;
           ws->cos_ir[i] = cos_incidence;
           ws->ids_ir[i] = objects[object].id;
@@ -375,6 +412,27 @@ float JumpInverseDepth(const KinectConfig& config) {
                             (config.ir_intrinsics.fx * config.projector_baseline_m));
 }
 
+// min and max of `in` over [u - r, u + r] of each pixel u of a row of `width` (the outputs
+// do not alias the input, so the compiler vectorises the passes)
+void RowWindowMinMax(const float* __restrict in,
+                     int width,
+                     int r,
+                     float* __restrict lo,
+                     float* __restrict hi) {
+  std::copy(in, in + width, lo);
+  std::copy(in, in + width, hi);
+  for (int dx = 1; dx <= r; ++dx) {
+    for (int u = 0; u + dx < width; ++u) {
+      lo[u] = std::min(lo[u], in[u + dx]);
+      hi[u] = std::max(hi[u], in[u + dx]);
+    }
+    for (int u = dx; u < width; ++u) {
+      lo[u] = std::min(lo[u], in[u - dx]);
+      hi[u] = std::max(hi[u], in[u - dx]);
+    }
+  }
+}
+
 // step 2a: the pixels near a discontinuity: their correlation window holds another surface (a
 // disparity jump) or no return
 void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
@@ -388,21 +446,8 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
   // run along image rows so that the compiler vectorises them
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
-      const float* in = &inv[static_cast<size_t>(v) * W];
-      float* lo = &ws->row_min[static_cast<size_t>(v) * W];
-      float* hi = &ws->row_max[static_cast<size_t>(v) * W];
-      std::copy(in, in + W, lo);
-      std::copy(in, in + W, hi);
-      for (int dx = 1; dx <= r; ++dx) {
-        for (int u = 0; u + dx < W; ++u) {
-          lo[u] = std::min(lo[u], in[u + dx]);
-          hi[u] = std::max(hi[u], in[u + dx]);
-        }
-        for (int u = dx; u < W; ++u) {
-          lo[u] = std::min(lo[u], in[u - dx]);
-          hi[u] = std::max(hi[u], in[u - dx]);
-        }
-      }
+      const size_t row = static_cast<size_t>(v) * W;
+      RowWindowMinMax(&inv[row], W, r, &ws->row_min[row], &ws->row_max[row]);
     }
   });
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
@@ -425,6 +470,29 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
       for (int u = 0; u < W; ++u) edge[u] = (in[u] != 0.0f && hi[u] - lo[u] > jump) ? 1 : 0;
     }
   });
+}
+
+// the returns of a window [x0, x1] x [y0, y1] of `inv` (row stride `width`): how many, the sum
+// of their 1/Z, and how many are on the surface of 1/Z `c` (within `jump`)
+struct WindowSupport {
+  int same = 0;
+  int returns = 0;
+  float sum = 0.0f;
+};
+WindowSupport SupportInWindow(
+    const float* inv, int width, int x0, int x1, int y0, int y1, float c, float jump) {
+  WindowSupport w;
+  for (int y = y0; y <= y1; ++y) {
+    const float* in = &inv[static_cast<size_t>(y) * width];
+    // branch-free: a pixel without a return adds 0 to the sum (1/Z > 0, so the sum is unchanged)
+    for (int x = x0; x <= x1; ++x) {
+      const bool hit = in[x] != 0.0f;
+      w.returns += hit;
+      w.sum += in[x];
+      w.same += hit && std::abs(in[x] - c) <= jump;
+    }
+  }
+  return w;
 }
 
 // step 2b: correlation-window effects at the edge pixels. A pixel keeps its depth only if
@@ -450,30 +518,18 @@ void ApplyEdgeEffects(const KinectConfig& config,
         const size_t i = static_cast<size_t>(v) * W + u;
         ws->inv_edges[i] = inv[i];
         if (ws->near_edge[i] == 0) continue;  // one smooth surface: the common case
-        const float c = inv[i];
         // the support of this pixel's surface in its window
         const int x0 = std::max(0, u - r);
         const int x1 = std::min(W - 1, u + r);
-        int same = 0, total = 0, returns = 0;
-        float sum = 0.0f;
-        for (int y = y0; y <= y1; ++y) {
-          const float* in = &inv[static_cast<size_t>(y) * W];
-          for (int x = x0; x <= x1; ++x) {
-            ++total;
-            if (in[x] == 0.0f) continue;
-            ++returns;
-            sum += in[x];
-            if (std::abs(in[x] - c) <= jump) ++same;
-          }
-        }
-        const double support = static_cast<double>(same) / total;
+        const WindowSupport w = SupportInWindow(inv.data(), W, x0, x1, y0, y1, inv[i], jump);
+        const double support = static_cast<double>(w.same) / ((x1 - x0 + 1) * (y1 - y0 + 1));
         if (support < e.min_support) {
           ws->inv_edges[i] = 0.0f;  // the window does not match: a hole
           continue;
         }
         if (support >= e.mixed_support) continue;
         if (rng.Uniform() < e.mixed_probability) {
-          ws->inv_edges[i] = sum / static_cast<float>(returns);  // a mixed pixel
+          ws->inv_edges[i] = w.sum / static_cast<float>(w.returns);  // a mixed pixel
         }
       }
     }
@@ -540,40 +596,6 @@ void FormDepth(const KinectConfig& config,
     }
   });
 }
-
-// the normal of a triangle in the world frame (unnormalised, as Embree's Ng), its norm, and the
-// cosine to the light before it is turned towards the camera: the same for all its pixels
-struct TriangleLight {
-  Eigen::Vector3f n = Eigen::Vector3f::Zero();
-  float norm_n = 1.0f;
-  float n_dot_l = 0.0f;
-};
-
-// the TriangleLight of the last triangle hit, recomputed only when the hit triangle changes
-// (neighbouring pixels mostly see the same one)
-class LastTriangleLight {
- public:
-  const TriangleLight& Of(const WorldSnapshot& world,
-                          int object,
-                          const RTCRayHit16& rh,
-                          int k,
-                          const Eigen::Vector3f& to_light) {
-    const unsigned prim = rh.hit.primID[k];
-    if (object == object_ && prim == prim_) return light_;
-    object_ = object;
-    prim_ = prim;
-    light_.n = world.R_world_object(object) *
-               Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
-    light_.norm_n = std::sqrt(light_.n.squaredNorm());
-    light_.n_dot_l = light_.n.dot(to_light) / light_.norm_n;
-    return light_;
-  }
-
- private:
-  int object_ = -1;
-  unsigned prim_ = 0;
-  TriangleLight light_;
-};
 
 // step 3: rgb rays: texture or colour times diffuse light, plus sensor noise; and the
 // noise-free depth and object id of every rgb pixel
