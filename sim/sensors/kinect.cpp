@@ -433,6 +433,18 @@ void RowWindowMinMax(const float* __restrict in,
   }
 }
 
+// lo = min(lo, row_lo) and hi = max(hi, row_hi) over `width` pixels (no aliasing: vectorised)
+void MinMaxInto(const float* __restrict row_lo,
+                const float* __restrict row_hi,
+                int width,
+                float* __restrict lo,
+                float* __restrict hi) {
+  for (int u = 0; u < width; ++u) {
+    lo[u] = std::min(lo[u], row_lo[u]);
+    hi[u] = std::max(hi[u], row_hi[u]);
+  }
+}
+
 // step 2a: the pixels near a discontinuity: their correlation window holds another surface (a
 // disparity jump) or no return
 void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
@@ -458,12 +470,8 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
       std::copy_n(&ws->row_min[static_cast<size_t>(y0) * W], W, lo.begin());
       std::copy_n(&ws->row_max[static_cast<size_t>(y0) * W], W, hi.begin());
       for (int y = y0 + 1; y <= y1; ++y) {
-        const float* row_lo = &ws->row_min[static_cast<size_t>(y) * W];
-        const float* row_hi = &ws->row_max[static_cast<size_t>(y) * W];
-        for (int u = 0; u < W; ++u) {
-          lo[u] = std::min(lo[u], row_lo[u]);
-          hi[u] = std::max(hi[u], row_hi[u]);
-        }
+        const size_t row = static_cast<size_t>(y) * W;
+        MinMaxInto(&ws->row_min[row], &ws->row_max[row], W, lo.data(), hi.data());
       }
       const float* in = &inv[static_cast<size_t>(v) * W];
       std::uint8_t* edge = &ws->near_edge[static_cast<size_t>(v) * W];
@@ -514,10 +522,11 @@ void ApplyEdgeEffects(const KinectConfig& config,
       RowRng rng(DeriveSeed(edge_seed, static_cast<std::uint64_t>(v)));
       const int y0 = std::max(0, v - r);
       const int y1 = std::min(H - 1, v + r);
+      const size_t row = static_cast<size_t>(v) * W;
+      std::copy_n(&inv[row], W, &ws->inv_edges[row]);
       for (int u = 0; u < W; ++u) {
-        const size_t i = static_cast<size_t>(v) * W + u;
-        ws->inv_edges[i] = inv[i];
-        if (ws->near_edge[i] == 0) continue;  // one smooth surface: the common case
+        const size_t i = row + u;
+        if (ws->near_edge[i] == 0) continue;  // one smooth surface (the common case): as it was
         // the support of this pixel's surface in its window
         const int x0 = std::max(0, u - r);
         const int x1 = std::min(W - 1, u + r);
