@@ -414,11 +414,8 @@ float JumpInverseDepth(const KinectConfig& config) {
 
 // min and max of `in` over [u - r, u + r] of each pixel u of a row of `width` (the outputs
 // do not alias the input, so the compiler vectorises the passes)
-void RowWindowMinMax(const float* __restrict in,
-                     int width,
-                     int r,
-                     float* __restrict lo,
-                     float* __restrict hi) {
+void RowWindowMinMax(
+    const float* __restrict in, int width, int r, float* __restrict lo, float* __restrict hi) {
   std::copy(in, in + width, lo);
   std::copy(in, in + width, hi);
   for (int dx = 1; dx <= r; ++dx) {
@@ -756,7 +753,10 @@ void RegisterToRgb(const KinectConfig& config,
 
 // `*image` as (width x height) copy of `pixels`, in its own capacity
 template <typename Image, typename Pixel>
-void AssignImage(int width, int height, const std::vector<Pixel>& pixels, Image* image,
+void AssignImage(int width,
+                 int height,
+                 const std::vector<Pixel>& pixels,
+                 Image* image,
                  std::vector<Pixel> Image::*data) {
   image->width = width;
   image->height = height;

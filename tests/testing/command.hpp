@@ -3,11 +3,11 @@
 /// Runs the real `rgbdlab` binary from an end-to-end test. The test target defines
 /// RGBDLAB_BINARY as the binary's path ("$<TARGET_FILE:rgbdlab>") and depends on it.
 
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <string>
+
+#include <sys/wait.h>
 
 namespace rgbdlab::test {
 
