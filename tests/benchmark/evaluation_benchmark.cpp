@@ -10,6 +10,8 @@
 #include "evaluation/metrics/ate.hpp"
 #include "evaluation/metrics/map_score.hpp"
 #include "evaluation/metrics/rpe.hpp"
+#include "tests/evaluation/eval_ref.hpp"
+#include "tests/testing/tiny_scenes.hpp"
 
 namespace rgbdlab::eval {
 namespace {
@@ -20,13 +22,13 @@ struct Fr2Desk {
   Trajectory est;
 };
 
-// the fr2/desk pair from <repo root>/../shared/eval_ref, read once; run from the repository root
+// the fr2/desk pair from <repo root>/../shared/eval_ref (tests/evaluation/eval_ref.hpp), read once
 const Fr2Desk& LoadFr2Desk() {
   static const Fr2Desk data = [] {
     Fr2Desk d;
-    const std::filesystem::path dir =
-        std::filesystem::current_path() / ".." / "shared" / "eval_ref";
-    if (!std::filesystem::exists(dir / "tum" / "fr2_desk_ORB.txt")) return d;
+    const std::string ref = testing::EvalRefDir();
+    if (ref.empty()) return d;
+    const std::filesystem::path dir(ref);
     d.gt = io::ReadTumTrajectory((dir / "tum" / "fr2_desk_groundtruth.txt").string());
     d.est = io::ReadTumTrajectory((dir / "tum" / "fr2_desk_ORB.txt").string());
     d.found = true;
@@ -68,25 +70,10 @@ BENCHMARK(BM_RpeFr2Desk)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // a closed box corridor of 30 m x 2.2 m x 2.8 m (12 triangles)
 SurfaceMesh Corridor() {
+  const scenes::TriangleMesh box = ::rgbdlab::testing::Box({0, 0, 0}, {30.0f, 2.2f, 2.8f});
   SurfaceMesh mesh;
-  const Eigen::Vector3f lo(0, 0, 0);
-  const Eigen::Vector3f hi(30.0f, 2.2f, 2.8f);
-  for (int i = 0; i < 8; ++i) {
-    mesh.vertices.emplace_back(
-        (i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z());
-  }
-  mesh.triangles = {{0, 2, 1},
-                    {1, 2, 3},
-                    {4, 5, 6},
-                    {5, 7, 6},
-                    {0, 1, 4},
-                    {1, 5, 4},
-                    {2, 6, 3},
-                    {3, 6, 7},
-                    {0, 4, 2},
-                    {2, 4, 6},
-                    {1, 3, 5},
-                    {3, 7, 5}};
+  mesh.vertices = box.vertices;
+  mesh.triangles = box.triangles;
   return mesh;
 }
 
