@@ -630,7 +630,7 @@ void CastRgbRays(const KinectConfig& config,
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    LastTriangleLight lights;
+    LastTriangleLight triangle_lights;
     for (int tv = begin; tv < end; ++tv) {
       const int v0 = tv * kTileH;
       // sensor noise: one generator per image row, drawn left to right
@@ -642,37 +642,59 @@ void CastRgbRays(const KinectConfig& config,
         alignas(64) int valid[kPacket];
         FillPacket(camera, u0, v0, &rh, valid);
         rtcIntersect16(valid, scene, &context, &rh);
+        // shading and the texture level of each lane's hit
+        int objects[kPacket];
+        float lights[kPacket], footprints_m[kPacket];
         for (int k = 0; k < kPacket; ++k) {
+          objects[k] = -1;
           if (valid[k] == 0) continue;
           const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-          Eigen::Vector3f colour = Eigen::Vector3f::Zero();
           z_out[i] = 0.0f;
           ids_out[i] = 0;
           const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
-          if (object >= 0) {
-            const float z = rh.ray.tfar[k];
-            z_out[i] = z;
-            ids_out[i] = scene_model.objects[object].id;
-            // lambertian shading with the normal turned towards the camera (n unnormalised)
-            const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-            const TriangleLight& t = lights.Of(world, object, rh, k, to_light);
-            const float n_dot_d = t.n.dot(d);
-            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
-            const float light = ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l);
-            // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
-            // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
-            const float norm_d = std::sqrt(d.squaredNorm());
-            const float footprint_m = z * inv_focal * t.norm_n * norm_d /
-                                      std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
-            colour = (255.0f * light) *
-                     world.Albedo(object, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprint_m);
+          if (object < 0) continue;
+          objects[k] = object;
+          const float z = rh.ray.tfar[k];
+          z_out[i] = z;
+          ids_out[i] = scene_model.objects[object].id;
+          // lambertian shading with the normal turned towards the camera (n unnormalised)
+          const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+          const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
+          const float n_dot_d = t.n.dot(d);
+          const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
+          lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
+          // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
+          // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
+          const float norm_d = std::sqrt(d.squaredNorm());
+          footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
+                            std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
+        }
+        // the texture lookups in a loop of their own, so that their cache misses overlap
+        float colours[3 * kPacket];
+        for (int k = 0; k < kPacket; ++k) {
+          Eigen::Vector3f colour = Eigen::Vector3f::Zero();
+          if (objects[k] >= 0) {
+            colour = lights[k] *
+                     world.Albedo(
+                         objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
           }
-          if (rgb_sigma > 0.0f) {
+          for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
+        }
+        // sensor noise, drawn left to right in each row
+        if (rgb_sigma > 0.0f) {
+          for (int k = 0; k < kPacket; ++k) {
+            if (valid[k] == 0) continue;
             float n[3];
             ApproxGaussian3(rngs[k / kTileW], n);
-            colour += rgb_sigma * Eigen::Vector3f(n[0], n[1], n[2]);
+            for (int c = 0; c < 3; ++c) colours[3 * k + c] += rgb_sigma * n[c];
           }
-          for (int c = 0; c < 3; ++c) out[3 * i + c] = ToByte(colour[c]);
+        }
+        // the bytes, a tile row at a time (its valid lanes are a prefix, contiguous in the image)
+        for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+          const int n = 3 * std::min(kTileW, W - u0);
+          const float* in = &colours[3 * kTileW * r];
+          std::uint8_t* bytes = &out[3 * (static_cast<size_t>(v0 + r) * W + u0)];
+          for (int j = 0; j < n; ++j) bytes[j] = ToByte(in[j]);
         }
       }
     }
@@ -809,7 +831,6 @@ void KinectSensor::Capture(const Pose& T_world_ir,
   ws->Resize(n_ir, n_rgb);
   const WorldSnapshot world = world_.SceneAt(t_ns);
 
-  // ir camera: depth, incidence and ids; returns where the projector lights the surface
   CastIrRays(c, world, T_world_ir, arena, ws.get());
 
   // depth formation in the ir camera: window edges, lateral and axial noise, raw grid
@@ -837,7 +858,6 @@ void KinectSensor::Capture(const Pose& T_world_ir,
               c.register_depth ? out->truth_depth.depth_m.data() : ws->z_rgb.data(),
               c.register_depth ? out->labels.ids.data() : ws->ids_rgb.data());
 
-  // registration: depth re-projected into the rgb camera, or all left in the ir camera
   const int Wi = c.ir_intrinsics.width, Hi = c.ir_intrinsics.height;
   if (c.register_depth) {
     ProjectToRgb(c, arena, ws.get());
