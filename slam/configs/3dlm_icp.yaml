@@ -11,7 +11,8 @@ mapper_3dlm:
     mls_enabled: true
   registration: icp
   icp:
-    backend: pcl
+    backend: fast             # rgbdlab's AlignIcpFast: PCL's gates, stopping rules and fitness
+    metric: point_to_point    # as PCL's SVD estimation (3DLM Table B.4)
     max_correspondence_m: 0.15
     max_iterations: 500
     transformation_epsilon: 1.0e-5
