@@ -21,6 +21,25 @@
 
 namespace rgbdlab::sim {
 namespace {
+double t[8] = {0};
+long n = 0;
+~TT() {
+  for (int i = 0; i < 8; ++i) std::fprintf(stderr, "stage %d: %.3f ms\n", i, t[i] / n * 1e3);
+}
+};
+timespec ts;
+clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+double a = Cpu();
+double lap() {
+  double b = Cpu();
+  double d = b - a;
+  a = b;
+  return d;
+}
+}
+;
 
 // ray packets cover 8x2 pixel tiles (Embree's 16-wide packets, coherent rays; 30 % faster than
 // 8-wide ones on AVX-512 machines, and as fast elsewhere)
@@ -701,44 +720,83 @@ void CastRgbRays(const KinectConfig& config,
   });
 }
 
+// the maths of ProjectToRgb for one ir row
+struct RowProjection {
+  Eigen::Matrix3f R;     // R_rgb_ir
+  Eigen::Vector3f t;     // t_rgb_ir
+  float fx, fy, cx, cy;  // of the rgb camera
+  float cx_ir, inv_fx_ir;
+  int width_ir, width, height;
+  bool round_mm;
+};
+
+// projects the measured depth `z` of one ir row (at y = (v - cy) / fy) into the rgb camera: the
+// cell of each pixel or kNoCell, its depth there, and the rgb rows reached [first, last] (empty:
+// first > last). Branch-free with non-aliasing outputs, so that the compiler vectorises it.
+std::pair<int, int> ProjectRow(const RowProjection& p,
+                               float y,
+                               const float* __restrict z,
+                               std::uint32_t* __restrict cell,
+                               float* __restrict z_rgb) {
+  const Eigen::Matrix3f& R = p.R;
+  const float max_u = static_cast<float>(p.width) - 0.5f;
+  const float max_v = static_cast<float>(p.height) - 0.5f;
+  int lo = p.height, hi = -1;
+  for (int u = 0; u < p.width_ir; ++u) {
+    const float x = (static_cast<float>(u) - p.cx_ir) * p.inv_fx_ir;
+    const float xz = x * z[u], yz = y * z[u];
+    // R * (x z, y z, z) + t, in Eigen's order of operations
+    const float px = R(0, 0) * xz + R(0, 1) * yz + R(0, 2) * z[u] + p.t.x();
+    const float py = R(1, 0) * xz + R(1, 1) * yz + R(1, 2) * z[u] + p.t.y();
+    const float pz = R(2, 0) * xz + R(2, 1) * yz + R(2, 2) * z[u] + p.t.z();
+    const bool in_front = (z[u] != 0.0f) & (pz > 0.0f);  // & not &&: no branches
+    const float inv_z = 1.0f / (in_front ? pz : 1.0f);
+    const float ur = p.fx * px * inv_z + p.cx;
+    const float vr = p.fy * py * inv_z + p.cy;
+    const bool in_image = in_front & (ur > -0.5f) & (vr > -0.5f) & (ur < max_u) & (vr < max_v);
+    // off-image coordinates are replaced before the conversions, which would overflow
+    const int row = static_cast<int>((in_image ? vr : 0.0f) + 0.5f);
+    const int col = static_cast<int>((in_image ? ur : 0.0f) + 0.5f);
+    lo = std::min(lo, in_image ? row : p.height);
+    hi = std::max(hi, in_image ? row : -1);
+    cell[u] = in_image ? static_cast<std::uint32_t>(row * p.width + col) : kNoCell;
+    z_rgb[u] = in_front ? pz : 0.0f;
+  }
+  // whole millimetres, half up (pz > 0 where it is used)
+  if (p.round_mm) {
+    for (int u = 0; u < p.width_ir; ++u) {
+      z_rgb[u] = static_cast<float>(static_cast<int>(z_rgb[u] * 1000.0 + 0.5) * 1e-3);
+    }
+  }
+  return {lo, hi};
+}
+
 // step 4a: where each ir pixel's measured point lands in the rgb camera (cell index, or
 // kNoCell) and its depth there, plus the range of rgb rows each ir row reaches
 void ProjectToRgb(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
   const CameraIntrinsics& Ki = config.ir_intrinsics;
   const CameraIntrinsics& Kr = config.rgb_intrinsics;
   const Eigen::Isometry3d T_rgb_ir = config.T_ir_rgb.inverse();
-  const Eigen::Matrix3f R = T_rgb_ir.linear().cast<float>();
-  const Eigen::Vector3f t = T_rgb_ir.translation().cast<float>();
-  const bool round_mm = config.quantisation.enabled && config.quantisation.round_to_mm;
-  const float fx = static_cast<float>(Kr.fx), fy = static_cast<float>(Kr.fy);
-  const float cx = static_cast<float>(Kr.cx), cy = static_cast<float>(Kr.cy);
-  const float cx_ir = static_cast<float>(Ki.cx), inv_fx_ir = static_cast<float>(1.0 / Ki.fx);
+  const RowProjection projection{
+      .R = T_rgb_ir.linear().cast<float>(),
+      .t = T_rgb_ir.translation().cast<float>(),
+      .fx = static_cast<float>(Kr.fx),
+      .fy = static_cast<float>(Kr.fy),
+      .cx = static_cast<float>(Kr.cx),
+      .cy = static_cast<float>(Kr.cy),
+      .cx_ir = static_cast<float>(Ki.cx),
+      .inv_fx_ir = static_cast<float>(1.0 / Ki.fx),
+      .width_ir = Ki.width,
+      .width = Kr.width,
+      .height = Kr.height,
+      .round_mm = config.quantisation.enabled && config.quantisation.round_to_mm};
   ws->reg_rows.resize(static_cast<size_t>(Ki.height));
   ParallelRows(arena, Ki.height, kRowsPerTask, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       const float y = static_cast<float>((v - Ki.cy) / Ki.fy);
       const size_t row = static_cast<size_t>(v) * Ki.width;
-      int lo = Kr.height, hi = -1;
-      for (int u = 0; u < Ki.width; ++u) {
-        ws->reg_cell[row + u] = kNoCell;
-        const float z = ws->depth_ir[row + u];
-        if (z == 0.0f) continue;
-        const float x = (static_cast<float>(u) - cx_ir) * inv_fx_ir;
-        const Eigen::Vector3f p_rgb = R * Eigen::Vector3f(x * z, y * z, z) + t;
-        if (!(p_rgb.z() > 0.0f)) continue;
-        const float inv_z = 1.0f / p_rgb.z();
-        const float ur = fx * p_rgb.x() * inv_z + cx;
-        const float vr = fy * p_rgb.y() * inv_z + cy;
-        if (!(ur > -0.5f && vr > -0.5f && ur < Kr.width - 0.5f && vr < Kr.height - 0.5f)) continue;
-        const int row_rgb = static_cast<int>(vr + 0.5f);
-        lo = std::min(lo, row_rgb);
-        hi = std::max(hi, row_rgb);
-        ws->reg_cell[row + u] =
-            static_cast<std::uint32_t>(row_rgb * Kr.width + static_cast<int>(ur + 0.5f));
-        ws->reg_z[row + u] =
-            round_mm ? static_cast<float>(RoundToLong(p_rgb.z() * 1000.0) * 1e-3) : p_rgb.z();
-      }
-      ws->reg_rows[v] = {lo, hi};
+      ws->reg_rows[v] =
+          ProjectRow(projection, y, &ws->depth_ir[row], &ws->reg_cell[row], &ws->reg_z[row]);
     }
   });
 }
@@ -831,6 +889,7 @@ void KinectSensor::Capture(const Pose& T_world_ir,
   ws->Resize(n_ir, n_rgb);
   const WorldSnapshot world = world_.SceneAt(t_ns);
 
+  Tic tic;
   CastIrRays(c, world, T_world_ir, arena, ws.get());
 
   // depth formation in the ir camera: window edges, lateral and axial noise, raw grid
