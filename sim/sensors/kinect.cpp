@@ -361,6 +361,41 @@ class LastTriangleLight {
   TriangleLight light_;
 };
 
+// true when all lanes of a packet are valid and hit the same triangle
+bool OneTriangle(const RTCRayHit16& rh, const int* valid) {
+  bool same = true;
+  for (int k = 0; k < kPacket; ++k) {
+    same &= (valid[k] != 0) & (rh.hit.geomID[k] == rh.hit.geomID[0]) &
+            (rh.hit.instID[0][k] == rh.hit.instID[0][0]) & (rh.hit.primID[k] == rh.hit.primID[0]);
+  }
+  return same;
+}
+
+// the rgb shading of CastRgbRays for a packet whose lanes all hit the triangle `t`: light
+// [8-bit levels] and texture footprint [m] of each lane, in the same operations as lane by lane
+// (Eigen's dot product of 3-vectors adds a0 + (a1 + a2)) but over arrays, so that the compiler
+// vectorises it
+void ShadeLanes(const TriangleLight& t,
+                const RTCRayHit16& rh,
+                float ambient,
+                float inv_focal,
+                float* __restrict lights,
+                float* __restrict footprints_m) {
+  const float nx = t.n.x(), ny = t.n.y(), nz = t.n.z();
+  const float norm_n = t.norm_n, n_dot_l0 = t.n_dot_l;
+  for (int k = 0; k < kPacket; ++k) {
+    const float dx = rh.ray.dir_x[k], dy = rh.ray.dir_y[k], dz = rh.ray.dir_z[k];
+    const float n_dot_d = nx * dx + (ny * dy + nz * dz);
+    const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * n_dot_l0;
+    lights[k] = 255.0f * (ambient + (1.0f - ambient) * (n_dot_l > 0.0f ? n_dot_l : 0.0f));
+    const float norm_d = std::sqrt(dx * dx + (dy * dy + dz * dz));
+    const float cos_floor = 1e-3f * norm_n * norm_d;
+    const float abs_n_dot_d = std::abs(n_dot_d);
+    footprints_m[k] = rh.ray.tfar[k] * inv_focal * norm_n * norm_d /
+                      (abs_n_dot_d > cos_floor ? abs_n_dot_d : cos_floor);
+  }
+}
+
 // step 1: ir rays; the pixels with a return are those hit, not too grazing, in range and lit by
 // the projector
 void CastIrRays(const KinectConfig& config,
@@ -570,9 +605,15 @@ void FormDepth(const KinectConfig& config,
                Workspace* ws) {
   const int W = config.ir_intrinsics.width;
   const int H = config.ir_intrinsics.height;
-  const KinectNoiseConfig& noise = config.noise;
-  const KinectQuantisationConfig& q = config.quantisation;
-  const std::vector<float>& inv = config.edges.enabled ? ws->inv_edges : ws->inv;
+  // local copies and pointers: the stores to the depth image cannot alias them
+  const KinectNoiseConfig noise = config.noise;
+  const KinectQuantisationConfig q = config.quantisation;
+  const double min_depth_m = config.min_depth_m, max_depth_m = config.max_depth_m;
+  const float* const inv = config.edges.enabled ? ws->inv_edges.data() : ws->inv.data();
+  const float* const cos_ir = ws->cos_ir.data();
+  const std::uint8_t* const near_edge = ws->near_edge.data();
+  const float* const depth_of_raw_m = depth_of_raw.data();
+  float* const depth_ir = ws->depth_ir.data();
   const bool lateral = noise.lateral;
   const double quantisation_var = q.enabled && noise.axial_sigma_includes_quantisation
                                       ? q.step_inv_m * q.step_inv_m / 12.0
@@ -586,12 +627,12 @@ void FormDepth(const KinectConfig& config,
       NormalDraws gaussian(DeriveSeed(depth_seed, static_cast<std::uint64_t>(v)));
       for (int u = 0; u < W; ++u) {
         const size_t own = static_cast<size_t>(v) * W + u;
-        ws->depth_ir[own] = 0.0f;
+        depth_ir[own] = 0.0f;
         size_t i = own;
         // lateral noise moves depth edges: the pixel reports the disparity sigma_L px away
-        if (lateral && ws->near_edge[own] != 0) {
+        if (lateral && near_edge[own] != 0) {
           const double sigma_px =
-              noise.lateral_a_px + noise.lateral_b_px * angle_ratio(ws->cos_ir[own]);
+              noise.lateral_a_px + noise.lateral_b_px * angle_ratio(cos_ir[own]);
           const long du = RoundToLong(sigma_px * gaussian());
           const long dv = RoundToLong(sigma_px * gaussian());
           const long su = std::clamp<long>(u + du, 0, W - 1);
@@ -602,7 +643,7 @@ void FormDepth(const KinectConfig& config,
         if (d == 0.0) continue;
         // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share
         if (noise.axial) {
-          const float c = ws->cos_ir[i];
+          const float c = cos_ir[i];
           const double sigma_d =
               AxialInverseDepthSigma(noise, d, c < cos_theta0 ? angle_ratio(c) : 0.0);
           const double var = sigma_d * sigma_d - quantisation_var;
@@ -611,12 +652,12 @@ void FormDepth(const KinectConfig& config,
         // 11-bit raw disparity and whole millimetres, by table
         if (q.enabled) {
           const long raw = RawDisparity(q, d);
-          if (raw >= 0 && raw < q.raw_invalid) ws->depth_ir[own] = depth_of_raw[raw];
+          if (raw >= 0 && raw < q.raw_invalid) depth_ir[own] = depth_of_raw_m[raw];
           continue;
         }
         const double z = d > 0.0 ? 1.0 / d : 0.0;
-        if (z < config.min_depth_m || z > config.max_depth_m) continue;
-        ws->depth_ir[own] = static_cast<float>(z);
+        if (z < min_depth_m || z > max_depth_m) continue;
+        depth_ir[own] = static_cast<float>(z);
       }
     }
   });
@@ -661,32 +702,47 @@ void CastRgbRays(const KinectConfig& config,
         alignas(64) int valid[kPacket];
         FillPacket(camera, u0, v0, &rh, valid);
         rtcIntersect16(valid, scene, &context, &rh);
-        // shading and the texture level of each lane's hit
+        // shading and the texture level of each lane's hit: at once when the packet hit one
+        // triangle (the common case), else lane by lane
         int objects[kPacket];
         float lights[kPacket], footprints_m[kPacket];
-        for (int k = 0; k < kPacket; ++k) {
-          objects[k] = -1;
-          if (valid[k] == 0) continue;
-          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-          z_out[i] = 0.0f;
-          ids_out[i] = 0;
-          const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
-          if (object < 0) continue;
-          objects[k] = object;
-          const float z = rh.ray.tfar[k];
-          z_out[i] = z;
-          ids_out[i] = scene_model.objects[object].id;
-          // lambertian shading with the normal turned towards the camera (n unnormalised)
-          const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-          const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
-          const float n_dot_d = t.n.dot(d);
-          const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
-          lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
-          // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
-          // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
-          const float norm_d = std::sqrt(d.squaredNorm());
-          footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
-                            std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
+        const int object0 =
+            OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
+        if (object0 >= 0) {
+          const TriangleLight& t = triangle_lights.Of(world, object0, rh, 0, to_light);
+          ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
+          const std::uint16_t id = scene_model.objects[object0].id;
+          for (int k = 0; k < kPacket; ++k) {
+            objects[k] = object0;
+            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+            z_out[i] = rh.ray.tfar[k];
+            ids_out[i] = id;
+          }
+        } else {
+          for (int k = 0; k < kPacket; ++k) {
+            objects[k] = -1;
+            if (valid[k] == 0) continue;
+            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+            z_out[i] = 0.0f;
+            ids_out[i] = 0;
+            const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
+            if (object < 0) continue;
+            objects[k] = object;
+            const float z = rh.ray.tfar[k];
+            z_out[i] = z;
+            ids_out[i] = scene_model.objects[object].id;
+            // lambertian shading with the normal turned towards the camera (n unnormalised)
+            const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+            const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
+            const float n_dot_d = t.n.dot(d);
+            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
+            lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
+            // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
+            // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
+            const float norm_d = std::sqrt(d.squaredNorm());
+            footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
+                              std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
+          }
         }
         // the texture lookups in a loop of their own, so that their cache misses overlap
         float colours[3 * kPacket];
