@@ -396,6 +396,29 @@ void ShadeLanes(const TriangleLight& t,
   }
 }
 
+// the ir hits of CastIrRays for a packet whose lanes all hit the triangle `t`: |cos| of the
+// incidence angle, and 1/Z where the hit is a candidate for a return (else 0); the same operations
+// as lane by lane, over arrays, so that the compiler vectorises them
+void IrLanes(const TriangleLight& t,
+             const RTCRayHit16& rh,
+             float min_z,
+             float max_z,
+             float cos_max,
+             float* __restrict cos_incidence,
+             float* __restrict inv) {
+  const float nx = t.n.x(), ny = t.n.y(), nz = t.n.z(), squared_norm_n = t.squared_norm_n;
+  for (int k = 0; k < kPacket; ++k) {
+    const float dx = rh.ray.dir_x[k], dy = rh.ray.dir_y[k], dz = rh.ray.dir_z[k];
+    const float z = rh.ray.tfar[k];
+    const float n_dot_d = nx * dx + (ny * dy + nz * dz);
+    const float c = std::abs(n_dot_d) / std::sqrt(squared_norm_n * (dx * dx + (dy * dy + dz * dz)));
+    cos_incidence[k] = c;
+    const bool candidate = (z >= min_z) & (z <= max_z) & (c >= cos_max);
+    // 1/Z times 1 or 0 rather than a choice, which the compiler would turn into a branch
+    inv[k] = (candidate ? 1.0f : 0.0f) * (1.0f / z);
+  }
+}
+
 // step 1: ir rays; the pixels with a return are those hit, not too grazing, in range and lit by
 // the projector
 void CastIrRays(const KinectConfig& config,
@@ -427,7 +450,24 @@ void CastIrRays(const KinectConfig& config,
         FillPacket(ir, u0, v0, &rh, valid);
         rtcIntersect16(valid, scene, &context, &rh);
 
-        // hits: depth, incidence, id, and 1/Z of the candidates for a return
+        // hits: depth, incidence, id, and 1/Z of the candidates for a return; at once when the
+        // packet hit one triangle (the common case), else lane by lane
+        const int object0 =
+            OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
+        if (object0 >= 0) {
+          const TriangleLight& t = normals.Of(world, object0, rh, 0, no_light);
+          alignas(64) float cos_lanes[kPacket], inv_lanes[kPacket];
+          IrLanes(t, rh, min_z, max_z, cos_max, cos_lanes, inv_lanes);
+          const std::uint16_t id = objects[object0].id;
+          for (int k = 0; k < kPacket; ++k) {
+            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+            ws->z_ir[i] = rh.ray.tfar[k];
+            ws->cos_ir[i] = cos_lanes[k];
+            ws->ids_ir[i] = id;
+            ws->inv[i] = inv_lanes[k];
+          }
+          continue;
+        }
         for (int k = 0; k < kPacket; ++k) {
           if (valid[k] == 0) continue;
           const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
@@ -702,78 +742,91 @@ void CastRgbRays(const KinectConfig& config,
         alignas(64) int valid[kPacket];
         FillPacket(camera, u0, v0, &rh, valid);
         rtcIntersect16(valid, scene, &context, &rh);
-        // shading and the texture level of each lane's hit: at once when the packet hit one
-        // triangle (the common case), else lane by lane
-        int objects[kPacket];
-        float lights[kPacket], footprints_m[kPacket];
-        const int object0 =
-            OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
-        if (object0 >= 0) {
-          const TriangleLight& t = triangle_lights.Of(world, object0, rh, 0, to_light);
-          ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
-          const std::uint16_t id = scene_model.objects[object0].id;
-          for (int k = 0; k < kPacket; ++k) {
-            objects[k] = object0;
-            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-            z_out[i] = rh.ray.tfar[k];
-            ids_out[i] = id;
-          }
-        } else {
-          for (int k = 0; k < kPacket; ++k) {
-            objects[k] = -1;
-            if (valid[k] == 0) continue;
-            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-            z_out[i] = 0.0f;
-            ids_out[i] = 0;
-            const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
-            if (object < 0) continue;
-            objects[k] = object;
-            const float z = rh.ray.tfar[k];
-            z_out[i] = z;
-            ids_out[i] = scene_model.objects[object].id;
-            // lambertian shading with the normal turned towards the camera (n unnormalised)
-            const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-            const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
-            const float n_dot_d = t.n.dot(d);
-            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
-            lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
-            // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
-            // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
-            const float norm_d = std::sqrt(d.squaredNorm());
-            footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
-                              std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
-          }
-        }
-        // the texture lookups in a loop of their own, so that their cache misses overlap
-        float colours[3 * kPacket];
         for (int k = 0; k < kPacket; ++k) {
-          Eigen::Vector3f colour = Eigen::Vector3f::Zero();
-          if (objects[k] >= 0) {
-            colour = lights[k] *
-                     world.Albedo(
-                         objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
-          }
-          for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
+          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+          if (valid[k]) z_out[i] = rh.ray.tfar[k];
         }
-        // sensor noise, drawn left to right in each row
-        if (rgb_sigma > 0.0f) {
-          for (int k = 0; k < kPacket; ++k) {
-            if (valid[k] == 0) continue;
-            float n[3];
-            ApproxGaussian3(rngs[k / kTileW], n);
-            for (int c = 0; c < 3; ++c) colours[3 * k + c] += rgb_sigma * n[c];
-          }
+        continue;
+      }
+      // shading and the texture level of each lane's hit: at once when the packet hit one
+      // triangle (the common case), else lane by lane
+      int objects[kPacket];
+      float lights[kPacket], footprints_m[kPacket];
+      const int object0 =
+          OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
+      if (object0 >= 0) {
+        const TriangleLight& t = triangle_lights.Of(world, object0, rh, 0, to_light);
+        ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
+        const std::uint16_t id = scene_model.objects[object0].id;
+        for (int k = 0; k < kPacket; ++k) {
+          objects[k] = object0;
+          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+          z_out[i] = rh.ray.tfar[k];
+          ids_out[i] = id;
         }
-        // the bytes, a tile row at a time (its valid lanes are a prefix, contiguous in the image)
-        for (int r = 0; r < kTileH && v0 + r < H; ++r) {
-          const int n = 3 * std::min(kTileW, W - u0);
-          const float* in = &colours[3 * kTileW * r];
-          std::uint8_t* bytes = &out[3 * (static_cast<size_t>(v0 + r) * W + u0)];
-          for (int j = 0; j < n; ++j) bytes[j] = ToByte(in[j]);
+      } else {
+        for (int k = 0; k < kPacket; ++k) {
+          objects[k] = -1;
+          if (valid[k] == 0) continue;
+          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+          z_out[i] = 0.0f;
+          ids_out[i] = 0;
+          const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
+          if (object < 0) continue;
+          objects[k] = object;
+          const float z = rh.ray.tfar[k];
+          z_out[i] = z;
+          ids_out[i] = scene_model.objects[object].id;
+          // lambertian shading with the normal turned towards the camera (n unnormalised)
+          const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+          const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
+          const float n_dot_d = t.n.dot(d);
+          const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
+          lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
+          // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
+          // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
+          const float norm_d = std::sqrt(d.squaredNorm());
+          footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
+                            std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
         }
       }
+      // the texture lookups in a loop of their own, so that their cache misses overlap
+      float colours[3 * kPacket];
+      for (int k = 0; k < kPacket; ++k) {
+        Eigen::Vector3f colour = Eigen::Vector3f::Zero();
+        if (kExp == 2 && objects[k] >= 0)
+          colour = Eigen::Vector3f::Constant(lights[k]);
+        else if (objects[k] >= 0) {
+          colour =
+              lights[k] *
+              world.Albedo(objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
+        }
+        for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
+      }
+      // sensor noise, drawn left to right in each row
+      if (rgb_sigma > 0.0f) {
+        for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+          RowRng rng = rngs[r];  // a local copy: its state stays in a register
+          const int n = std::min(kTileW, W - u0);
+          float* const lanes = &colours[3 * kTileW * r];
+          for (int j = 0; j < n; ++j) {
+            float draws[3];
+            ApproxGaussian3(rng, draws);
+            for (int c = 0; c < 3; ++c) lanes[3 * j + c] += rgb_sigma * draws[c];
+          }
+          rngs[r] = rng;
+        }
+      }
+      // the bytes, a tile row at a time (its valid lanes are a prefix, contiguous in the image)
+      for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+        const int n = 3 * std::min(kTileW, W - u0);
+        const float* in = &colours[3 * kTileW * r];
+        std::uint8_t* bytes = &out[3 * (static_cast<size_t>(v0 + r) * W + u0)];
+        for (int j = 0; j < n; ++j) bytes[j] = ToByte(in[j]);
+      }
     }
-  });
+    }
+});
 }
 
 // the maths of ProjectToRgb for one ir row
