@@ -21,25 +21,6 @@
 
 namespace rgbdlab::sim {
 namespace {
-double t[8] = {0};
-long n = 0;
-~TT() {
-  for (int i = 0; i < 8; ++i) std::fprintf(stderr, "stage %d: %.3f ms\n", i, t[i] / n * 1e3);
-}
-};
-timespec ts;
-clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-double a = Cpu();
-double lap() {
-  double b = Cpu();
-  double d = b - a;
-  a = b;
-  return d;
-}
-}
-;
 
 // ray packets cover 8x2 pixel tiles (Embree's 16-wide packets, coherent rays; 30 % faster than
 // 8-wide ones on AVX-512 machines, and as fast elsewhere)
@@ -742,91 +723,83 @@ void CastRgbRays(const KinectConfig& config,
         alignas(64) int valid[kPacket];
         FillPacket(camera, u0, v0, &rh, valid);
         rtcIntersect16(valid, scene, &context, &rh);
-        for (int k = 0; k < kPacket; ++k) {
-          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-          if (valid[k]) z_out[i] = rh.ray.tfar[k];
-        }
-        continue;
-      }
-      // shading and the texture level of each lane's hit: at once when the packet hit one
-      // triangle (the common case), else lane by lane
-      int objects[kPacket];
-      float lights[kPacket], footprints_m[kPacket];
-      const int object0 =
-          OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
-      if (object0 >= 0) {
-        const TriangleLight& t = triangle_lights.Of(world, object0, rh, 0, to_light);
-        ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
-        const std::uint16_t id = scene_model.objects[object0].id;
-        for (int k = 0; k < kPacket; ++k) {
-          objects[k] = object0;
-          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-          z_out[i] = rh.ray.tfar[k];
-          ids_out[i] = id;
-        }
-      } else {
-        for (int k = 0; k < kPacket; ++k) {
-          objects[k] = -1;
-          if (valid[k] == 0) continue;
-          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-          z_out[i] = 0.0f;
-          ids_out[i] = 0;
-          const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
-          if (object < 0) continue;
-          objects[k] = object;
-          const float z = rh.ray.tfar[k];
-          z_out[i] = z;
-          ids_out[i] = scene_model.objects[object].id;
-          // lambertian shading with the normal turned towards the camera (n unnormalised)
-          const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-          const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
-          const float n_dot_d = t.n.dot(d);
-          const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
-          lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
-          // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
-          // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
-          const float norm_d = std::sqrt(d.squaredNorm());
-          footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
-                            std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
-        }
-      }
-      // the texture lookups in a loop of their own, so that their cache misses overlap
-      float colours[3 * kPacket];
-      for (int k = 0; k < kPacket; ++k) {
-        Eigen::Vector3f colour = Eigen::Vector3f::Zero();
-        if (kExp == 2 && objects[k] >= 0)
-          colour = Eigen::Vector3f::Constant(lights[k]);
-        else if (objects[k] >= 0) {
-          colour =
-              lights[k] *
-              world.Albedo(objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
-        }
-        for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
-      }
-      // sensor noise, drawn left to right in each row
-      if (rgb_sigma > 0.0f) {
-        for (int r = 0; r < kTileH && v0 + r < H; ++r) {
-          RowRng rng = rngs[r];  // a local copy: its state stays in a register
-          const int n = std::min(kTileW, W - u0);
-          float* const lanes = &colours[3 * kTileW * r];
-          for (int j = 0; j < n; ++j) {
-            float draws[3];
-            ApproxGaussian3(rng, draws);
-            for (int c = 0; c < 3; ++c) lanes[3 * j + c] += rgb_sigma * draws[c];
+        // shading and the texture level of each lane's hit: at once when the packet hit one
+        // triangle (the common case), else lane by lane
+        int objects[kPacket];
+        float lights[kPacket], footprints_m[kPacket];
+        const int object0 =
+            OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
+        if (object0 >= 0) {
+          const TriangleLight& t = triangle_lights.Of(world, object0, rh, 0, to_light);
+          ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
+          const std::uint16_t id = scene_model.objects[object0].id;
+          for (int k = 0; k < kPacket; ++k) {
+            objects[k] = object0;
+            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+            z_out[i] = rh.ray.tfar[k];
+            ids_out[i] = id;
           }
-          rngs[r] = rng;
+        } else {
+          for (int k = 0; k < kPacket; ++k) {
+            objects[k] = -1;
+            if (valid[k] == 0) continue;
+            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+            z_out[i] = 0.0f;
+            ids_out[i] = 0;
+            const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
+            if (object < 0) continue;
+            objects[k] = object;
+            const float z = rh.ray.tfar[k];
+            z_out[i] = z;
+            ids_out[i] = scene_model.objects[object].id;
+            // lambertian shading with the normal turned towards the camera (n unnormalised)
+            const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+            const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
+            const float n_dot_d = t.n.dot(d);
+            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
+            lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
+            // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
+            // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
+            const float norm_d = std::sqrt(d.squaredNorm());
+            footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
+                              std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
+          }
+        }
+        // the texture lookups in a loop of their own, so that their cache misses overlap
+        float colours[3 * kPacket];
+        for (int k = 0; k < kPacket; ++k) {
+          Eigen::Vector3f colour = Eigen::Vector3f::Zero();
+          if (objects[k] >= 0) {
+            colour = lights[k] *
+                     world.Albedo(
+                         objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
+          }
+          for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
+        }
+        // sensor noise, drawn left to right in each row
+        if (rgb_sigma > 0.0f) {
+          for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+            RowRng rng = rngs[r];  // a local copy: its state stays in a register
+            const int n = std::min(kTileW, W - u0);
+            float* const lanes = &colours[3 * kTileW * r];
+            for (int j = 0; j < n; ++j) {
+              float draws[3];
+              ApproxGaussian3(rng, draws);
+              for (int c = 0; c < 3; ++c) lanes[3 * j + c] += rgb_sigma * draws[c];
+            }
+            rngs[r] = rng;
+          }
+        }
+        // the bytes, a tile row at a time (its valid lanes are a prefix, contiguous in the image)
+        for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+          const int n = 3 * std::min(kTileW, W - u0);
+          const float* in = &colours[3 * kTileW * r];
+          std::uint8_t* bytes = &out[3 * (static_cast<size_t>(v0 + r) * W + u0)];
+          for (int j = 0; j < n; ++j) bytes[j] = ToByte(in[j]);
         }
       }
-      // the bytes, a tile row at a time (its valid lanes are a prefix, contiguous in the image)
-      for (int r = 0; r < kTileH && v0 + r < H; ++r) {
-        const int n = 3 * std::min(kTileW, W - u0);
-        const float* in = &colours[3 * kTileW * r];
-        std::uint8_t* bytes = &out[3 * (static_cast<size_t>(v0 + r) * W + u0)];
-        for (int j = 0; j < n; ++j) bytes[j] = ToByte(in[j]);
-      }
     }
-    }
-});
+  });
 }
 
 // the maths of ProjectToRgb for one ir row
@@ -998,7 +971,6 @@ void KinectSensor::Capture(const Pose& T_world_ir,
   ws->Resize(n_ir, n_rgb);
   const WorldSnapshot world = world_.SceneAt(t_ns);
 
-  Tic tic;
   CastIrRays(c, world, T_world_ir, arena, ws.get());
 
   // depth formation in the ir camera: window edges, lateral and axial noise, raw grid
