@@ -1,39 +1,226 @@
 #include "slam/filters/mls.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/surface/mls.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "slam/search/cell_grid.hpp"
 
 namespace rgbdlab::slam {
 
-std::optional<std::string> MlsConfig::Validate() const {
-  if (!(search_radius_m > 0.0) || !std::isfinite(search_radius_m)) {
-    return "MlsConfig::search_radius_m must be > 0 and finite";
+namespace {
+
+// roots of the characteristic polynomial of a symmetric 3 x 3 matrix, ascending (pcl::computeRoots)
+Eigen::Vector3d ComputeRoots(const Eigen::Matrix3d& m) {
+  const auto roots2 = [](double b, double c) {
+    const double d = std::max(b * b - 4.0 * c, 0.0);
+    const double sd = std::sqrt(d);
+    return Eigen::Vector3d(0.0, 0.5 * (b - sd), 0.5 * (b + sd));
+  };
+  const double c0 = m(0, 0) * m(1, 1) * m(2, 2) + 2.0 * m(0, 1) * m(0, 2) * m(1, 2) -
+                    m(0, 0) * m(1, 2) * m(1, 2) - m(1, 1) * m(0, 2) * m(0, 2) -
+                    m(2, 2) * m(0, 1) * m(0, 1);
+  const double c1 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1) + m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2) +
+                    m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
+  const double c2 = m(0, 0) + m(1, 1) + m(2, 2);
+  if (std::abs(c0) < std::numeric_limits<double>::epsilon()) return roots2(c2, c1);
+  const double c2_over_3 = c2 / 3.0;
+  const double a_over_3 = std::min((c1 - c2 * c2_over_3) / 3.0, 0.0);
+  const double half_b = 0.5 * (c0 + c2_over_3 * (2.0 * c2_over_3 * c2_over_3 - c1));
+  const double q = std::min(half_b * half_b + a_over_3 * a_over_3 * a_over_3, 0.0);
+  const double rho = std::sqrt(-a_over_3);
+  const double theta = std::atan2(std::sqrt(-q), half_b) / 3.0;
+  const double cos_theta = std::cos(theta);
+  const double sin_theta = std::sin(theta);
+  const double sqrt3 = std::sqrt(3.0);
+  Eigen::Vector3d roots(c2_over_3 + 2.0 * rho * cos_theta,
+                        c2_over_3 - rho * (cos_theta + sqrt3 * sin_theta),
+                        c2_over_3 - rho * (cos_theta - sqrt3 * sin_theta));
+  if (roots(0) >= roots(1)) std::swap(roots(0), roots(1));
+  if (roots(1) >= roots(2)) {
+    std::swap(roots(1), roots(2));
+    if (roots(0) >= roots(1)) std::swap(roots(0), roots(1));
   }
-  if (polynomial_order < 0 || polynomial_order > 4) {
-    return "MlsConfig::polynomial_order must be in [0, 4]";
-  }
-  return std::nullopt;
+  if (roots(0) <= 0.0) return roots2(c2, c1);
+  return roots;
 }
 
-PointCloud SmoothMls(const PointCloud& cloud,
-                     const MlsConfig& config,
-                     std::vector<Eigen::Vector3d>* normals) {
-  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
-  if (normals != nullptr) normals->clear();
-  if (cloud.empty()) return {};
+// unit eigenvector of the smallest eigenvalue, with pcl::eigen33's sign (NaN when degenerate)
+Eigen::Vector3d SmallestEigenvector(const Eigen::Matrix3d& covariance) {
+  double scale = covariance.cwiseAbs().maxCoeff();
+  if (scale <= std::numeric_limits<double>::min()) scale = 1.0;
+  Eigen::Matrix3d scaled = covariance / scale;
+  const Eigen::Vector3d roots = ComputeRoots(scaled);
+  scaled.diagonal().array() -= roots(0);
+  Eigen::Matrix3d cross;
+  cross << scaled.row(0).cross(scaled.row(1)), scaled.row(0).cross(scaled.row(2)),
+      scaled.row(1).cross(scaled.row(2));
+  Eigen::Index row = 0;
+  const double length = cross.rowwise().norm().maxCoeff(&row);
+  return cross.row(row).transpose() / length;
+}
 
-  auto input = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  input->reserve(cloud.size());
-  for (const Eigen::Vector3d& p : cloud) {
-    if (p.allFinite())
-      input->push_back(
-          pcl::PointXYZ(p.cast<float>().x(), p.cast<float>().y(), p.cast<float>().z()));
+struct Projection {
+  Eigen::Vector3d point;
+  Eigen::Vector3d normal;
+};
+
+// the polynomial part of FitAndProject() (pcl::MLSResult::computeMLSSurface): a weighted
+// least-squares height field over the plane through `mean` with normal n
+template <int Order>
+Projection FitPolynomial(const std::vector<Eigen::Vector3d>& nb,
+                         double search_radius_m,
+                         const Eigen::Vector3d& mean,
+                         const Eigen::Vector3d& n) {
+  constexpr int kCoeff = (Order + 1) * (Order + 2) / 2;
+  if (static_cast<int>(nb.size()) < kCoeff) return {mean, n};
+  const Eigen::Vector3d v_axis = n.unitOrthogonal();
+  const Eigen::Vector3d u_axis = n.cross(v_axis);
+  const double inverse_r2 = 1.0 / (search_radius_m * search_radius_m);
+  using Matrix = Eigen::Matrix<double, kCoeff, kCoeff>;
+  using Vector = Eigen::Matrix<double, kCoeff, 1>;
+  Matrix A = Matrix::Zero();
+  Vector b = Vector::Zero();
+  Vector terms;
+  for (const Eigen::Vector3d& p : nb) {
+    const Eigen::Vector3d d = p - mean;
+    const double weight = std::exp(-d.squaredNorm() * inverse_r2);
+    const double u = d.dot(u_axis);
+    const double v = d.dot(v_axis);
+    const double f = d.dot(n);
+    // terms u^i v^j in PCL's order: i outer, j inner
+    int k = 0;
+    double u_pow = 1.0;
+    for (int i = 0; i <= Order; ++i) {
+      double v_pow = 1.0;
+      for (int j = 0; j <= Order - i; ++j) {
+        terms(k++) = u_pow * v_pow;
+        v_pow *= v;
+      }
+      u_pow *= u;
+    }
+    const Vector weighted = weight * terms;
+    for (int col = 0; col < kCoeff; ++col) {
+      for (int row = 0; row <= col; ++row) A(row, col) += weighted(row) * terms(col);
+    }
+    b += f * weighted;
   }
+  const Vector c = A.template selfadjointView<Eigen::Upper>().llt().solve(b);
+  if (!std::isfinite(c(0))) return {mean, n};
+  // height and slopes at (0, 0): c0, and c(Order + 1) along u, c(1) along v
+  return {mean + c(0) * n, (n - c(Order + 1) * u_axis - c(1) * v_axis).normalized()};
+}
 
+// the MLS fit of pcl::MLSResult::computeMLSSurface and its SIMPLE projection
+// (projectQueryPoint), for query q with neighbours nb (q among them); Order is the polynomial's
+template <int Order>
+Projection FitAndProject(const Eigen::Vector3d& q,
+                         const std::vector<Eigen::Vector3d>& nb,
+                         double search_radius_m) {
+  // the local plane: centroid and smallest principal direction
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : nb) centroid += p;
+  centroid /= static_cast<double>(nb.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : nb) {
+    const Eigen::Vector3d d = p - centroid;
+    covariance.selfadjointView<Eigen::Upper>().rankUpdate(d);
+  }
+  covariance = covariance.selfadjointView<Eigen::Upper>();
+  const Eigen::Vector3d n = SmallestEigenvector(covariance);
+  if (!n.allFinite()) return {q, Eigen::Vector3d::Zero()};  // PCL keeps the point
+  const Eigen::Vector3d mean = q - (q.dot(n) - n.dot(centroid)) * n;
+
+  // a polynomial height field over the plane (Darboux frame u, v, n)
+  if constexpr (Order <= 1) {
+    return {mean, n};
+  } else {
+    return FitPolynomial<Order>(nb, search_radius_m, mean, n);
+  }
+}
+
+Projection FitAndProject(const Eigen::Vector3d& q,
+                         const std::vector<Eigen::Vector3d>& nb,
+                         const MlsConfig& config) {
+  switch (config.polynomial_order) {
+    case 0:
+      return FitAndProject<0>(q, nb, config.search_radius_m);
+    case 1:
+      return FitAndProject<1>(q, nb, config.search_radius_m);
+    case 2:
+      return FitAndProject<2>(q, nb, config.search_radius_m);
+    case 3:
+      return FitAndProject<3>(q, nb, config.search_radius_m);
+    default:
+      return FitAndProject<4>(q, nb, config.search_radius_m);
+  }
+}
+
+PointCloud SmoothMlsFast(const PointCloud& finite,
+                         const MlsConfig& config,
+                         std::vector<Eigen::Vector3d>* normals) {
+  // cells of the search radius: a point's neighbours lie in the 3 x 3 x 3 block around its cell
+  const CellGrid grid(finite, config.search_radius_m);
+  const double r2 = config.search_radius_m * config.search_radius_m;
+  std::vector<Projection> projected(finite.size());
+  std::vector<char> kept(finite.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, grid.num_cells()), [&](const auto& range) {
+    std::vector<CellGrid::Range> block;
+    std::vector<Eigen::Vector3d> candidates;
+    std::vector<Eigen::Vector3d> nb;
+    for (size_t cell = range.begin(); cell != range.end(); ++cell) {
+      grid.BlockRanges(grid.CellCoord(cell), 1, &block);
+      candidates.clear();
+      for (const auto& [b, e] : block) {
+        for (int j = b; j < e; ++j) candidates.push_back(grid.point(j));
+      }
+      const auto [begin, end] = grid.CellRange(cell);
+      for (int i = begin; i < end; ++i) {
+        // neighbours strictly inside the radius, as PCL's (FLANN's) radius search
+        const Eigen::Vector3d& q = grid.point(i);
+        nb.clear();
+        for (const Eigen::Vector3d& p : candidates) {
+          if ((p - q).squaredNorm() < r2) nb.push_back(p);
+        }
+        if (nb.size() < 3) continue;  // PCL drops these points
+        const auto at = static_cast<size_t>(grid.index(i));
+        projected[at] = FitAndProject(q, nb, config);
+        kept[at] = 1;
+      }
+    }
+  });
+
+  PointCloud out;
+  out.reserve(finite.size());
+  const bool want_normals = normals != nullptr && config.compute_normals;
+  for (size_t i = 0; i < finite.size(); ++i) {
+    if (!kept[i]) continue;
+    out.push_back(projected[i].point);
+    if (want_normals) normals->push_back(projected[i].normal);
+  }
+  return out;
+}
+
+PointCloud SmoothMlsPcl(const PointCloud& finite,
+                        const MlsConfig& config,
+                        std::vector<Eigen::Vector3d>* normals) {
+  auto input = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  input->reserve(finite.size());
+  for (const Eigen::Vector3d& p : finite) {
+    const Eigen::Vector3f f = p.cast<float>();
+    input->push_back(pcl::PointXYZ(f.x(), f.y(), f.z()));
+  }
   pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointNormal> mls;
   mls.setInputCloud(input);
   mls.setSearchMethod(pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
@@ -52,6 +239,36 @@ PointCloud SmoothMls(const PointCloud& cloud,
     }
   }
   return out;
+}
+
+}  // namespace
+
+std::optional<std::string> MlsConfig::Validate() const {
+  if (!(search_radius_m > 0.0) || !std::isfinite(search_radius_m)) {
+    return "MlsConfig::search_radius_m must be > 0 and finite";
+  }
+  if (polynomial_order < 0 || polynomial_order > 4) {
+    return "MlsConfig::polynomial_order must be in [0, 4]";
+  }
+  if (backend != "fast" && backend != "pcl") {
+    return "MlsConfig::backend must be \"fast\" or \"pcl\", got \"" + backend + "\"";
+  }
+  return std::nullopt;
+}
+
+PointCloud SmoothMls(const PointCloud& cloud,
+                     const MlsConfig& config,
+                     std::vector<Eigen::Vector3d>* normals) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  if (normals != nullptr) normals->clear();
+  PointCloud finite;
+  finite.reserve(cloud.size());
+  for (const Eigen::Vector3d& p : cloud) {
+    if (p.allFinite()) finite.push_back(p);
+  }
+  if (finite.empty()) return {};
+  if (config.backend == "pcl") return SmoothMlsPcl(finite, config, normals);
+  return SmoothMlsFast(finite, config, normals);
 }
 
 }  // namespace rgbdlab::slam

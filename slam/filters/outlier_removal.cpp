@@ -1,15 +1,154 @@
 #include "slam/filters/outlier_removal.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "slam/search/kd_tree.hpp"
+#include "slam/search/cell_grid.hpp"
 
 namespace rgbdlab::slam {
+
+namespace {
+
+// a grid whose cells hold about `target` points each on a surface cloud, so that the k nearest
+// neighbours of most points lie in the 3 x 3 x 3 block around their cell
+CellGrid MakeGrid(const PointCloud& cloud, double target) {
+  Eigen::Vector3d lo = cloud[0];
+  Eigen::Vector3d hi = cloud[0];
+  for (const Eigen::Vector3d& p : cloud) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  // first guess: the points spread over the two largest faces of the bounding box
+  Eigen::Vector3d extent = (hi - lo).cwiseMax(1e-6);
+  std::sort(extent.data(), extent.data() + 3);
+  const double n = static_cast<double>(cloud.size());
+  double cell_m = std::sqrt(extent[1] * extent[2] * target / n);
+  if (!(cell_m > 0.0) || !std::isfinite(cell_m)) cell_m = 1.0;
+  // then a few corrections from the occupancy, as on a surface (points per cell ~ cell^2)
+  for (int attempt = 0;; ++attempt) {
+    CellGrid grid(cloud, cell_m);
+    const double occupancy = n / static_cast<double>(grid.num_cells());
+    if (attempt == 3 || (occupancy > target / 1.5 && occupancy < target * 1.5)) return grid;
+    if (occupancy >= n) return grid;  // everything in one cell: finer cells will not help
+    cell_m *= std::clamp(std::sqrt(target / occupancy), 0.25, 4.0);
+  }
+}
+
+// the candidates of a block of cells, coordinate by coordinate (the distance loop vectorizes)
+struct Candidates {
+  std::vector<double> x, y, z;
+  void Fill(const CellGrid& grid, const std::vector<CellGrid::Range>& ranges) {
+    x.clear();
+    y.clear();
+    z.clear();
+    for (const auto& [b, e] : ranges) {
+      for (int j = b; j < e; ++j) {
+        const Eigen::Vector3d& p = grid.point(j);
+        x.push_back(p.x());
+        y.push_back(p.y());
+        z.push_back(p.z());
+      }
+    }
+  }
+  // squared distances to q that are <= bound_d2, appended to *d2
+  void Within(const Eigen::Vector3d& q,
+              double bound_d2,
+              std::vector<double>* all,
+              std::vector<double>* d2) const {
+    const size_t n = x.size();
+    all->resize(n);
+    double* out = all->data();
+    const double qx = q.x(), qy = q.y(), qz = q.z();
+    for (size_t j = 0; j < n; ++j) {
+      const double dx = x[j] - qx;
+      const double dy = y[j] - qy;
+      const double dz = z[j] - qz;
+      out[j] = dx * dx + dy * dy + dz * dz;
+    }
+    for (size_t j = 0; j < n; ++j) {
+      if (out[j] <= bound_d2) d2->push_back(out[j]);
+    }
+  }
+};
+
+// mean distance of every point to its k nearest neighbours, the point itself excluded; fewer
+// neighbours when the cloud has fewer points. Exact: the block of cells around a point grows
+// until the k-th distance lies inside it. The k-th distance of the previous point plus the step
+// between the two bounds this point's k-th distance (triangle inequality), which prunes the
+// candidates. Each point's sum runs in an order fixed by the grid alone.
+std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
+  const CellGrid grid = MakeGrid(cloud, std::max(2.0, (k + 1) / 3.0));
+  const auto wanted = static_cast<size_t>(k) + 1;
+  std::vector<double> mean_dist(cloud.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, grid.num_cells()), [&](const auto& range) {
+    std::vector<CellGrid::Range> ranges;
+    Candidates near_block;
+    Candidates far_block;
+    std::vector<double> all;
+    std::vector<double> d2;
+    bool have_previous = false;
+    Eigen::Vector3d previous_q = Eigen::Vector3d::Zero();
+    double previous_kth = 0.0;  // distance of the previous point's farthest selected neighbour
+    for (size_t cell = range.begin(); cell != range.end(); ++cell) {
+      const auto c = grid.CellCoord(cell);
+      grid.BlockRanges(c, 1, &ranges);
+      near_block.Fill(grid, ranges);
+      // the bound comes from the previous point of the same cell only, so that every cell's
+      // results (and the order of their sums) do not depend on how TBB splits the cells
+      have_previous = false;
+      const auto [begin, end] = grid.CellRange(cell);
+      for (int i = begin; i < end; ++i) {
+        const Eigen::Vector3d& q = grid.point(i);
+        double bound_d2 = std::numeric_limits<double>::infinity();
+        if (have_previous) {
+          const double bound = previous_kth + (q - previous_q).norm();
+          bound_d2 = bound * bound * (1.0 + 1e-9) + 1e-18;
+        }
+        for (std::int64_t radius = 1;; ++radius) {
+          d2.clear();
+          if (radius == 1) {
+            near_block.Within(q, bound_d2, &all, &d2);
+          } else {
+            grid.BlockRanges(c, radius, &ranges);
+            far_block.Fill(grid, ranges);
+            far_block.Within(q, bound_d2, &all, &d2);
+          }
+          const bool covers = grid.BlockCoversGrid(c, radius);
+          if (d2.size() >= wanted) {
+            std::nth_element(d2.begin(), d2.begin() + k, d2.end());
+            const double clearance = grid.BlockClearance(q, c, radius);
+            if (covers || (clearance > 0.0 && d2[static_cast<size_t>(k)] <= clearance * clearance))
+              break;
+          } else if (covers) {
+            break;
+          }
+        }
+        // the k + 1 smallest are d2[0, m), the point itself (0) among them
+        const size_t m = std::min(wanted, d2.size());
+        double sum = 0.0;
+        double kth_d2 = 0.0;
+        for (size_t j = 0; j < m; ++j) {
+          sum += std::sqrt(d2[j]);
+          kth_d2 = std::max(kth_d2, d2[j]);
+        }
+        mean_dist[static_cast<size_t>(grid.index(i))] =
+            m > 1 ? sum / static_cast<double>(m - 1) : 0.0;
+        have_previous = true;
+        previous_q = q;
+        previous_kth = std::sqrt(kth_d2);
+      }
+    }
+  });
+  return mean_dist;
+}
+
+}  // namespace
 
 std::optional<std::string> StatisticalOutlierConfig::Validate() const {
   if (mean_k < 1) return "StatisticalOutlierConfig::mean_k must be >= 1";
@@ -26,20 +165,9 @@ PointCloud RemoveStatisticalOutliers(const PointCloud& cloud,
     if (p.allFinite()) finite.push_back(p);
   }
   if (finite.size() < 2) return finite;
-  const KdTree tree(finite);
 
   // mean distance of each point to its k nearest neighbours, the point itself excluded
-  std::vector<double> mean_dist(finite.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, finite.size()), [&](const auto& range) {
-    std::vector<int> indices;
-    std::vector<double> d2;
-    for (size_t i = range.begin(); i != range.end(); ++i) {
-      tree.Knn(finite[i], config.mean_k + 1, &indices, &d2);
-      double sum = 0.0;
-      for (size_t j = 1; j < d2.size(); ++j) sum += std::sqrt(d2[j]);
-      mean_dist[i] = d2.size() > 1 ? sum / static_cast<double>(d2.size() - 1) : 0.0;
-    }
-  });
+  const std::vector<double> mean_dist = MeanNeighbourDistances(finite, config.mean_k);
 
   // global statistics, summed in index order for determinism
   double sum = 0.0;

@@ -185,6 +185,76 @@ TEST(RemoveStatisticalOutliers, MatchesPclStatisticalOutlierRemoval) {
   EXPECT_LT(ours.size(), cloud.size() - 150);  // most scattered points are gone
 }
 
+// a Kinect-sized view of the corridor (about 30 000 points on 2 cm voxels, 3 mm noise) with 1 %
+// scattered outliers, in float-representable coordinates: the input of the 3DLM filters
+PointCloud RealisticScan() {
+  PointCloud cloud = testing::CorridorCloud(21, 0.02, 0.003);
+  const PointCloud noise = UniformBox(static_cast<int>(cloud.size() / 100), 0.5, 3.0, 22);
+  cloud.insert(cloud.end(), noise.begin(), noise.end());
+  return FloatCloud(cloud);
+}
+
+// the reference of RemoveStatisticalOutliers(): k nearest neighbours from the k-d tree
+PointCloud SorByKdTree(const PointCloud& cloud, const StatisticalOutlierConfig& config) {
+  const KdTree tree(cloud);
+  std::vector<double> mean_dist(cloud.size());
+  std::vector<int> indices;
+  std::vector<double> d2;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    tree.Knn(cloud[i], config.mean_k + 1, &indices, &d2);
+    double sum = 0.0;
+    for (size_t j = 1; j < d2.size(); ++j) sum += std::sqrt(d2[j]);
+    mean_dist[i] = d2.size() > 1 ? sum / static_cast<double>(d2.size() - 1) : 0.0;
+  }
+  double sum = 0.0, sq_sum = 0.0;
+  for (const double d : mean_dist) {
+    sum += d;
+    sq_sum += d * d;
+  }
+  const double n = static_cast<double>(cloud.size());
+  const double threshold =
+      sum / n + config.stddev_mul * std::sqrt(std::max((sq_sum - sum * sum / n) / (n - 1.0), 0.0));
+  PointCloud out;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (mean_dist[i] <= threshold) out.push_back(cloud[i]);
+  }
+  return out;
+}
+
+TEST(RemoveStatisticalOutliers, KeepsTheSameSetAsPclOnARealisticScan) {
+  const PointCloud cloud = RealisticScan();
+  ASSERT_GT(cloud.size(), 20000u);
+  const PointCloud ours = RemoveStatisticalOutliers(cloud);
+
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+  sor.setInputCloud(ToPcl(cloud));
+  sor.setMeanK(50);
+  sor.setStddevMulThresh(1.0);
+  pcl::PointCloud<pcl::PointXYZ> theirs;
+  sor.filter(theirs);
+
+  // the same points in the same order (PCL's floats flip none here)
+  ASSERT_EQ(ours.size(), theirs.size());
+  for (size_t i = 0; i < ours.size(); ++i) {
+    ASSERT_EQ(ours[i].cast<float>(), theirs[i].getVector3fMap()) << "point " << i;
+  }
+  EXPECT_LT(ours.size(), cloud.size() - cloud.size() / 200);  // the scattered points are gone
+}
+
+TEST(RemoveStatisticalOutliers, EqualsTheKdTreeReference) {
+  // a realistic scan, a tiny cloud (fewer points than k) and a sparse one with far outliers
+  PointCloud sparse = UniformBox(400, 0.0, 1.0, 31);
+  sparse.emplace_back(25.0, 0.0, 0.0);
+  sparse.emplace_back(-3.0, 40.0, 2.0);
+  for (const PointCloud& cloud : {RealisticScan(), UniformBox(20, 0.0, 1.0, 30), sparse}) {
+    for (const int k : {1, 8, 50}) {
+      const StatisticalOutlierConfig config{.mean_k = k, .stddev_mul = 1.0};
+      EXPECT_EQ(RemoveStatisticalOutliers(cloud, config), SorByKdTree(cloud, config))
+          << cloud.size() << " points, k = " << k;
+    }
+  }
+}
+
 TEST(RemoveStatisticalOutliers, IsIndependentOfThreadCount) {
   PointCloud cloud = testing::RoomCornerCloud(4, 0.04);
   const PointCloud noise = UniformBox(100, 0.0, 2.5, 12);
@@ -193,22 +263,32 @@ TEST(RemoveStatisticalOutliers, IsIndependentOfThreadCount) {
   PointCloud one;
   tbb::task_arena(1).execute([&] { one = RemoveStatisticalOutliers(cloud); });
   EXPECT_EQ(one, many);
+  const PointCloud scan = RealisticScan();
+  PointCloud scan_one;
+  tbb::task_arena(1).execute([&] { scan_one = RemoveStatisticalOutliers(scan); });
+  PointCloud scan_two;
+  tbb::task_arena(2).execute([&] { scan_two = RemoveStatisticalOutliers(scan); });
+  EXPECT_EQ(scan_one, scan_two);
 }
 
 // ---- moving least squares
 
 TEST(MlsConfig, DefaultsAreValid) {
   EXPECT_FALSE(MlsConfig{}.Validate());
+  EXPECT_EQ(MlsConfig{}.backend, "fast");
+  EXPECT_EQ(MlsConfig{}.polynomial_order, 2);
 }
 
 TEST(MlsConfig, RejectsInvalid) {
   EXPECT_TRUE(RejectsNaming(MlsConfig{.search_radius_m = 0}, "MlsConfig::search_radius_m"));
   EXPECT_TRUE(RejectsNaming(MlsConfig{.polynomial_order = 7}, "MlsConfig::polynomial_order"));
+  EXPECT_TRUE(RejectsNaming(MlsConfig{.backend = "flann"}, "MlsConfig::backend"));
 }
 
 TEST(MlsConfig, YamlRoundTrip) {
   EXPECT_TRUE(YamlRoundTrips(
       MlsConfig{.search_radius_m = 0.6, .polynomial_order = 1, .compute_normals = false}));
+  EXPECT_TRUE(YamlRoundTrips(MlsConfig{.backend = "pcl"}));
 }
 
 TEST(SmoothMls, FlattensANoisyPlaneAndGivesItsNormal) {
@@ -228,6 +308,64 @@ TEST(SmoothMls, FlattensANoisyPlaneAndGivesItsNormal) {
   }
   EXPECT_LT(std::sqrt(after / out.size()), 0.5 * std::sqrt(before / out.size()));
   EXPECT_GT(std::abs(normals[out.size() / 2].z()), 0.99);
+}
+
+class SmoothMlsOracle : public ::testing::TestWithParam<int> {};
+
+TEST_P(SmoothMlsOracle, MatchesPclMovingLeastSquaresOnARealisticScan) {
+  // the realistic scan after outlier removal, as in the 3DLM chain
+  const PointCloud cloud = RemoveStatisticalOutliers(RealisticScan());
+  MlsConfig config;
+  config.polynomial_order = GetParam();
+  std::vector<Eigen::Vector3d> our_normals;
+  const PointCloud ours = SmoothMls(cloud, config, &our_normals);
+  config.backend = "pcl";
+  std::vector<Eigen::Vector3d> pcl_normals;
+  const PointCloud theirs = SmoothMls(cloud, config, &pcl_normals);
+
+  // same points kept, each within a micrometre; PCL rounds to float (~0.2 um at 3 m)
+  constexpr double kPointTolM = 1e-5;
+  ASSERT_EQ(ours.size(), theirs.size());
+  ASSERT_EQ(our_normals.size(), ours.size());
+  double max_error_m = 0.0;
+  int normals_apart = 0;
+  for (size_t i = 0; i < ours.size(); ++i) {
+    max_error_m = std::max(max_error_m, (ours[i] - theirs[i]).norm());
+    if ((our_normals[i] - pcl_normals[i]).norm() > 1e-3) ++normals_apart;
+  }
+  EXPECT_LT(max_error_m, kPointTolM);
+  // normals agree (sign included) but where the fit is ill-conditioned
+  EXPECT_LE(normals_apart, static_cast<int>(ours.size() / 1000));
+  // and the smoothing did something
+  double moved = 0.0;
+  for (size_t i = 0; i < ours.size(); ++i) moved += (ours[i] - cloud[i]).norm();
+  EXPECT_GT(moved / static_cast<double>(ours.size()), 1e-4);
+}
+
+INSTANTIATE_TEST_SUITE_P(Orders, SmoothMlsOracle, ::testing::Values(1, 2, 3));
+
+TEST(SmoothMls, DropsPointsWithFewerThanThreeNeighboursAsPcl) {
+  PointCloud cloud = UniformBox(2000, 0.0, 0.5, 40);
+  cloud.emplace_back(3.0, 3.0, 3.0);   // alone
+  cloud.emplace_back(5.0, 5.0, 5.0);   // a pair
+  cloud.emplace_back(5.01, 5.0, 5.0);  //
+  cloud = FloatCloud(cloud);
+  const PointCloud ours = SmoothMls(cloud);
+  const PointCloud theirs = SmoothMls(cloud, MlsConfig{.backend = "pcl"});
+  EXPECT_EQ(ours.size(), theirs.size());
+  EXPECT_LE(ours.size(), cloud.size() - 3);
+}
+
+TEST(SmoothMls, IsIndependentOfThreadCount) {
+  const PointCloud cloud = RealisticScan();
+  std::vector<Eigen::Vector3d> normals_one;
+  std::vector<Eigen::Vector3d> normals_two;
+  PointCloud one;
+  PointCloud two;
+  tbb::task_arena(1).execute([&] { one = SmoothMls(cloud, {}, &normals_one); });
+  tbb::task_arena(2).execute([&] { two = SmoothMls(cloud, {}, &normals_two); });
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(normals_one, normals_two);
 }
 
 // ---- random sampling
