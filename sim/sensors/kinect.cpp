@@ -258,12 +258,26 @@ void ApproxGaussian3(RowRng& rng, float out[3]) {
   }
 }
 
-// fills one packet's rays for the tile whose top-left pixel is (u0, v0), and the lane validity
-// (plain scalar code per lane on local copies, which the packet's float stores cannot alias, so
-// that the compiler vectorises it)
+// the fields of a packet's rays that are the same for every tile of a camera (Embree writes
+// only tfar and the hit)
+void InitPacket(const RayCamera& camera, RTCRayHit16* rh) {
+  for (int k = 0; k < kPacket; ++k) {
+    rh->ray.org_x[k] = camera.origin.x();
+    rh->ray.org_y[k] = camera.origin.y();
+    rh->ray.org_z[k] = camera.origin.z();
+    rh->ray.tnear[k] = 0.0f;
+    rh->ray.time[k] = 0.0f;
+    rh->ray.mask[k] = static_cast<unsigned>(-1);
+    rh->ray.id[k] = static_cast<unsigned>(k);
+    rh->ray.flags[k] = 0;
+  }
+}
+
+// fills the rest of a packet (InitPacket made) for the tile whose top-left pixel is (u0, v0), and
+// the lane validity (plain scalar code per lane on local copies, which the packet's float stores
+// cannot alias, so that the compiler vectorises it)
 void FillPacket(const RayCamera& camera, int u0, int v0, RTCRayHit16* rh, int* valid) {
   const Eigen::Matrix3f R = camera.R;
-  const Eigen::Vector3f o = camera.origin;
   const float cx = camera.cx, cy = camera.cy, inv_fx = camera.inv_fx, inv_fy = camera.inv_fy;
   const int width = camera.K.width, height = camera.K.height;
   for (int k = 0; k < kPacket; ++k) {
@@ -272,18 +286,10 @@ void FillPacket(const RayCamera& camera, int u0, int v0, RTCRayHit16* rh, int* v
     valid[k] = (u < width && v < height) ? -1 : 0;
     const float x = (static_cast<float>(u) - cx) * inv_fx;
     const float y = (static_cast<float>(v) - cy) * inv_fy;
-    rh->ray.org_x[k] = o.x();
-    rh->ray.org_y[k] = o.y();
-    rh->ray.org_z[k] = o.z();
     rh->ray.dir_x[k] = R(0, 2) + x * R(0, 0) + y * R(0, 1);
     rh->ray.dir_y[k] = R(1, 2) + x * R(1, 0) + y * R(1, 1);
     rh->ray.dir_z[k] = R(2, 2) + x * R(2, 0) + y * R(2, 1);
-    rh->ray.tnear[k] = 0.0f;
     rh->ray.tfar[k] = std::numeric_limits<float>::infinity();
-    rh->ray.time[k] = 0.0f;
-    rh->ray.mask[k] = static_cast<unsigned>(-1);
-    rh->ray.id[k] = static_cast<unsigned>(k);
-    rh->ray.flags[k] = 0;
     rh->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     rh->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
   }
@@ -423,10 +429,11 @@ void CastIrRays(const KinectConfig& config,
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     LastTriangleLight normals;
+    RTCRayHit16 rh;
+    InitPacket(ir, &rh);
     for (int tv = begin; tv < end; ++tv) {
       const int v0 = tv * kTileH;
       for (int u0 = 0; u0 < W; u0 += kTileW) {
-        RTCRayHit16 rh;
         alignas(64) int valid[kPacket];
         FillPacket(ir, u0, v0, &rh, valid);
         rtcIntersect16(valid, scene, &context, &rh);
@@ -617,6 +624,67 @@ void ApplyEdgeEffects(const KinectConfig& config,
   });
 }
 
+// what FormDepth needs, gathered in one value that a worker copies (its fields then live in
+// registers: the stores to the depth image could not change them)
+struct DepthFormation {
+  KinectNoiseConfig noise;
+  KinectQuantisationConfig q;
+  int width, height;
+  double min_depth_m, max_depth_m;
+  double quantisation_var;  // of 1/Z [1/m^2], removed from the axial variance
+  float cos_theta0;         // below theta_0 the axial sigma does not depend on the angle
+  std::uint64_t seed;
+  const float* inv;
+  const float* cos_ir;
+  const std::uint8_t* near_edge;
+  const float* depth_of_raw;
+  float* depth_ir;
+};
+
+// the depth of ir rows [begin, end)
+void FormDepthRows(const DepthFormation& formation, int begin, int end) {
+  const DepthFormation f = formation;
+  const int W = f.width, H = f.height;
+  const AngleRatio& angle_ratio = AngleRatio::Get();
+  for (int v = begin; v < end; ++v) {
+    NormalDraws gaussian(DeriveSeed(f.seed, static_cast<std::uint64_t>(v)));
+    for (int u = 0; u < W; ++u) {
+      const size_t own = static_cast<size_t>(v) * W + u;
+      f.depth_ir[own] = 0.0f;
+      size_t i = own;
+      // lateral noise moves depth edges: the pixel reports the disparity sigma_L px away
+      if (f.noise.lateral && f.near_edge[own] != 0) {
+        const double sigma_px =
+            f.noise.lateral_a_px + f.noise.lateral_b_px * angle_ratio(f.cos_ir[own]);
+        const long du = RoundToLong(sigma_px * gaussian());
+        const long dv = RoundToLong(sigma_px * gaussian());
+        const long su = std::clamp<long>(u + du, 0, W - 1);
+        const long sv = std::clamp<long>(v + dv, 0, H - 1);
+        i = static_cast<size_t>(sv) * W + static_cast<size_t>(su);
+      }
+      double d = f.inv[i];
+      if (d == 0.0) continue;
+      // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share
+      if (f.noise.axial) {
+        const float c = f.cos_ir[i];
+        const double sigma_d =
+            AxialInverseDepthSigma(f.noise, d, c < f.cos_theta0 ? angle_ratio(c) : 0.0);
+        const double var = sigma_d * sigma_d - f.quantisation_var;
+        if (var > 0.0) d += std::sqrt(var) * gaussian();
+      }
+      // 11-bit raw disparity and whole millimetres, by table
+      if (f.q.enabled) {
+        const long raw = RawDisparity(f.q, d);
+        if (raw >= 0 && raw < f.q.raw_invalid) f.depth_ir[own] = f.depth_of_raw[raw];
+        continue;
+      }
+      const double z = d > 0.0 ? 1.0 / d : 0.0;
+      if (z < f.min_depth_m || z > f.max_depth_m) continue;
+      f.depth_ir[own] = static_cast<float>(z);
+    }
+  }
+}
+
 // step 2c: lateral noise near edges, axial noise in 1/Z, quantisation by `depth_of_raw` (the
 // reported depth of each raw disparity); depth [m] in the ir camera
 void FormDepth(const KinectConfig& config,
@@ -624,63 +692,28 @@ void FormDepth(const KinectConfig& config,
                std::uint64_t depth_seed,
                tbb::task_arena& arena,
                Workspace* ws) {
-  const int W = config.ir_intrinsics.width;
-  const int H = config.ir_intrinsics.height;
-  // local copies and pointers: the stores to the depth image cannot alias them
-  const KinectNoiseConfig noise = config.noise;
-  const KinectQuantisationConfig q = config.quantisation;
-  const double min_depth_m = config.min_depth_m, max_depth_m = config.max_depth_m;
-  const float* const inv = config.edges.enabled ? ws->inv_edges.data() : ws->inv.data();
-  const float* const cos_ir = ws->cos_ir.data();
-  const std::uint8_t* const near_edge = ws->near_edge.data();
-  const float* const depth_of_raw_m = depth_of_raw.data();
-  float* const depth_ir = ws->depth_ir.data();
-  const bool lateral = noise.lateral;
-  const double quantisation_var = q.enabled && noise.axial_sigma_includes_quantisation
-                                      ? q.step_inv_m * q.step_inv_m / 12.0
-                                      : 0.0;
-  // below theta_0 the axial sigma does not depend on the angle
-  const float cos_theta0 =
-      static_cast<float>(std::cos(noise.axial_angle_from_deg * std::numbers::pi / 180.0));
-  const AngleRatio& angle_ratio = AngleRatio::Get();
-  ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
-    for (int v = begin; v < end; ++v) {
-      NormalDraws gaussian(DeriveSeed(depth_seed, static_cast<std::uint64_t>(v)));
-      for (int u = 0; u < W; ++u) {
-        const size_t own = static_cast<size_t>(v) * W + u;
-        depth_ir[own] = 0.0f;
-        size_t i = own;
-        // lateral noise moves depth edges: the pixel reports the disparity sigma_L px away
-        if (lateral && near_edge[own] != 0) {
-          const double sigma_px =
-              noise.lateral_a_px + noise.lateral_b_px * angle_ratio(cos_ir[own]);
-          const long du = RoundToLong(sigma_px * gaussian());
-          const long dv = RoundToLong(sigma_px * gaussian());
-          const long su = std::clamp<long>(u + du, 0, W - 1);
-          const long sv = std::clamp<long>(v + dv, 0, H - 1);
-          i = static_cast<size_t>(sv) * W + static_cast<size_t>(su);
-        }
-        double d = inv[i];
-        if (d == 0.0) continue;
-        // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share
-        if (noise.axial) {
-          const float c = cos_ir[i];
-          const double sigma_d =
-              AxialInverseDepthSigma(noise, d, c < cos_theta0 ? angle_ratio(c) : 0.0);
-          const double var = sigma_d * sigma_d - quantisation_var;
-          if (var > 0.0) d += std::sqrt(var) * gaussian();
-        }
-        // 11-bit raw disparity and whole millimetres, by table
-        if (q.enabled) {
-          const long raw = RawDisparity(q, d);
-          if (raw >= 0 && raw < q.raw_invalid) depth_ir[own] = depth_of_raw_m[raw];
-          continue;
-        }
-        const double z = d > 0.0 ? 1.0 / d : 0.0;
-        if (z < min_depth_m || z > max_depth_m) continue;
-        depth_ir[own] = static_cast<float>(z);
-      }
-    }
+  const KinectNoiseConfig& noise = config.noise;
+  const KinectQuantisationConfig& q = config.quantisation;
+  const DepthFormation formation{
+      .noise = noise,
+      .q = q,
+      .width = config.ir_intrinsics.width,
+      .height = config.ir_intrinsics.height,
+      .min_depth_m = config.min_depth_m,
+      .max_depth_m = config.max_depth_m,
+      .quantisation_var = q.enabled && noise.axial_sigma_includes_quantisation
+                              ? q.step_inv_m * q.step_inv_m / 12.0
+                              : 0.0,
+      .cos_theta0 =
+          static_cast<float>(std::cos(noise.axial_angle_from_deg * std::numbers::pi / 180.0)),
+      .seed = depth_seed,
+      .inv = config.edges.enabled ? ws->inv_edges.data() : ws->inv.data(),
+      .cos_ir = ws->cos_ir.data(),
+      .near_edge = ws->near_edge.data(),
+      .depth_of_raw = depth_of_raw.data(),
+      .depth_ir = ws->depth_ir.data()};
+  ParallelRows(arena, formation.height, kRowsPerTask, [&](int begin, int end) {
+    FormDepthRows(formation, begin, end);
   });
 }
 
@@ -712,6 +745,8 @@ void CastRgbRays(const KinectConfig& config,
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     LastTriangleLight triangle_lights;
+    RTCRayHit16 rh;
+    InitPacket(camera, &rh);
     for (int tv = begin; tv < end; ++tv) {
       const int v0 = tv * kTileH;
       // sensor noise: one generator per image row, drawn left to right
@@ -719,7 +754,6 @@ void CastRgbRays(const KinectConfig& config,
       RowRng rngs[kTileH] = {RowRng(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0))),
                              RowRng(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0 + 1)))};
       for (int u0 = 0; u0 < W; u0 += kTileW) {
-        RTCRayHit16 rh;
         alignas(64) int valid[kPacket];
         FillPacket(camera, u0, v0, &rh, valid);
         rtcIntersect16(valid, scene, &context, &rh);
