@@ -10,6 +10,9 @@
 #include <utility>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -846,26 +849,27 @@ struct RowProjection {
   bool round_mm;
 };
 
-// projects the measured depth `z` of one ir row (at y = (v - cy) / fy) into the rgb camera: the
-// cell of each pixel or kNoCell, its depth there, and the rgb rows reached [first, last] (empty:
-// first > last). Branch-free with non-aliasing outputs, so that the compiler vectorises it.
-std::pair<int, int> ProjectRow(const RowProjection& p,
-                               float y,
-                               const float* __restrict z,
-                               std::uint32_t* __restrict cell,
-                               float* __restrict z_rgb) {
+// ProjectRow for pixels [begin, end) of the row, one at a time
+void ProjectPixels(const RowProjection& p,
+                   float y,
+                   int begin,
+                   int end,
+                   const float* __restrict z,
+                   std::uint32_t* __restrict cell,
+                   float* __restrict z_rgb,
+                   int* lo,
+                   int* hi) {
   const Eigen::Matrix3f& R = p.R;
   const float max_u = static_cast<float>(p.width) - 0.5f;
   const float max_v = static_cast<float>(p.height) - 0.5f;
-  int lo = p.height, hi = -1;
-  for (int u = 0; u < p.width_ir; ++u) {
+  for (int u = begin; u < end; ++u) {
     const float x = (static_cast<float>(u) - p.cx_ir) * p.inv_fx_ir;
     const float xz = x * z[u], yz = y * z[u];
     // R * (x z, y z, z) + t, in Eigen's order of operations
     const float px = R(0, 0) * xz + R(0, 1) * yz + R(0, 2) * z[u] + p.t.x();
     const float py = R(1, 0) * xz + R(1, 1) * yz + R(1, 2) * z[u] + p.t.y();
     const float pz = R(2, 0) * xz + R(2, 1) * yz + R(2, 2) * z[u] + p.t.z();
-    const bool in_front = (z[u] != 0.0f) & (pz > 0.0f);  // & not &&: no branches
+    const bool in_front = (z[u] != 0.0f) & (pz > 0.0f);
     const float inv_z = 1.0f / (in_front ? pz : 1.0f);
     const float ur = p.fx * px * inv_z + p.cx;
     const float vr = p.fy * py * inv_z + p.cy;
@@ -873,15 +877,95 @@ std::pair<int, int> ProjectRow(const RowProjection& p,
     // off-image coordinates are replaced before the conversions, which would overflow
     const int row = static_cast<int>((in_image ? vr : 0.0f) + 0.5f);
     const int col = static_cast<int>((in_image ? ur : 0.0f) + 0.5f);
-    lo = std::min(lo, in_image ? row : p.height);
-    hi = std::max(hi, in_image ? row : -1);
+    *lo = std::min(*lo, in_image ? row : p.height);
+    *hi = std::max(*hi, in_image ? row : -1);
     cell[u] = in_image ? static_cast<std::uint32_t>(row * p.width + col) : kNoCell;
     z_rgb[u] = in_front ? pz : 0.0f;
   }
+}
+
+// projects the measured depth `z` of one ir row (at y = (v - cy) / fy) into the rgb camera: the
+// cell of each pixel or kNoCell, its depth there, and the rgb rows reached [first, last] (empty:
+// first > last). Four pixels at a time with SSE2 (the x86-64 baseline; the compiler does not
+// vectorise the branch-free scalar loop), in the scalar loop's operations, so the same bits.
+std::pair<int, int> ProjectRow(const RowProjection& p,
+                               float y,
+                               const float* __restrict z,
+                               std::uint32_t* __restrict cell,
+                               float* __restrict z_rgb) {
+  int lo = p.height, hi = -1;
+  int u = 0;
+#if defined(__SSE2__)
+  const Eigen::Matrix3f& R = p.R;
+  const auto splat = [](float x) {
+    return _mm_set1_ps(x);
+  };
+  const __m128 zero = _mm_setzero_ps(), one = splat(1.0f), half = splat(0.5f);
+  const __m128 minus_half = splat(-0.5f);
+  const __m128 max_u = splat(static_cast<float>(p.width) - 0.5f);
+  const __m128 max_v = splat(static_cast<float>(p.height) - 0.5f);
+  const __m128 width = splat(static_cast<float>(p.width));
+  __m128 lo4 = splat(static_cast<float>(p.height)), hi4 = splat(-1.0f);
+  __m128 u4 = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
+  const __m128 four = splat(4.0f), y4 = splat(y);
+  const __m128d thousand = _mm_set1_pd(1000.0), half_d = _mm_set1_pd(0.5),
+                milli = _mm_set1_pd(1e-3);
+  for (; u + 4 <= p.width_ir; u += 4, u4 = _mm_add_ps(u4, four)) {
+    const __m128 zu = _mm_loadu_ps(z + u);
+    const __m128 x = _mm_mul_ps(_mm_sub_ps(u4, splat(p.cx_ir)), splat(p.inv_fx_ir));
+    const __m128 xz = _mm_mul_ps(x, zu), yz = _mm_mul_ps(y4, zu);
+    const auto row_of_R = [&](int i, float t) {
+      return _mm_add_ps(
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(splat(R(i, 0)), xz), _mm_mul_ps(splat(R(i, 1)), yz)),
+                     _mm_mul_ps(splat(R(i, 2)), zu)),
+          splat(t));
+    };
+    const __m128 px = row_of_R(0, p.t.x()), py = row_of_R(1, p.t.y()), pz = row_of_R(2, p.t.z());
+    const __m128 in_front = _mm_and_ps(_mm_cmpneq_ps(zu, zero), _mm_cmpgt_ps(pz, zero));
+    const __m128 safe_z = _mm_or_ps(_mm_and_ps(in_front, pz), _mm_andnot_ps(in_front, one));
+    const __m128 inv_z = _mm_div_ps(one, safe_z);
+    const __m128 ur = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(splat(p.fx), px), inv_z), splat(p.cx));
+    const __m128 vr = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(splat(p.fy), py), inv_z), splat(p.cy));
+    const __m128 in_image = _mm_and_ps(
+        _mm_and_ps(in_front,
+                   _mm_and_ps(_mm_cmpgt_ps(ur, minus_half), _mm_cmpgt_ps(vr, minus_half))),
+        _mm_and_ps(_mm_cmplt_ps(ur, max_u), _mm_cmplt_ps(vr, max_v)));
+    // rows and columns as whole floats; row * width + col < 2^24 is exact in float
+    const __m128 row =
+        _mm_cvtepi32_ps(_mm_cvttps_epi32(_mm_add_ps(_mm_and_ps(in_image, vr), half)));
+    const __m128 col =
+        _mm_cvtepi32_ps(_mm_cvttps_epi32(_mm_add_ps(_mm_and_ps(in_image, ur), half)));
+    lo4 = _mm_min_ps(lo4, _mm_or_ps(_mm_and_ps(in_image, row), _mm_andnot_ps(in_image, lo4)));
+    hi4 = _mm_max_ps(hi4, _mm_or_ps(_mm_and_ps(in_image, row), _mm_andnot_ps(in_image, hi4)));
+    const __m128i index = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(row, width), col));
+    const __m128i image_mask = _mm_castps_si128(in_image);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cell + u),
+                     _mm_or_si128(_mm_and_si128(image_mask, index),
+                                  _mm_andnot_si128(image_mask, _mm_set1_epi32(-1))));
+    __m128 z_out = _mm_and_ps(in_front, pz);
+    if (p.round_mm) {  // whole millimetres as below, two doubles at a time
+      const auto mm = [&](__m128d zd) {
+        const __m128i whole = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(zd, thousand), half_d));
+        return _mm_cvtpd_ps(_mm_mul_pd(_mm_cvtepi32_pd(whole), milli));
+      };
+      z_out = _mm_movelh_ps(mm(_mm_cvtps_pd(z_out)), mm(_mm_cvtps_pd(_mm_movehl_ps(z_out, z_out))));
+    }
+    _mm_storeu_ps(z_rgb + u, z_out);
+  }
+  alignas(16) float lanes_lo[4], lanes_hi[4];
+  _mm_store_ps(lanes_lo, lo4);
+  _mm_store_ps(lanes_hi, hi4);
+  for (int k = 0; k < 4; ++k) {
+    lo = std::min(lo, static_cast<int>(lanes_lo[k]));
+    hi = std::max(hi, static_cast<int>(lanes_hi[k]));
+  }
+#endif
+  const int first_scalar = u;
+  ProjectPixels(p, y, u, p.width_ir, z, cell, z_rgb, &lo, &hi);
   // whole millimetres, half up (pz > 0 where it is used)
   if (p.round_mm) {
-    for (int u = 0; u < p.width_ir; ++u) {
-      z_rgb[u] = static_cast<float>(static_cast<int>(z_rgb[u] * 1000.0 + 0.5) * 1e-3);
+    for (int v = first_scalar; v < p.width_ir; ++v) {
+      z_rgb[v] = static_cast<float>(static_cast<int>(z_rgb[v] * 1000.0 + 0.5) * 1e-3);
     }
   }
   return {lo, hi};
