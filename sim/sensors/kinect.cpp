@@ -562,27 +562,32 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
   });
 }
 
-// the returns of a window [x0, x1] x [y0, y1] of `inv` (row stride `width`): how many, the sum
-// of their 1/Z, and how many are on the surface of 1/Z `c` (within `jump`)
-struct WindowSupport {
+// how many returns of a window [x0, x1] x [y0, y1] of `inv` (row stride `width`) are on the
+// surface of 1/Z `c` (within `jump`): integer counts without a dependency chain
+int SameSurfaceInWindow(
+    const float* inv, int width, int x0, int x1, int y0, int y1, float c, float jump) {
   int same = 0;
+  for (int y = y0; y <= y1; ++y) {
+    const float* in = &inv[static_cast<size_t>(y) * width];
+    for (int x = x0; x <= x1; ++x) same += (in[x] != 0.0f) & (std::abs(in[x] - c) <= jump);
+  }
+  return same;
+}
+
+// the mean 1/Z of the returns of a window (as SameSurfaceInWindow), summed in row-major order;
+// only for the few mixed pixels, since the float sum is a chain of dependent additions
+float MeanInWindow(const float* inv, int width, int x0, int x1, int y0, int y1) {
   int returns = 0;
   float sum = 0.0f;
-};
-WindowSupport SupportInWindow(
-    const float* inv, int width, int x0, int x1, int y0, int y1, float c, float jump) {
-  WindowSupport w;
   for (int y = y0; y <= y1; ++y) {
     const float* in = &inv[static_cast<size_t>(y) * width];
     // branch-free: a pixel without a return adds 0 to the sum (1/Z > 0, so the sum is unchanged)
     for (int x = x0; x <= x1; ++x) {
-      const bool hit = in[x] != 0.0f;
-      w.returns += hit;
-      w.sum += in[x];
-      w.same += hit && std::abs(in[x] - c) <= jump;
+      returns += in[x] != 0.0f;
+      sum += in[x];
     }
   }
-  return w;
+  return sum / static_cast<float>(returns);
 }
 
 // step 2b: correlation-window effects at the edge pixels. A pixel keeps its depth only if
@@ -612,15 +617,15 @@ void ApplyEdgeEffects(const KinectConfig& config,
         // the support of this pixel's surface in its window
         const int x0 = std::max(0, u - r);
         const int x1 = std::min(W - 1, u + r);
-        const WindowSupport w = SupportInWindow(inv.data(), W, x0, x1, y0, y1, inv[i], jump);
-        const double support = static_cast<double>(w.same) / ((x1 - x0 + 1) * (y1 - y0 + 1));
+        const int same = SameSurfaceInWindow(inv.data(), W, x0, x1, y0, y1, inv[i], jump);
+        const double support = static_cast<double>(same) / ((x1 - x0 + 1) * (y1 - y0 + 1));
         if (support < e.min_support) {
           ws->inv_edges[i] = 0.0f;  // the window does not match: a hole
           continue;
         }
         if (support >= e.mixed_support) continue;
         if (rng.Uniform() < e.mixed_probability) {
-          ws->inv_edges[i] = w.sum / static_cast<float>(w.returns);  // a mixed pixel
+          ws->inv_edges[i] = MeanInWindow(inv.data(), W, x0, x1, y0, y1);  // a mixed pixel
         }
       }
     }
