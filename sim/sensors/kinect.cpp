@@ -497,21 +497,38 @@ float JumpInverseDepth(const KinectConfig& config) {
                             (config.ir_intrinsics.fx * config.projector_baseline_m));
 }
 
-// min and max of `in` over [u - r, u + r] of each pixel u of a row of `width` (the outputs
-// do not alias the input, so the compiler vectorises the passes)
-void RowWindowMinMax(
-    const float* __restrict in, int width, int r, float* __restrict lo, float* __restrict hi) {
-  std::copy(in, in + width, lo);
-  std::copy(in, in + width, hi);
-  for (int dx = 1; dx <= r; ++dx) {
-    for (int u = 0; u + dx < width; ++u) {
-      lo[u] = std::min(lo[u], in[u + dx]);
-      hi[u] = std::max(hi[u], in[u + dx]);
+// min and max of `in` over [u - r, u + r] of each pixel u of a row of `width`, by doubling: with
+// the row padded by r on each side (+inf for the min, -inf for the max: the window is clamped to
+// the row), spans of 2s are the min of two spans of s, and the window of n = 2r + 1 is the union
+// of two overlapping spans of p, the largest power of two <= n (about log2(n) + 1 passes instead
+// of 2r, exact: min and max do not round). `min_span` and `max_span`: scratch of width + 2r.
+void RowWindowMinMax(const float* __restrict in,
+                     int width,
+                     int r,
+                     float* __restrict lo,
+                     float* __restrict hi,
+                     float* __restrict min_span,
+                     float* __restrict max_span) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const int n = 2 * r + 1, padded = width + 2 * r;
+  std::fill(min_span, min_span + r, kInf);
+  std::fill(max_span, max_span + r, -kInf);
+  std::copy(in, in + width, min_span + r);
+  std::copy(in, in + width, max_span + r);
+  std::fill(min_span + r + width, min_span + padded, kInf);
+  std::fill(max_span + r + width, max_span + padded, -kInf);
+  int span = 1;
+  for (; 2 * span <= n; span *= 2) {
+    // in place, ascending: element j + span is still of the shorter span when j reads it
+    for (int j = 0; j + span < padded; ++j) {
+      min_span[j] = std::min(min_span[j], min_span[j + span]);
+      max_span[j] = std::max(max_span[j], max_span[j + span]);
     }
-    for (int u = dx; u < width; ++u) {
-      lo[u] = std::min(lo[u], in[u - dx]);
-      hi[u] = std::max(hi[u], in[u - dx]);
-    }
+  }
+  const int second = n - span;  // start of the second span in the window
+  for (int u = 0; u < width; ++u) {
+    lo[u] = std::min(min_span[u], min_span[u + second]);
+    hi[u] = std::max(max_span[u], max_span[u + second]);
   }
 }
 
@@ -539,9 +556,16 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
   // window min and max of 1/Z (0 = no return), separably: rows, then columns; the inner loops
   // run along image rows so that the compiler vectorises them
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
+    std::vector<float> spans(2 * static_cast<size_t>(W + 2 * r));
     for (int v = begin; v < end; ++v) {
       const size_t row = static_cast<size_t>(v) * W;
-      RowWindowMinMax(&inv[row], W, r, &ws->row_min[row], &ws->row_max[row]);
+      RowWindowMinMax(&inv[row],
+                      W,
+                      r,
+                      &ws->row_min[row],
+                      &ws->row_max[row],
+                      spans.data(),
+                      spans.data() + W + 2 * r);
     }
   });
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
