@@ -544,6 +544,20 @@ void MinMaxInto(const float* __restrict row_lo,
   }
 }
 
+// out = min(a, b) and max(a, b) over `width` pixels, separately for the lo and hi rows
+void MinMaxOf(const float* __restrict a_lo,
+              const float* __restrict a_hi,
+              const float* __restrict b_lo,
+              const float* __restrict b_hi,
+              int width,
+              float* __restrict out_lo,
+              float* __restrict out_hi) {
+  for (int u = 0; u < width; ++u) {
+    out_lo[u] = std::min(a_lo[u], b_lo[u]);
+    out_hi[u] = std::max(a_hi[u], b_hi[u]);
+  }
+}
+
 // step 2a: the pixels near a discontinuity: their correlation window holds another surface (a
 // disparity jump) or no return
 void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
@@ -568,20 +582,51 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
                       spans.data() + W + 2 * r);
     }
   });
+  // the column pass two rows at a time: rows v and v + 1 share 2r of their 2r + 1 window rows
   ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
-    std::vector<float> lo(W), hi(W);
-    for (int v = begin; v < end; ++v) {
-      const int y0 = std::max(0, v - r);
-      const int y1 = std::min(H - 1, v + r);
-      std::copy_n(&ws->row_min[static_cast<size_t>(y0) * W], W, lo.begin());
-      std::copy_n(&ws->row_max[static_cast<size_t>(y0) * W], W, hi.begin());
-      for (int y = y0 + 1; y <= y1; ++y) {
-        const size_t row = static_cast<size_t>(y) * W;
-        MinMaxInto(&ws->row_min[row], &ws->row_max[row], W, lo.data(), hi.data());
+    std::vector<float> buffers(4 * static_cast<size_t>(W));
+    float* const shared_lo = buffers.data();
+    float* const shared_hi = shared_lo + W;
+    float* const lo = shared_hi + W;
+    float* const hi = lo + W;
+    const auto row_min = [&](int y) {
+      return &ws->row_min[static_cast<size_t>(y) * W];
+    };
+    const auto row_max = [&](int y) {
+      return &ws->row_max[static_cast<size_t>(y) * W];
+    };
+    // min and max over image rows [y0, y1] (clamped to the image; y0 <= y1)
+    const auto window = [&](int y0, int y1, float* out_lo, float* out_hi) {
+      y0 = std::max(0, y0);
+      y1 = std::min(H - 1, y1);
+      std::copy_n(row_min(y0), W, out_lo);
+      std::copy_n(row_max(y0), W, out_hi);
+      for (int y = y0 + 1; y <= y1; ++y) MinMaxInto(row_min(y), row_max(y), W, out_lo, out_hi);
+    };
+    // the window of row v is `shared` and, if it is in the image, row `extra`
+    const auto flag = [&](int v, int extra) {
+      const float* window_lo = shared_lo;
+      const float* window_hi = shared_hi;
+      if (extra >= 0 && extra < H) {
+        MinMaxOf(shared_lo, shared_hi, row_min(extra), row_max(extra), W, lo, hi);
+        window_lo = lo;
+        window_hi = hi;
       }
       const float* in = &inv[static_cast<size_t>(v) * W];
       std::uint8_t* edge = &ws->near_edge[static_cast<size_t>(v) * W];
-      for (int u = 0; u < W; ++u) edge[u] = (in[u] != 0.0f && hi[u] - lo[u] > jump) ? 1 : 0;
+      for (int u = 0; u < W; ++u) {
+        edge[u] = (in[u] != 0.0f && window_hi[u] - window_lo[u] > jump) ? 1 : 0;
+      }
+    };
+    int v = begin;
+    for (; v + 1 < end; v += 2) {
+      window(v + 1 - r, v + r, shared_lo, shared_hi);
+      flag(v, v - r);
+      flag(v + 1, v + 1 + r);
+    }
+    if (v < end) {  // an odd row left over
+      window(v - r, v + r, shared_lo, shared_hi);
+      flag(v, -1);
     }
   });
 }
