@@ -305,13 +305,47 @@ void FillPacket(const RayCamera& camera, int u0, int v0, RTCRayHit16* rh, int* v
 // projector. One right-to-left scan per row with the running minimum of u_p; the shadow behind a
 // step from Z_fg to Z_bg is then f b (1/Z_fg - 1/Z_bg) px wide. Assumption: only surfaces the ir
 // camera sees cast shadows (an occluder outside its view, or hidden from it, is ignored).
-void ShadowRow(float fb_px_m, const float* z, float* inv, int width) {
-  float min_projector_col = std::numeric_limits<float>::infinity();
+//
+// The projector columns (a division per pixel) and the thresholds come first, in a loop that the
+// compiler vectorises; the scan then runs two rows side by side: each row's running minimum is a
+// chain of dependent operations, and two chains overlap. `scratch`: 4 * width.
+void ShadowColumns(float fb_px_m,
+                   const float* __restrict z,
+                   int width,
+                   float* __restrict column,
+                   float* __restrict threshold) {
+  for (int u = 0; u < width; ++u) {
+    // for every pixel (the scan skips those without a hit): no choice, which the compiler would
+    // turn into a branch; the floor only keeps the division finite where z is 0
+    const float projector_col = static_cast<float>(u) - fb_px_m / std::max(z[u], 1e-6f);
+    column[u] = projector_col;
+    threshold[u] = projector_col - kShadowTolerancePx;
+  }
+}
+void ShadowRows(float fb_px_m,
+                const float* z_a,
+                float* inv_a,
+                const float* z_b,
+                float* inv_b,
+                int width,
+                float* scratch) {
+  float* const column_a = scratch;
+  float* const threshold_a = column_a + width;
+  float* const column_b = threshold_a + width;
+  float* const threshold_b = column_b + width;
+  ShadowColumns(fb_px_m, z_a, width, column_a, threshold_a);
+  ShadowColumns(fb_px_m, z_b, width, column_b, threshold_b);
+  float min_a = std::numeric_limits<float>::infinity(), min_b = min_a;
   for (int u = width - 1; u >= 0; --u) {
-    if (z[u] == 0.0f) continue;  // nothing hit: no surface, no occluder
-    const float projector_col = static_cast<float>(u) - fb_px_m / z[u];
-    if (min_projector_col <= projector_col - kShadowTolerancePx) inv[u] = 0.0f;
-    min_projector_col = std::min(min_projector_col, projector_col);
+    // nothing hit: no surface, no occluder
+    if (z_a[u] != 0.0f) {
+      if (min_a <= threshold_a[u]) inv_a[u] = 0.0f;
+      min_a = std::min(min_a, column_a[u]);
+    }
+    if (z_b[u] != 0.0f) {
+      if (min_b <= threshold_b[u]) inv_b[u] = 0.0f;
+      min_b = std::min(min_b, column_b[u]);
+    }
   }
 }
 
@@ -434,6 +468,7 @@ void CastIrRays(const KinectConfig& config,
     LastTriangleLight normals;
     RTCRayHit16 rh;
     InitPacket(ir, &rh);
+    std::vector<float> shadow_scratch(4 * static_cast<size_t>(W));
     for (int tv = begin; tv < end; ++tv) {
       const int v0 = tv * kTileH;
       for (int u0 = 0; u0 < W; u0 += kTileW) {
@@ -483,10 +518,16 @@ void CastIrRays(const KinectConfig& config,
 
       // the projector's shadow, once the tile row's image rows are complete
       if (!config.projector_shadow) continue;
-      for (int v = v0; v < std::min(v0 + kTileH, H); ++v) {
-        const size_t row = static_cast<size_t>(v) * W;
-        ShadowRow(fb_px_m, &ws->z_ir[row], &ws->inv[row], W);
-      }
+      static_assert(kTileH == 2);
+      const size_t row_a = static_cast<size_t>(v0) * W;
+      const size_t row_b = v0 + 1 < H ? row_a + W : row_a;  // a last odd row: scanned twice
+      ShadowRows(fb_px_m,
+                 &ws->z_ir[row_a],
+                 &ws->inv[row_a],
+                 &ws->z_ir[row_b],
+                 &ws->inv[row_b],
+                 W,
+                 shadow_scratch.data());
     }
   });
 }
