@@ -46,8 +46,23 @@ constexpr std::uint32_t kNoCell = std::numeric_limits<std::uint32_t>::max();
 long RoundToLong(double x) {
   return static_cast<long>(x < 0.0 ? x - 0.5 : x + 0.5);
 }
-std::uint8_t ToByte(float x) {
-  return static_cast<std::uint8_t>(std::clamp(x, 0.0f, 255.0f) + 0.5f);
+
+// 8-bit levels of `n` floats, clamped to [0, 255] and rounded half up: eight at a time with SSE2
+// (the compiler keeps std::clamp's branches), then one at a time
+void ToBytes(const float* __restrict in, int n, std::uint8_t* __restrict out) {
+  int j = 0;
+#if defined(__SSE2__)
+  const __m128 lo = _mm_setzero_ps(), hi = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f);
+  const auto level = [&](const float* x) {
+    return _mm_cvttps_epi32(_mm_add_ps(_mm_min_ps(_mm_max_ps(_mm_loadu_ps(x), lo), hi), half));
+  };
+  for (; j + 8 <= n; j += 8) {
+    // 0..255 survive both saturating packs unchanged
+    const __m128i words = _mm_packs_epi32(level(in + j), level(in + j + 4));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + j), _mm_packus_epi16(words, words));
+  }
+#endif
+  for (; j < n; ++j) out[j] = static_cast<std::uint8_t>(std::clamp(in[j], 0.0f, 255.0f) + 0.5f);
 }
 
 // scratch images of one capture, kept between captures to spare the allocations
@@ -947,7 +962,7 @@ void CastRgbRays(const KinectConfig& config,
           const int n = 3 * std::min(kTileW, W - u0);
           const float* in = &colours[3 * kTileW * r];
           std::uint8_t* bytes = &out[3 * (static_cast<size_t>(v0 + r) * W + u0)];
-          for (int j = 0; j < n; ++j) bytes[j] = ToByte(in[j]);
+          ToBytes(in, n, bytes);
         }
       }
     }
