@@ -1,7 +1,8 @@
 # slam libraries: PCL and OpenCV stay private (only .cpp files include them)
 rgbdlab_add_library(slam_preprocess
   SOURCES preprocess/depth_to_cloud.cpp
-  DEPS rgbdlab::core)
+  DEPS rgbdlab::core
+  PRIVATE_DEPS TBB::tbb)
 
 rgbdlab_add_library(slam_search
   SOURCES search/kd_tree.cpp
@@ -47,7 +48,8 @@ rgbdlab_add_library(slam_mapping
 
 rgbdlab_add_library(slam_odometry
   SOURCES odometry/rgbd_icp.cpp
-  DEPS rgbdlab::slam_mapping)
+  DEPS rgbdlab::slam_mapping
+  PRIVATE_DEPS TBB::tbb)
 
 rgbdlab_add_library(slam_pipeline
   SOURCES pipeline/pipeline.cpp

@@ -12,5 +12,13 @@ rgbd_icp:
     num_bands: 3
     seed: 0
   icp:
-    backend: pcl
+    # rgbdlab's ICP: point-to-plane, each source point paired with the reference frame's pixel
+    # it projects to (KinectFusion's projective association), the feature inliers in the
+    # objective (RGBD-ICP, feature_weight); `backend: pcl` with `association: kdtree` is PCL's
+    # point-to-point ICP between the two thinned clouds, 5-10x slower.
+    backend: fast
+    metric: point_to_plane
+    association: projective
+    projective_window_px: 0
     max_correspondence_m: 0.05
+  feature_weight: 0.05

@@ -37,9 +37,15 @@ std::vector<size_t> SampleIndices(size_t n, size_t m, Rng* rng) {
     const size_t j = i + static_cast<size_t>(UniformIndex(rng, n - i));
     std::swap(order[i], order[j]);
   }
-  order.resize(m);
-  std::sort(order.begin(), order.end());
-  return order;
+  // the chosen indices in increasing order (a sort of them, in O(n))
+  std::vector<char> chosen(n, 0);
+  for (size_t i = 0; i < m; ++i) chosen[order[i]] = 1;
+  std::vector<size_t> out;
+  out.reserve(m);
+  for (size_t i = 0; i < n; ++i) {
+    if (chosen[i]) out.push_back(i);
+  }
+  return out;
 }
 
 PointCloud RandomSample(const PointCloud& cloud, const RandomSamplingConfig& config) {

@@ -22,6 +22,11 @@ struct IcpStageConfig {
   /// Error metric of the fast backend: "point_to_plane" or "point_to_point".
   std::string metric = "point_to_plane";
   int normal_neighbors = 10;  ///< Neighbours per target normal, fast point_to_plane [1]. @pre >= 3.
+  /// Correspondence search of the fast backend: "kdtree" (exact nearest point, as PCL) or
+  /// "projective" (among the target pixels around where a source point projects; needs a
+  /// pipeline that keeps the target frame's depth image: rgbd_icp does, 3dlm does not).
+  std::string association = "kdtree";
+  int projective_window_px = 1;  ///< Half size of that pixel window [px]. @pre >= 0.
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -31,19 +36,24 @@ struct IcpStageConfig {
     icp.Serialize(a);
     a->Visit(RGBDLAB_NVP(metric));
     a->Visit(RGBDLAB_NVP(normal_neighbors));
+    a->Visit(RGBDLAB_NVP(association));
+    a->Visit(RGBDLAB_NVP(projective_window_px));
   }
-  /// The configuration AlignIcpFast() takes (k-d tree association).
+  /// The configuration AlignIcpFast() takes.
   FastIcpConfig fast() const {
     FastIcpConfig config;
     config.icp = icp;
     config.metric = metric;
     config.normal_neighbors = normal_neighbors;
+    config.association = association;
+    config.projective_window_px = projective_window_px;
     return config;
   }
 };
 
 /// Aligns `source` to `target` from `guess` (T_target_source) with the configured backend.
-/// @throws std::exception if the config is invalid.
+/// @throws std::exception if the config is invalid or asks for projective association (a
+/// plain cloud has no pixels).
 IcpResult AlignIcp(const PointCloud& source,
                    const PointCloud& target,
                    const Pose& guess,

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <tbb/parallel_invoke.h>
+
 #include "core/random.hpp"
 #include "slam/mapping/colorize.hpp"
 
@@ -20,6 +22,13 @@ std::optional<std::string> RgbdIcpConfig::Validate() const {
   if (auto e = bionic.Validate()) return "RgbdIcpConfig::bionic: " + *e;
   if (auto e = features.Validate()) return "RgbdIcpConfig::features: " + *e;
   if (auto e = icp.Validate()) return "RgbdIcpConfig::icp: " + *e;
+  if (icp.association == "projective" && icp.backend != "fast") {
+    return "RgbdIcpConfig::icp: projective association needs backend \"fast\"";
+  }
+  if (auto e = target_normals.Validate()) return "RgbdIcpConfig::target_normals: " + *e;
+  if (!(feature_weight >= 0.0 && feature_weight < 1.0)) {
+    return "RgbdIcpConfig::feature_weight must be in [0, 1)";
+  }
   if (!(keyframe_translation_m >= 0.0)) return "RgbdIcpConfig::keyframe_translation_m must be >= 0";
   if (!(keyframe_rotation_deg >= 0.0)) return "RgbdIcpConfig::keyframe_rotation_deg must be >= 0";
   if (auto e = map.Validate()) return "RgbdIcpConfig::map: " + *e;
@@ -28,6 +37,10 @@ std::optional<std::string> RgbdIcpConfig::Validate() const {
 
 IcpStageConfig RgbdIcpConfig::DefaultIcp() {
   IcpStageConfig icp;
+  icp.backend = "fast";
+  icp.metric = "point_to_plane";
+  icp.association = "projective";
+  icp.projective_window_px = 0;
   icp.icp.max_correspondence_m = 0.05;
   return icp;
 }
@@ -73,10 +86,27 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
   stats.index = frame.index;
   stats.stamp_ns = frame.stamp_ns;
 
-  // preprocess: depth image -> camera-frame points; the ICP input is the stadia range, thinned
-  // (paper 000 Fig. 6-8)
-  const PointCloud points = DepthToCloud(frame, config_.depth_to_cloud);
-  PointCloud cloud = FilterInput(points, frame.index);
+  // preprocess, beside the features: depth image -> camera-frame points; the ICP input is the
+  // stadia range, thinned (paper 000 Fig. 6-8); the organised target this frame will be when it
+  // is the reference
+  PointCloud points;
+  PointCloud cloud;
+  Reference next;
+  const bool use_features = config_.features_enabled && !frame.rgb.empty();
+  tbb::parallel_invoke(
+      [&] {
+        if (use_features) next.features = DetectFeatures(frame, config_.features);
+      },
+      [&] {
+        points = DepthToCloud(frame, config_.depth_to_cloud);
+        cloud = FilterInput(points, frame.index);
+        if (projective() && !cloud.empty()) {
+          next.target.emplace(
+              DepthToOrganizedCloud(frame, config_.depth_to_cloud, config_.target_normals),
+              frame.intrinsics,
+              config_.icp.fast());
+        }
+      });
   stats.points_in = static_cast<int>(points.size());
   stats.points_used = static_cast<int>(cloud.size());
   if (cloud.empty()) return stats;  // skipped: nothing to align
@@ -86,20 +116,35 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
     stats.decision = FrameDecision::kAccepted;
     trajectory_.Append(frame.stamp_ns, Pose::Identity());
     MaybeAddKeyframe(frame, points, Pose::Identity());
-    reference_ = frame;
-    reference_cloud_ = std::move(cloud);
+    next.cloud = std::move(cloud);
+    reference_ = std::move(next);
     return stats;
   }
 
   // initial guess: ORB features + RANSAC, else the last motion (paper 000 II.A steps 1-2)
   Pose guess = T_last_delta_;
-  if (config_.features_enabled && !frame.rgb.empty() && !reference_->rgb.empty()) {
-    const FeatureAlignmentResult features = AlignFeatures(frame, *reference_, config_.features);
-    if (features.success) guess = features.T_target_source;
+  FixedPairs feature_pairs;
+  if (next.features && reference_->features) {
+    FeatureAlignmentResult features =
+        AlignFeatures(*next.features, *reference_->features, config_.features);
+    if (features.success) {
+      guess = features.T_target_source;
+      feature_pairs = {std::move(features.inlier_source),
+                       std::move(features.inlier_target),
+                       config_.feature_weight};
+    }
   }
 
-  // frame-to-frame ICP from the guess (paper 000 II.A step 3)
-  const IcpResult icp = AlignIcp(cloud, reference_cloud_, guess, config_.icp);
+  // frame-to-frame ICP from the guess (paper 000 II.A step 3), with the feature inliers in its
+  // objective (RGBD-ICP) where the ICP is ours and point-to-plane
+  const bool with_features = config_.feature_weight > 0.0 && config_.icp.backend == "fast" &&
+                             config_.icp.metric == "point_to_plane";
+  const IcpResult icp = projective() ? AlignIcpFast(cloud,
+                                                    *reference_->target,
+                                                    guess,
+                                                    config_.icp.fast(),
+                                                    with_features ? &feature_pairs : nullptr)
+                                     : AlignIcp(cloud, reference_->cloud, guess, config_.icp);
   stats.fitness = icp.fitness;
   stats.iterations = icp.iterations;
   const bool aligned = icp.termination != IcpTermination::kNotRun &&
@@ -108,16 +153,16 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
 
   // chain the pose; a rejected frame keeps its guess and the reference stays
   const Pose T_reference_camera = aligned ? icp.T_target_source : guess;
-  const Pose T_map_camera = T_map_reference_ * T_reference_camera;
+  const Pose T_map_camera = reference_->T_map_camera * T_reference_camera;
   trajectory_.Append(frame.stamp_ns, T_map_camera);
   if (!aligned) return stats;
 
   // keyframes into the voxel map (paper 000 II.A step 5); this frame is the next reference
   MaybeAddKeyframe(frame, points, T_map_camera);
   T_last_delta_ = T_reference_camera;
-  T_map_reference_ = T_map_camera;
-  reference_ = frame;
-  reference_cloud_ = std::move(cloud);
+  next.cloud = std::move(cloud);
+  next.T_map_camera = T_map_camera;
+  reference_ = std::move(next);
   return stats;
 }
 

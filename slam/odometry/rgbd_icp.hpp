@@ -15,6 +15,7 @@
 #include "slam/mapping/icp_stage.hpp"
 #include "slam/mapping/voxel_map.hpp"
 #include "slam/preprocess/depth_to_cloud.hpp"
+#include "slam/registration/fast_icp.hpp"
 #include "slam/registration/feature_alignment.hpp"
 
 namespace rgbdlab::slam {
@@ -36,8 +37,17 @@ struct RgbdIcpConfig {
   FeatureAlignmentConfig features;  ///< Its parameters.
   /// Frame-to-frame ICP (paper 000 II.A step 3). Its correspondence gate is ours: 5 cm, as the
   /// feature guess is already within a few centimetres (3DLM's 15 cm serves clouds posed by a
-  /// localizer).
+  /// localizer). With the fast backend and projective association the target is the reference
+  /// frame's whole organised cloud (KinectFusion's target: no search structure to build) and
+  /// only the source is thinned; otherwise the target is the reference's thinned cloud.
   IcpStageConfig icp = DefaultIcp();
+  /// Normals of the organised target (projective association only).
+  ImageNormalsConfig target_normals;
+  /// alpha of RGBD-ICP (Henry et al. 2012, which paper 000 builds on): the feature inliers' share
+  /// of the ICP objective (FixedPairs), beside the dense point-to-plane term; 0 leaves the
+  /// features as the initial guess only (ours: 0.05, chosen on lab_desk_pair, lab_turntable_45 and
+  /// corridor_walk). Fast point_to_plane only. @pre in [0, 1).
+  double feature_weight = 0.05;
   /// A frame becomes a keyframe, and enters the map, when it has moved this far from the last
   /// keyframe [m] (ours). @pre >= 0.
   double keyframe_translation_m = 0.10;
@@ -58,21 +68,25 @@ struct RgbdIcpConfig {
     a->Visit(RGBDLAB_NVP(features_enabled));
     a->Visit(RGBDLAB_NVP(features));
     a->Visit(RGBDLAB_NVP(icp));
+    a->Visit(RGBDLAB_NVP(target_normals));
+    a->Visit(RGBDLAB_NVP(feature_weight));
     a->Visit(RGBDLAB_NVP(keyframe_translation_m));
     a->Visit(RGBDLAB_NVP(keyframe_rotation_deg));
     a->Visit(RGBDLAB_NVP(map));
   }
 
-  /// The default ICP stage: PCL backend, 5 cm gate, 3DLM's iteration cap and epsilon.
+  /// The default ICP stage: the fast backend, point-to-plane with projective association (the
+  /// pixel itself), 5 cm gate, 3DLM's iteration cap and epsilon.
   static IcpStageConfig DefaultIcp();
 };
 
 /// RGB-D odometry in the shape of paper 000's RGBD-ICP. The map frame is the camera frame of the
 /// first processed frame. Each frame is aligned to the previous accepted one: the feature guess
-/// (when it succeeds; else the last motion) starts an ICP between the two filtered clouds; the
-/// frame is accepted when the ICP found correspondences, else rejected (its pose is then the
-/// guess, and the next frame is aligned to the same reference). Frames with no points after the
-/// filter are skipped. Keyframes put their full cloud, with colours, into the voxel map.
+/// (when it succeeds; else the last motion) starts an ICP of the filtered cloud against the
+/// reference; the frame is accepted when the ICP found correspondences, else rejected (its pose
+/// is then the guess, and the next frame is aligned to the same reference). Frames with no
+/// points after the filter are skipped. Keyframes put their full cloud, with colours, into the
+/// voxel map. A frame's features and its clouds are computed in parallel.
 class RgbdIcpOdometry {
  public:
   /// @throws std::exception if the config is invalid.
@@ -97,10 +111,16 @@ class RgbdIcpOdometry {
   RgbdIcpConfig config_;
   VoxelMap map_;
   Trajectory trajectory_;
-  // the reference of the next alignment: last accepted frame, its filtered cloud and pose
-  std::optional<SensorFrame> reference_;
-  PointCloud reference_cloud_;
-  Pose T_map_reference_ = Pose::Identity();
+  // what the next frame is aligned to: the last accepted frame's features, ICP target and pose
+  struct Reference {
+    std::optional<FeatureSet> features;  // none without RGB or with features off
+    PointCloud cloud;                    // the filtered cloud (the target unless projective)
+    std::optional<IcpTarget> target;     // the organised target (projective association)
+    Pose T_map_camera = Pose::Identity();
+  };
+  bool projective() const { return config_.icp.association == "projective"; }
+
+  std::optional<Reference> reference_;
   Pose T_last_delta_ = Pose::Identity();  // last accepted T_previous_current: fallback guess
   std::optional<Pose> T_map_keyframe_;
 };

@@ -1,6 +1,12 @@
 #include "slam/preprocess/depth_to_cloud.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 namespace rgbdlab::slam {
 
@@ -41,6 +47,135 @@ PointCloud DepthToCloud(const SensorFrame& frame, const DepthToCloudConfig& conf
     }
   }
   return cloud;
+}
+
+std::optional<std::string> ImageNormalsConfig::Validate() const {
+  if (window_px < 1) return "ImageNormalsConfig::window_px must be >= 1";
+  if (!(max_depth_change > 0.0)) return "ImageNormalsConfig::max_depth_change must be > 0";
+  return std::nullopt;
+}
+
+namespace {
+
+// sums of the valid points (and their count) over a rectangle of pixels, from an integral image
+class PointIntegral {
+ public:
+  PointIntegral(const std::vector<Eigen::Vector3d>& points, int width, int height)
+      : stride_(width + 1),
+        sums_(static_cast<size_t>(width + 1) * (height + 1), Eigen::Vector4d::Zero()) {
+    // prefix sums along each row, then down each column (both passes in parallel)
+    tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const auto& rows) {
+      for (int v = rows.begin(); v != rows.end(); ++v) {
+        Eigen::Vector4d acc = Eigen::Vector4d::Zero();
+        for (int u = 0; u < width; ++u) {
+          const Eigen::Vector3d& p = points[static_cast<size_t>(v) * width + u];
+          if (!std::isnan(p.z())) acc += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+          at(u + 1, v + 1) = acc;
+        }
+      }
+    });
+    tbb::parallel_for(tbb::blocked_range<int>(1, width + 1, 64), [&](const auto& cols) {
+      for (int v = 2; v <= height; ++v) {
+        for (int u = cols.begin(); u != cols.end(); ++u) at(u, v) += at(u, v - 1);
+      }
+    });
+  }
+
+  // (sum x, sum y, sum z, count) over pixels u0..u1, v0..v1 (inclusive, inside the image)
+  Eigen::Vector4d Box(int u0, int v0, int u1, int v1) const {
+    return at(u1 + 1, v1 + 1) - at(u0, v1 + 1) - at(u1 + 1, v0) + at(u0, v0);
+  }
+
+ private:
+  Eigen::Vector4d& at(int u, int v) { return sums_[static_cast<size_t>(v) * stride_ + u]; }
+  const Eigen::Vector4d& at(int u, int v) const {
+    return sums_[static_cast<size_t>(v) * stride_ + u];
+  }
+
+  int stride_;
+  std::vector<Eigen::Vector4d> sums_;  // (height + 1) x (width + 1), zero first row and column
+};
+
+}  // namespace
+
+OrganizedCloud DepthToOrganizedCloud(const SensorFrame& frame,
+                                     const DepthToCloudConfig& config,
+                                     const ImageNormalsConfig& normals) {
+  CheckInput(frame, config);
+  if (config.pixel_stride != 1) {
+    throw std::invalid_argument("DepthToOrganizedCloud: pixel_stride must be 1");
+  }
+  if (const auto error = normals.Validate()) throw std::invalid_argument(*error);
+  const CameraIntrinsics& K = frame.intrinsics;
+  const int W = K.width;
+  const int H = K.height;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+
+  OrganizedCloud out;
+  out.width = W;
+  out.height = H;
+  out.points.assign(static_cast<size_t>(W) * H, Eigen::Vector3d::Constant(nan));
+  out.normals.assign(out.points.size(), Eigen::Vector3d::Zero());
+  out.surface_points.assign(out.points.size(), Eigen::Vector3d::Constant(nan));
+
+  // back-projection, row by row
+  tbb::parallel_for(tbb::blocked_range<int>(0, H), [&](const auto& rows) {
+    for (int v = rows.begin(); v != rows.end(); ++v) {
+      for (int u = 0; u < W; ++u) {
+        const double z = frame.depth.at(u, v);
+        if (!(z >= config.min_range_m && z <= config.max_range_m)) continue;
+        out.points[static_cast<size_t>(v) * W + u] = BackProject(K, u, v, z);
+      }
+    }
+  });
+
+  // normals: cross product of the differences of box-averaged points r pixels to either side
+  const int r = normals.window_px;
+  const double min_count = 0.5 * (2 * r + 1) * (2 * r + 1);
+  std::vector<Eigen::Vector3d> means(out.points.size(), Eigen::Vector3d::Constant(nan));
+  {
+    // the average of the window centred at each pixel; NaN where too few of its pixels have one
+    const PointIntegral integral(out.points, W, H);
+    tbb::parallel_for(tbb::blocked_range<int>(0, H), [&](const auto& rows) {
+      for (int v = rows.begin(); v != rows.end(); ++v) {
+        const int v0 = std::max(0, v - r);
+        const int v1 = std::min(H - 1, v + r);
+        for (int u = 0; u < W; ++u) {
+          const Eigen::Vector4d s =
+              integral.Box(std::max(0, u - r), v0, std::min(W - 1, u + r), v1);
+          if (s.w() >= min_count) means[static_cast<size_t>(v) * W + u] = s.head<3>() / s.w();
+        }
+      }
+    });
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(r, std::max(r, H - r)), [&](const auto& rows) {
+    for (int v = rows.begin(); v != rows.end(); ++v) {
+      for (int u = r; u < W - r; ++u) {
+        const size_t i = static_cast<size_t>(v) * W + u;
+        const Eigen::Vector3d& p = out.points[i];
+        if (std::isnan(p.z())) continue;
+        const Eigen::Vector3d& left = means[i - r];
+        const Eigen::Vector3d& right = means[i + r];
+        const Eigen::Vector3d& up = means[i - static_cast<size_t>(r) * W];
+        const Eigen::Vector3d& down = means[i + static_cast<size_t>(r) * W];
+        const double max_change = normals.max_depth_change * p.z();
+        // NaN fails these tests too
+        if (!(std::abs(left.z() - p.z()) <= max_change &&
+              std::abs(right.z() - p.z()) <= max_change && std::abs(up.z() - p.z()) <= max_change &&
+              std::abs(down.z() - p.z()) <= max_change)) {
+          continue;
+        }
+        Eigen::Vector3d n = (right - left).cross(down - up);
+        const double norm = n.norm();
+        if (!(norm > 0.0) || std::isnan(means[i].z())) continue;
+        n /= norm;
+        if (n.dot(p) > 0.0) n = -n;  // face the camera
+        out.normals[i] = n;
+        out.surface_points[i] = p - n * n.dot(p - means[i]);
+      }
+    }
+  });
+  return out;
 }
 
 PixelCloud DepthToPixelCloud(const SensorFrame& frame, const DepthToCloudConfig& config) {

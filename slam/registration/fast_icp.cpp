@@ -74,6 +74,13 @@ class ConvergenceCriteria {
   double prev_mse_ = std::numeric_limits<double>::max();
 };
 
+// [v]x, so that [v]x w = v x w
+Eigen::Matrix3d SkewSymmetric(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+
 // exp of a rotation vector
 Eigen::Matrix3d ExpSo3(const Eigen::Vector3d& omega) {
   const double angle = omega.norm();
@@ -145,10 +152,38 @@ IcpTarget::IcpTarget(const PixelCloud& cloud,
   if (points_.size() != cloud.points.size()) {
     throw std::invalid_argument("IcpTarget: PixelCloud holds non-finite points");
   }
+  IndexPixels(cloud.pixels, K);
+}
+
+IcpTarget::IcpTarget(const OrganizedCloud& cloud,
+                     const CameraIntrinsics& K,
+                     const FastIcpConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  if (cloud.width != K.width || cloud.height != K.height ||
+      cloud.points.size() != static_cast<size_t>(K.width) * K.height ||
+      cloud.normals.size() != cloud.points.size() ||
+      cloud.surface_points.size() != cloud.points.size()) {
+    throw std::invalid_argument("IcpTarget: the organised cloud does not match the intrinsics");
+  }
+  // the pixels with a normal, at their surface points (the terraces of the disparity smoothed)
+  std::vector<Eigen::Vector2i> pixels;
+  for (int v = 0; v < cloud.height; ++v) {
+    for (int u = 0; u < cloud.width; ++u) {
+      const size_t i = static_cast<size_t>(v) * cloud.width + u;
+      if (cloud.normals[i].isZero() || !cloud.surface_points[i].allFinite()) continue;
+      points_.push_back(cloud.surface_points[i]);
+      normals_.push_back(cloud.normals[i]);
+      pixels.emplace_back(u, v);
+    }
+  }
+  IndexPixels(pixels, K);
+}
+
+void IcpTarget::IndexPixels(const std::vector<Eigen::Vector2i>& pixels, const CameraIntrinsics& K) {
   K_ = K;
   pixel_index_.assign(static_cast<size_t>(K.width) * K.height, -1);
-  for (size_t i = 0; i < cloud.pixels.size(); ++i) {
-    const Eigen::Vector2i& px = cloud.pixels[i];
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    const Eigen::Vector2i& px = pixels[i];
     if (px.x() < 0 || px.y() < 0 || px.x() >= K.width || px.y() >= K.height) {
       throw std::invalid_argument("IcpTarget: pixel outside the image of the intrinsics");
     }
@@ -196,8 +231,23 @@ int ProjectiveNearest(const IcpTarget& target,
 IcpResult AlignIcpFast(const PointCloud& source,
                        const IcpTarget& target,
                        const Pose& guess,
-                       const FastIcpConfig& config) {
+                       const FastIcpConfig& config,
+                       const FixedPairs* fixed) {
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  if (fixed != nullptr) {
+    if (fixed->source.size() != fixed->target.size()) {
+      throw std::invalid_argument("AlignIcpFast: FixedPairs has " +
+                                  std::to_string(fixed->source.size()) + " source and " +
+                                  std::to_string(fixed->target.size()) + " target points");
+    }
+    if (!(fixed->weight >= 0.0 && fixed->weight < 1.0)) {
+      throw std::invalid_argument("AlignIcpFast: FixedPairs::weight must be in [0, 1)");
+    }
+    if (config.metric != "point_to_plane") {
+      throw std::invalid_argument("AlignIcpFast: FixedPairs need metric point_to_plane");
+    }
+    if (fixed->source.empty()) fixed = nullptr;
+  }
   const bool point_to_plane = config.metric == "point_to_plane";
   if (point_to_plane && target.normals().size() != target.points().size()) {
     throw std::invalid_argument(
@@ -208,12 +258,15 @@ IcpResult AlignIcpFast(const PointCloud& source,
     throw std::invalid_argument(
         "AlignIcpFast: projective association needs an IcpTarget built from a PixelCloud");
   }
+  if (!projective && !target.has_tree()) {
+    throw std::invalid_argument(
+        "AlignIcpFast: an IcpTarget built from an OrganizedCloud needs projective association");
+  }
   IcpResult result;
   result.T_target_source = guess;
   if (source.empty() || target.points().empty()) return result;
 
   const double max_d2 = config.icp.max_correspondence_m * config.icp.max_correspondence_m;
-  const KdTree& tree = target.tree();
   const PointCloud& target_points = target.points();
   const std::vector<Eigen::Vector3d>& normals = target.normals();
   ConvergenceCriteria criteria(config.icp);
@@ -236,7 +289,7 @@ IcpResult AlignIcpFast(const PointCloud& source,
           }
           const int j = projective
                             ? ProjectiveNearest(target, p, config.projective_window_px, max_d2, &d2)
-                            : tree.Nearest(p, bound_d2, &d2);
+                            : target.tree().Nearest(p, bound_d2, &d2);
           previous[i] = j;
           if (j < 0) return;
           acc->sum_d2 += d2;
@@ -271,13 +324,30 @@ IcpResult AlignIcpFast(const PointCloud& source,
     // increment: closed-form SVD (point-to-point) or one Gauss-Newton step (point-to-plane)
     Pose delta = Pose::Identity();
     if (point_to_plane) {
-      const Matrix6d JTJ = total.JTJ.selfadjointView<Eigen::Upper>();
+      Matrix6d JTJ = total.JTJ.selfadjointView<Eigen::Upper>();
+      Vector6d JTr = total.JTr;
+      if (fixed != nullptr) {
+        // the feature pairs' point-to-point rows, each term normalised by its count
+        Matrix6d JTJ_f = Matrix6d::Zero();
+        Vector6d JTr_f = Vector6d::Zero();
+        for (size_t k = 0; k < fixed->source.size(); ++k) {
+          const Eigen::Vector3d p = T * fixed->source[k];
+          Eigen::Matrix<double, 3, 6> J;
+          J << -SkewSymmetric(p), Eigen::Matrix3d::Identity();
+          JTJ_f += J.transpose() * J;
+          JTr_f += J.transpose() * (p - fixed->target[k]);
+        }
+        const double w_dense = (1.0 - fixed->weight) / total.count;
+        const double w_fixed = fixed->weight / static_cast<double>(fixed->source.size());
+        JTJ = w_dense * JTJ + w_fixed * JTJ_f;
+        JTr = w_dense * JTr + w_fixed * JTr_f;
+      }
       // minimum-norm step: directions the geometry does not constrain (a single wall, a
       // corridor's axis) are left alone instead of taking a huge step along them
       Eigen::CompleteOrthogonalDecomposition<Matrix6d> solver;
       solver.setThreshold(1e-10);
       solver.compute(JTJ);
-      const Vector6d x = solver.solve(-total.JTr);
+      const Vector6d x = solver.solve(-JTr);
       if (x.allFinite()) {
         delta.linear() = ExpSo3(x.head<3>());
         delta.translation() = x.tail<3>();
@@ -297,7 +367,11 @@ IcpResult AlignIcpFast(const PointCloud& source,
     }
   }
   result.T_target_source = T;
-  result.fitness = ComputeFitness(source, tree, T, config.icp.fitness_max_distance_m);
+  result.fitness =
+      projective
+          ? ProjectiveFitness(
+                source, target, T, config.projective_window_px, config.icp.fitness_max_distance_m)
+          : ComputeFitness(source, target.tree(), T, config.icp.fitness_max_distance_m);
   return result;
 }
 
@@ -318,6 +392,31 @@ double ComputeFitness(const PointCloud& source,
       ForEachChunk(source.size(), [&](size_t i, Accumulator* acc) {
         double d2 = 0.0;
         if (target_tree.Nearest(T_target_source * source[i], max_d2, &d2) < 0) return;
+        acc->sum_d2 += d2;
+        ++acc->count;
+      });
+  double sum = 0.0;
+  int count = 0;
+  for (const Accumulator& a : partial) {
+    sum += a.sum_d2;
+    count += a.count;
+  }
+  return count > 0 ? sum / count : -1.0;
+}
+
+double ProjectiveFitness(const PointCloud& source,
+                         const IcpTarget& target,
+                         const Pose& T_target_source,
+                         int window_px,
+                         double max_distance_m) {
+  const double max_d2 =
+      max_distance_m > 0.0 ? max_distance_m * max_distance_m : std::numeric_limits<double>::max();
+  const std::vector<Accumulator> partial =
+      ForEachChunk(source.size(), [&](size_t i, Accumulator* acc) {
+        double d2 = 0.0;
+        if (ProjectiveNearest(target, T_target_source * source[i], window_px, max_d2, &d2) < 0) {
+          return;
+        }
         acc->sum_d2 += d2;
         ++acc->count;
       });

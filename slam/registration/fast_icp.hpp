@@ -54,7 +54,13 @@ class IcpTarget {
   /// @throws std::exception if the config is invalid or a pixel lies outside K's image.
   IcpTarget(const PixelCloud& cloud, const CameraIntrinsics& K, const FastIcpConfig& config);
 
-  /// True when built from a PixelCloud (projective association possible).
+  /// Builds the target from an organised cloud (DepthToOrganizedCloud of the target frame): the
+  /// pixels that have a point and a normal, their normals, and no k-d tree, so only projective
+  /// association works on it (KinectFusion's target; cheap enough to build for every frame).
+  /// @throws std::exception if the config is invalid or the cloud does not match K's image.
+  IcpTarget(const OrganizedCloud& cloud, const CameraIntrinsics& K, const FastIcpConfig& config);
+
+  /// True when built from a PixelCloud or an OrganizedCloud (projective association possible).
   bool has_pixels() const { return !pixel_index_.empty(); }
   /// Index of the point at pixel (u, v), or -1; @pre has_pixels() and (u, v) inside the image.
   int PointAt(int u, int v) const { return pixel_index_[static_cast<size_t>(v) * K_.width + u]; }
@@ -64,12 +70,18 @@ class IcpTarget {
   const PointCloud& points() const { return points_; }
   /// One unit normal per point (zero where too few neighbours); empty for point_to_point.
   const std::vector<Eigen::Vector3d>& normals() const { return normals_; }
+  /// False for a target built from an OrganizedCloud.
+  bool has_tree() const { return tree_ != nullptr; }
+  /// @pre has_tree().
   const KdTree& tree() const { return *tree_; }
 
  private:
   PointCloud points_;
   std::vector<Eigen::Vector3d> normals_;
   std::shared_ptr<const KdTree> tree_;
+  // pixel lookup of a projective target; @pre the points are set
+  void IndexPixels(const std::vector<Eigen::Vector2i>& pixels, const CameraIntrinsics& K);
+
   CameraIntrinsics K_;
   std::vector<int> pixel_index_;  // (height x width), -1 where no point
 };
@@ -78,16 +90,33 @@ class IcpTarget {
 /// vectors where fewer than 3 neighbours exist. Orientation is arbitrary. Parallel, deterministic.
 std::vector<Eigen::Vector3d> EstimateNormals(const PointCloud& points, const KdTree& tree, int k);
 
+/// Point pairs that do not change during an ICP: RGBD-ICP's feature term (Henry et al. 2012, the
+/// base of paper 000). With them, AlignIcpFast (point_to_plane) minimises
+///   weight * mean |T p - q|^2 over these pairs + (1 - weight) * mean (n . (T p - q))^2 over the
+/// dense correspondences,
+/// so that directions the surfaces do not constrain (a corridor's axis, a floor seen edge-on)
+/// are held by the features.
+struct FixedPairs {
+  PointCloud source;    ///< Source-frame points.
+  PointCloud target;    ///< Their matches in the target frame; same length.
+  double weight = 0.5;  ///< alpha of the objective above [1]. @pre in [0, 1).
+};
+
 /// rgbdlab's fast ICP: the same correspondences, gates and stopping rules as AlignIcpPcl() (the
 /// PCL reference), in double precision, with the correspondence search and the normal equations
 /// computed in parallel (TBB) and reduced in a fixed chunk order, so the result does not depend
 /// on the thread count.
+/// With projective association the fitness is ProjectiveFitness(), not PCL's.
 /// @param guess initial T_target_source.
-/// @throws std::exception if the config is invalid.
+/// @throws std::exception if the config is invalid, or the target lacks what the config's
+/// metric (normals) or association (pixels, or a k-d tree) needs.
+/// @param fixed optional fixed pairs (point_to_plane only; the stopping rules and the fitness
+/// look at the dense correspondences alone).
 IcpResult AlignIcpFast(const PointCloud& source,
                        const IcpTarget& target,
                        const Pose& guess,
-                       const FastIcpConfig& config = {});
+                       const FastIcpConfig& config = {},
+                       const FixedPairs* fixed = nullptr);
 
 /// Convenience overload that builds the IcpTarget inside the call.
 IcpResult AlignIcpFast(const PointCloud& source,
@@ -102,5 +131,15 @@ double ComputeFitness(const PointCloud& source,
                       const KdTree& target_tree,
                       const Pose& T_target_source,
                       double max_distance_m = 0.0);
+
+/// ComputeFitness() with projective association: the nearest target point is searched only
+/// among the pixels within window_px of where the moved source point projects (a target with
+/// pixels, and no k-d tree, cannot do better); source points with none there do not count.
+/// @pre target.has_pixels().
+double ProjectiveFitness(const PointCloud& source,
+                         const IcpTarget& target,
+                         const Pose& T_target_source,
+                         int window_px,
+                         double max_distance_m = 0.0);
 
 }  // namespace rgbdlab::slam

@@ -17,47 +17,39 @@ namespace rgbdlab::slam {
 
 namespace {
 
-struct Keypoints3d {
-  std::vector<Eigen::Vector3d> points;  // camera frame [m]
-  cv::Mat descriptors;                  // one row per point
+// a FeatureSet's descriptors as the cv::Mat that OpenCV's matcher takes (no copy)
+struct Keypoints {
+  const std::vector<Eigen::Vector3d>& points;
+  cv::Mat descriptors;
 };
 
+Keypoints Wrap(const FeatureSet& set) {
+  if (set.descriptors.size() != set.points.size() * FeatureSet::kDescriptorBytes) {
+    throw std::invalid_argument("AlignFeatures: a FeatureSet has " +
+                                std::to_string(set.descriptors.size()) + " descriptor bytes for " +
+                                std::to_string(set.points.size()) + " points");
+  }
+  const int rows = static_cast<int>(set.points.size());
+  return {set.points,
+          cv::Mat(rows,
+                  FeatureSet::kDescriptorBytes,
+                  CV_8U,
+                  const_cast<std::uint8_t*>(set.descriptors.data()))};
+}
+
+// `which` is "", "source " or "target "
 void CheckFrame(const SensorFrame& frame, const char* which) {
   const CameraIntrinsics& K = frame.intrinsics;
   if (frame.rgb.width != K.width || frame.rgb.height != K.height ||
       frame.rgb.rgb.size() != static_cast<size_t>(K.width) * K.height * 3) {
     throw std::invalid_argument(std::string("AlignFeatures: the ") + which +
-                                " frame has no RGB image of the intrinsics' size");
+                                "frame has no RGB image of the intrinsics' size");
   }
   if (frame.depth.width != K.width || frame.depth.height != K.height ||
       frame.depth.depth_m.size() != static_cast<size_t>(K.width) * K.height) {
     throw std::invalid_argument(std::string("AlignFeatures: the ") + which +
-                                " frame's depth does not match its intrinsics");
+                                "frame's depth does not match its intrinsics");
   }
-}
-
-// ORB on the grey image; keypoints without valid depth are dropped
-Keypoints3d DetectAndLift(const SensorFrame& frame, const FeatureAlignmentConfig& config) {
-  const cv::Mat rgb(
-      frame.rgb.height, frame.rgb.width, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.rgb.data()));
-  cv::Mat grey;
-  cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
-  const cv::Ptr<cv::ORB> orb = cv::ORB::create(config.num_features);
-  std::vector<cv::KeyPoint> keypoints;
-  cv::Mat descriptors;
-  orb->detectAndCompute(grey, cv::noArray(), keypoints, descriptors);
-
-  Keypoints3d out;
-  for (size_t i = 0; i < keypoints.size(); ++i) {
-    const int u = static_cast<int>(std::lround(keypoints[i].pt.x));
-    const int v = static_cast<int>(std::lround(keypoints[i].pt.y));
-    if (u < 0 || v < 0 || u >= frame.depth.width || v >= frame.depth.height) continue;
-    const double z = frame.depth.at(u, v);
-    if (!(z >= config.min_depth_m && z <= config.max_depth_m)) continue;
-    out.points.push_back(BackProject(frame.intrinsics, keypoints[i].pt.x, keypoints[i].pt.y, z));
-    out.descriptors.push_back(descriptors.row(static_cast<int>(i)));
-  }
-  return out;
 }
 
 int CountInliers(const std::vector<Eigen::Vector3d>& p,
@@ -91,17 +83,52 @@ std::optional<std::string> FeatureAlignmentConfig::Validate() const {
   return std::nullopt;
 }
 
+FeatureSet DetectFeatures(const SensorFrame& frame, const FeatureAlignmentConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  CheckFrame(frame, "");
+  // ORB on the grey image
+  const cv::Mat rgb(
+      frame.rgb.height, frame.rgb.width, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.rgb.data()));
+  cv::Mat grey;
+  cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
+  const cv::Ptr<cv::ORB> orb = cv::ORB::create(config.num_features);
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;
+  orb->detectAndCompute(grey, cv::noArray(), keypoints, descriptors);
+
+  // keypoints without valid depth are dropped
+  FeatureSet out;
+  for (size_t i = 0; i < keypoints.size(); ++i) {
+    const int u = static_cast<int>(std::lround(keypoints[i].pt.x));
+    const int v = static_cast<int>(std::lround(keypoints[i].pt.y));
+    if (u < 0 || v < 0 || u >= frame.depth.width || v >= frame.depth.height) continue;
+    const double z = frame.depth.at(u, v);
+    if (!(z >= config.min_depth_m && z <= config.max_depth_m)) continue;
+    out.points.push_back(BackProject(frame.intrinsics, keypoints[i].pt.x, keypoints[i].pt.y, z));
+    const std::uint8_t* row = descriptors.ptr<std::uint8_t>(static_cast<int>(i));
+    out.descriptors.insert(out.descriptors.end(), row, row + FeatureSet::kDescriptorBytes);
+  }
+  return out;
+}
+
 FeatureAlignmentResult AlignFeatures(const SensorFrame& source,
                                      const SensorFrame& target,
                                      const FeatureAlignmentConfig& config) {
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
-  CheckFrame(source, "source");
-  CheckFrame(target, "target");
+  CheckFrame(source, "source ");
+  CheckFrame(target, "target ");
+  return AlignFeatures(DetectFeatures(source, config), DetectFeatures(target, config), config);
+}
+
+FeatureAlignmentResult AlignFeatures(const FeatureSet& source_set,
+                                     const FeatureSet& target_set,
+                                     const FeatureAlignmentConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
   FeatureAlignmentResult result;
 
   // keypoints with depth in both frames
-  const Keypoints3d src = DetectAndLift(source, config);
-  const Keypoints3d tgt = DetectAndLift(target, config);
+  const Keypoints src = Wrap(source_set);
+  const Keypoints tgt = Wrap(target_set);
   result.keypoints_source = static_cast<int>(src.points.size());
   result.keypoints_target = static_cast<int>(tgt.points.size());
   if (src.points.size() < 3 || tgt.points.size() < 3) {
@@ -173,6 +200,8 @@ FeatureAlignmentResult AlignFeatures(const SensorFrame& source,
   double sum_sq = 0.0;
   for (const int i : inliers) {
     sum_sq += (best * p[static_cast<size_t>(i)] - q[static_cast<size_t>(i)]).squaredNorm();
+    result.inlier_source.push_back(p[static_cast<size_t>(i)]);
+    result.inlier_target.push_back(q[static_cast<size_t>(i)]);
   }
   result.T_target_source = best;
   result.inliers = static_cast<int>(inliers.size());

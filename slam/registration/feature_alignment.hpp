@@ -3,6 +3,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "core/nvp.hpp"
 #include "core/types.hpp"
@@ -53,8 +56,29 @@ struct FeatureAlignmentResult {
   int matches = -1;                         ///< Matches that passed the ratio (or cross) check.
   int inliers = -1;                         ///< Inliers of the refined transform.
   double inlier_rmse_m = -1.0;  ///< RMS 3D distance of the inliers after refinement [m].
+  PointCloud inlier_source;     ///< The inlier matches: source-camera points ...
+  PointCloud inlier_target;     ///< ... and their target-camera points.
   std::string message;          ///< Why it failed; empty on success.
 };
+
+/// ORB keypoints of one RGB-D frame that have depth, lifted to 3D: what AlignFeatures() matches.
+/// Compute it once per frame and keep it while the frame is a reference.
+struct FeatureSet {
+  static constexpr int kDescriptorBytes = 32;  ///< ORB's 256-bit descriptor.
+  std::vector<Eigen::Vector3d> points;         ///< Camera frame [m], one per keypoint.
+  std::vector<std::uint8_t> descriptors;       ///< kDescriptorBytes per keypoint, in order.
+};
+
+/// ORB keypoints on the frame's RGB image (OpenCV), kept where the depth at their pixel is in
+/// [min_depth_m, max_depth_m] (depth registered to RGB: one set of intrinsics).
+/// @throws std::exception if the config is invalid or the frame lacks RGB or matching depth.
+FeatureSet DetectFeatures(const SensorFrame& frame, const FeatureAlignmentConfig& config = {});
+
+/// AlignFeatures() on feature sets already detected.
+/// @throws std::exception if the config is invalid.
+FeatureAlignmentResult AlignFeatures(const FeatureSet& source,
+                                     const FeatureSet& target,
+                                     const FeatureAlignmentConfig& config = {});
 
 /// Feature-based initial alignment of two RGB-D frames: ORB keypoints on each RGB image
 /// (OpenCV), brute-force Hamming matching with a ratio test or cross check, keypoints lifted to

@@ -1,8 +1,29 @@
-// ICP throughput: PCL's IterativeClosestPoint (the reference) against rgbdlab's AlignIcpFast on
-// the same pair of clouds. Each registration includes building its own target search structure.
-// items/s = registrations per second; counters give the error against the true relative pose.
+// Registration throughput on frames of the Kinect emulator (scenes/scenarios/corridor_walk.yaml:
+// the corridor of paper 001 walked at 0.8 m/s). Run from the repository root.
+//
+// BM_IcpPcl (PCL's IterativeClosestPoint, the reference) against BM_IcpFast (rgbdlab's) on one
+// pair of frames three apart (~8 cm), both voxelised at 2 cm, from the identity; each
+// registration builds its own target search structure. items/s = registrations/s; counters give
+// the error against the true relative pose. Goal: BM_IcpFast >= 5x BM_IcpPcl, with an error no
+// larger than the reference's + 0.5 mm and 0.05 deg.
+//
+// BM_FrameToFrame/raw|random|bionic: one whole frame of the RGB-D ICP pipeline
+// (slam/configs/rgbd_icp_*.yaml: features, clouds, ICP, keyframes into the map) over the walk's
+// consecutive frames. items/s = frames/s. Goal: bionic under 33 ms per frame on 2 cores.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include <benchmark/benchmark.h>
 
+#include "core/config_io.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
+#include "slam/filters/voxel_grid.hpp"
+#include "slam/pipeline/pipeline.hpp"
+#include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/fast_icp.hpp"
 #include "slam/registration/icp.hpp"
 #include "tests/slam/synthetic_clouds.hpp"
@@ -10,23 +31,47 @@
 namespace rgbdlab::slam {
 namespace {
 
+constexpr char kScenario[] = "scenes/scenarios/corridor_walk.yaml";
+constexpr int kWalkFrames = 30;  // one second of the walk
+constexpr int kPairGap = 3;      // frames between source and target of the ICP pair
+
+// the first kWalkFrames frames of the walk (empty when not run from the repository root)
+const std::vector<Frame>& Walk() {
+  static const std::vector<Frame> frames = [] {
+    std::vector<Frame> out;
+    if (!std::filesystem::exists(kScenario)) return out;
+    sim::Simulator simulator(
+        sim::LoadScenario(kScenario, {"frames=" + std::to_string(kWalkFrames)}));
+    while (auto frame = simulator.Next()) out.push_back(std::move(*frame));
+    return out;
+  }();
+  return frames;
+}
+
 struct Pair {
   PointCloud source;
   PointCloud target;
   Pose T_target_source;
 };
 
-// a corridor-like scene at 2 cm voxels (about 30 000 points), sampled twice; the source is seen
-// from a pose 5 cm and 2 degrees away (a typical frame-to-frame motion)
+// frames 0 and kPairGap of the walk, each in its own camera frame, voxelised at 2 cm
 const Pair& CorridorPair() {
   static const Pair pair = [] {
-    const Pose T_target_source = testing::MakeOffset(
-        Eigen::Vector3d(0.04, -0.02, 0.02), Eigen::Vector3d(0.2, 0.1, 1.0), 2.0, {1.5, 0, 0.9});
-    return Pair{testing::Transformed(testing::CorridorCloud(2), T_target_source.inverse()),
-                testing::CorridorCloud(1),
-                T_target_source};
+    const std::vector<Frame>& walk = Walk();
+    if (walk.size() <= kPairGap) return Pair{};
+    const Frame& target = walk[0];
+    const Frame& source = walk[kPairGap];
+    return Pair{VoxelDownsample(DepthToCloud(source.sensors)),
+                VoxelDownsample(DepthToCloud(target.sensors)),
+                target.truth.T_world_camera.inverse() * source.truth.T_world_camera};
   }();
   return pair;
+}
+
+bool SkipWithoutScenario(benchmark::State& state) {
+  if (!Walk().empty()) return false;
+  state.SkipWithError("run from the repository root: scenes/scenarios/corridor_walk.yaml");
+  return true;
 }
 
 void ReportErrors(benchmark::State& state, const Pair& pair, const IcpResult& r) {
@@ -39,6 +84,7 @@ void ReportErrors(benchmark::State& state, const Pair& pair, const IcpResult& r)
 }
 
 void BM_IcpPcl(benchmark::State& state) {
+  if (SkipWithoutScenario(state)) return;
   const Pair& pair = CorridorPair();
   IcpResult r;
   for (auto _ : state) {
@@ -50,6 +96,7 @@ void BM_IcpPcl(benchmark::State& state) {
 BENCHMARK(BM_IcpPcl)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_IcpFast(benchmark::State& state, const std::string& metric) {
+  if (SkipWithoutScenario(state)) return;
   const Pair& pair = CorridorPair();
   const FastIcpConfig config{.metric = metric};
   IcpResult r;
@@ -64,6 +111,42 @@ BENCHMARK_CAPTURE(BM_IcpFast, point_to_plane, std::string("point_to_plane"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_IcpFast, point_to_point, std::string("point_to_point"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// one frame of the pipeline per iteration, the walk's frames in order; the pipeline restarts
+// (untimed) at the end of the walk
+void BM_FrameToFrame(benchmark::State& state, const std::string& name) {
+  if (SkipWithoutScenario(state)) return;
+  const std::vector<Frame>& walk = Walk();
+  const auto config = LoadYaml<PipelineConfig>("slam/configs/rgbd_icp_" + name + ".yaml");
+  auto pipeline = std::make_unique<Pipeline>(config);
+  pipeline->Process(walk[0].sensors);
+  size_t next = 1;
+  int accepted = 0;
+  int processed = 0;
+  for (auto _ : state) {
+    if (next == walk.size()) {
+      state.PauseTiming();
+      pipeline = std::make_unique<Pipeline>(config);
+      pipeline->Process(walk[0].sensors);
+      next = 1;
+      state.ResumeTiming();
+    }
+    const FrameStats stats = pipeline->Process(walk[next++].sensors);
+    accepted += stats.decision == FrameDecision::kAccepted ? 1 : 0;
+    ++processed;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["accepted_pct"] = 100.0 * accepted / std::max(1, processed);
+}
+BENCHMARK_CAPTURE(BM_FrameToFrame, raw, std::string("raw"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_FrameToFrame, random, std::string("random"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_FrameToFrame, bionic, std::string("bionic"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
