@@ -1143,11 +1143,13 @@ void RegisterToRgb(const KinectConfig& config,
   constexpr float kEmpty = std::numeric_limits<float>::infinity();
   out->width = Kr.width;
   out->height = Kr.height;
-  out->depth_m.assign(static_cast<size_t>(Kr.width) * Kr.height, kEmpty);
+  out->depth_m.resize(static_cast<size_t>(Kr.width) * Kr.height);
   float* const zbuffer = out->depth_m.data();
   ParallelRows(arena, Kr.height, kRowsPerTask, [&](int begin, int end) {
     const std::uint32_t first = static_cast<std::uint32_t>(begin * Kr.width);
     const std::uint32_t last = static_cast<std::uint32_t>(end * Kr.width);
+    // each band starts its own cells at +inf, in parallel and just before it uses them
+    std::fill(zbuffer + first, zbuffer + last, kEmpty);
     for (int v = 0; v < Ki.height; ++v) {
       if (ws.reg_rows[v].second < begin || ws.reg_rows[v].first >= end) continue;
       const size_t row = static_cast<size_t>(v) * Ki.width;
