@@ -261,11 +261,16 @@ PointCloud SmoothMls(const PointCloud& cloud,
                      std::vector<Eigen::Vector3d>* normals) {
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
   if (normals != nullptr) normals->clear();
-  PointCloud finite;
-  finite.reserve(cloud.size());
-  for (const Eigen::Vector3d& p : cloud) {
-    if (p.allFinite()) finite.push_back(p);
+  // the finite points (a copy only when some are not)
+  const bool all_finite = std::all_of(
+      cloud.begin(), cloud.end(), [](const Eigen::Vector3d& p) { return p.allFinite(); });
+  PointCloud finite_copy;
+  if (!all_finite) {
+    for (const Eigen::Vector3d& p : cloud) {
+      if (p.allFinite()) finite_copy.push_back(p);
+    }
   }
+  const PointCloud& finite = all_finite ? cloud : finite_copy;
   if (finite.empty()) return {};
   if (config.backend == "pcl") return SmoothMlsPcl(finite, config, normals);
   return SmoothMlsFast(finite, config, normals);

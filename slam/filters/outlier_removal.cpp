@@ -159,11 +159,16 @@ std::optional<std::string> StatisticalOutlierConfig::Validate() const {
 PointCloud RemoveStatisticalOutliers(const PointCloud& cloud,
                                      const StatisticalOutlierConfig& config) {
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
-  PointCloud finite;
-  finite.reserve(cloud.size());
-  for (const Eigen::Vector3d& p : cloud) {
-    if (p.allFinite()) finite.push_back(p);
+  // the finite points (a copy only when some are not)
+  const bool all_finite = std::all_of(
+      cloud.begin(), cloud.end(), [](const Eigen::Vector3d& p) { return p.allFinite(); });
+  PointCloud finite_copy;
+  if (!all_finite) {
+    for (const Eigen::Vector3d& p : cloud) {
+      if (p.allFinite()) finite_copy.push_back(p);
+    }
   }
+  const PointCloud& finite = all_finite ? cloud : finite_copy;
   if (finite.size() < 2) return finite;
 
   // mean distance of each point to its k nearest neighbours, the point itself excluded

@@ -5,6 +5,7 @@
 
 #include "core/nvp.hpp"
 #include "core/types.hpp"
+#include "slam/filters/pass_through.hpp"
 
 namespace rgbdlab::slam {
 
@@ -27,5 +28,12 @@ struct VoxelGridConfig {
 /// result depends only on the input, not on thread count. Non-finite points are skipped.
 /// @throws std::exception if the config is invalid or the cloud spans more than 2^62 voxels.
 PointCloud VoxelDownsample(const PointCloud& cloud, const VoxelGridConfig& config = {});
+
+/// VoxelDownsample(PassThrough(cloud, gate), config), without the intermediate cloud (the same
+/// points, in the same order).
+/// @throws std::exception if a config is invalid or the cloud spans more than 2^62 voxels.
+PointCloud VoxelDownsample(const PointCloud& cloud,
+                           const VoxelGridConfig& config,
+                           const PassThroughConfig& gate);
 
 }  // namespace rgbdlab::slam

@@ -20,11 +20,19 @@ PointCloud ApplyFilterChain(const PointCloud& cloud_camera,
                             const FilterChainConfig& config,
                             std::uint64_t frame_index) {
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
-  PointCloud cloud = cloud_camera;
+  PointCloud cloud;
 
-  // pass-through on depth, voxel grid, outlier removal, smoothing (3DLM Figure 4.1)
-  if (config.pass_through_enabled) cloud = PassThrough(cloud, config.pass_through);
-  if (config.voxel_grid_enabled) cloud = VoxelDownsample(cloud, config.voxel_grid);
+  // pass-through on depth, voxel grid, outlier removal, smoothing (3DLM Figure 4.1); the first
+  // two run as one pass when both are on (the same points, without the intermediate cloud)
+  if (config.pass_through_enabled && config.voxel_grid_enabled) {
+    cloud = VoxelDownsample(cloud_camera, config.voxel_grid, config.pass_through);
+  } else if (config.pass_through_enabled) {
+    cloud = PassThrough(cloud_camera, config.pass_through);
+  } else if (config.voxel_grid_enabled) {
+    cloud = VoxelDownsample(cloud_camera, config.voxel_grid);
+  } else {
+    cloud = cloud_camera;
+  }
   if (config.outlier_removal_enabled && !cloud.empty()) {
     cloud = RemoveStatisticalOutliers(cloud, config.outlier_removal);
   }

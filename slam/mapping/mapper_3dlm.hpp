@@ -30,7 +30,9 @@ struct Mapper3dlmConfig {
   /// "icp": ICP alone (3DLM 4.2.3); "sac_ia_icp": ICP, then SAC-IA + ICP when ICP alone is not
   /// acceptable (3DLM 4.2.4).
   std::string registration = "icp";
-  IcpStageConfig icp;           ///< 3DLM Table B.4 (PCL backend).
+  /// 3DLM Table B.4's gates and stopping rules, on rgbdlab's fast backend with PCL's
+  /// point-to-point metric (the same correspondences, stopping rules and fitness as "pcl").
+  IcpStageConfig icp{.backend = "fast", .icp = {}, .metric = "point_to_point"};
   SacIaConfig sac_ia;           ///< 3DLM Tables B.2 to B.4.
   DecisionRuleConfig decision;  ///< fitness < 0.01, forced after 3 rejections (3DLM 4.2.5).
   VoxelMapConfig map;           ///< The map's 2 cm voxels (3DLM 4.2.5, "Final Process").

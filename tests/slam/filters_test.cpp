@@ -1,5 +1,8 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -47,6 +50,13 @@ PointCloud UniformBox(int n, double lo, double hi, std::uint64_t seed) {
     cloud.emplace_back(rng.Uniform(lo, hi), rng.Uniform(lo, hi), rng.Uniform(lo, hi));
   }
   return FloatCloud(cloud);
+}
+
+// a dense raw corridor sample (about 100 000 points, not voxelized)
+PointCloud RealisticScanForVoxels() {
+  return testing::InKinectView(
+      testing::SamplePatches(testing::CorridorPatches(), 1.0e4, 0.003, 0.0, 23),
+      Eigen::Vector3d(0.4, 0.0, 0.9));
 }
 
 // ---- pass-through
@@ -106,6 +116,41 @@ TEST(VoxelDownsample, OneCentroidPerVoxel) {
   EXPECT_NEAR(out[0].x(), -0.001, 1e-12);
   EXPECT_NEAR(out[1].x(), 0.010, 1e-12);
   EXPECT_NEAR(out[2].x(), 0.03, 1e-12);
+}
+
+TEST(VoxelDownsample, EqualsAnOrderedMapOfVoxels) {
+  // the definition: voxels in (z, y, x) order, each the mean of its points in input order
+  PointCloud cloud = RealisticScanForVoxels();
+  cloud.emplace_back(NAN, 0.0, 0.0);
+  for (const double leaf : {0.02, 0.05}) {
+    std::map<std::tuple<std::int64_t, std::int64_t, std::int64_t>, PointCloud> voxels;
+    for (const Eigen::Vector3d& p : cloud) {
+      if (!p.allFinite()) continue;
+      const auto at = [&](int d) {
+        return static_cast<std::int64_t>(std::floor(p[d] / leaf));
+      };
+      voxels[{at(2), at(1), at(0)}].push_back(p);
+    }
+    PointCloud expected;
+    for (const auto& [key, points] : voxels) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& p : points) sum += p;
+      expected.push_back(sum / static_cast<double>(points.size()));
+    }
+    EXPECT_EQ(VoxelDownsample(cloud, {.leaf_size_m = leaf}), expected) << leaf;
+  }
+}
+
+TEST(VoxelDownsample, WithAGateEqualsPassThroughThenVoxelGrid) {
+  PointCloud cloud = RealisticScanForVoxels();
+  cloud.emplace_back(0.0, NAN, 1.0);
+  for (const PassThroughConfig& gate : {PassThroughConfig{},
+                                        PassThroughConfig{.axis = "x", .min_m = 1.0, .max_m = 2.5},
+                                        PassThroughConfig{.min_m = 5.0, .max_m = 6.0}}) {
+    EXPECT_EQ(VoxelDownsample(cloud, {}, gate), VoxelDownsample(PassThrough(cloud, gate)))
+        << gate.axis << " " << gate.min_m;
+  }
+  EXPECT_THROW(VoxelDownsample(cloud, {}, PassThroughConfig{.axis = "w"}), std::invalid_argument);
 }
 
 class VoxelDownsampleOracle : public ::testing::TestWithParam<double> {};

@@ -44,7 +44,8 @@ TEST(PipelineConfig, DefaultsAreValid) {
   EXPECT_EQ(m.icp.icp.max_correspondence_m, 0.15);  // 3DLM Table B.4
   EXPECT_EQ(m.icp.icp.max_iterations, 500);
   EXPECT_EQ(m.icp.icp.transformation_epsilon, 1e-5);
-  EXPECT_EQ(m.icp.backend, "pcl");
+  EXPECT_EQ(m.icp.backend, "fast");  // PCL's semantics, rgbdlab's implementation
+  EXPECT_EQ(m.icp.metric, "point_to_point");
   EXPECT_EQ(m.registration, "icp");
   EXPECT_EQ(m.decision.max_fitness, 0.01);  // 3DLM Table B.5
   EXPECT_EQ(m.map.voxel_size_m, 0.02);
@@ -99,7 +100,7 @@ TEST(PipelineConfig, YamlRoundTrip) {
   EXPECT_EQ(back.mapper_3dlm.tilt_offset_deg, -6.0);
   EXPECT_EQ(back.rgbd_icp.random.seed, 12u);
   // the ICP gates sit flat beside the backend
-  EXPECT_THAT(text, HasSubstr("backend: pcl\n    max_correspondence_m: 0.1499"));
+  EXPECT_THAT(text, HasSubstr("backend: fast\n    max_correspondence_m: 0.1499"));
 }
 
 TEST(PipelineConfig, LoadsEveryShippedConfig) {
