@@ -2,6 +2,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
@@ -60,6 +61,13 @@ IcpResult AlignIcpPcl(const PointCloud& source,
   result.T_target_source = guess;
   if (source.empty() || target.empty()) return result;
 
+  // PCL prints "Not enough correspondences" and the like to stderr; here they are data
+  // (IcpResult::termination), so its console is silenced once
+  static const bool quiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)quiet;
   IcpProbe icp;
   icp.setInputSource(ToPcl(source));
   icp.setInputTarget(ToPcl(target));

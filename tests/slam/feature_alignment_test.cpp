@@ -128,6 +128,32 @@ TEST_P(FeatureAlignment, RecoversKnownTransformOfATexturedPair) {
 
 INSTANTIATE_TEST_SUITE_P(RatioAndCrossCheck, FeatureAlignment, ::testing::Values(false, true));
 
+TEST(AlignFeatures, FeatureSetsGiveTheFrameResultAndItsInliers) {
+  const Pose truth = testing::MakeOffset(
+      Eigen::Vector3d(0.05, 0.0, 0.03), Eigen::Vector3d::UnitY(), 3.0, Eigen::Vector3d::Zero());
+  const SensorFrame target = Render(Pose::Identity());
+  const SensorFrame source = Render(truth);
+  const FeatureSet source_set = DetectFeatures(source);
+  const FeatureSet target_set = DetectFeatures(target);
+  EXPECT_EQ(source_set.descriptors.size(), source_set.points.size() * FeatureSet::kDescriptorBytes);
+
+  const FeatureAlignmentResult from_sets = AlignFeatures(source_set, target_set);
+  const FeatureAlignmentResult from_frames = AlignFeatures(source, target);
+  ASSERT_TRUE(from_sets.success) << from_sets.message;
+  EXPECT_TRUE(from_sets.T_target_source.matrix() == from_frames.T_target_source.matrix());
+  EXPECT_EQ(from_sets.inliers, from_frames.inliers);
+  // the inlier pairs are matches of the true transform (3 cm threshold)
+  ASSERT_EQ(from_sets.inlier_source.size(), static_cast<size_t>(from_sets.inliers));
+  ASSERT_EQ(from_sets.inlier_target.size(), from_sets.inlier_source.size());
+  for (size_t i = 0; i < from_sets.inlier_source.size(); ++i) {
+    EXPECT_LT((truth * from_sets.inlier_source[i] - from_sets.inlier_target[i]).norm(), 0.03);
+  }
+  // a set whose descriptors do not match its points is refused
+  FeatureSet broken = source_set;
+  broken.descriptors.pop_back();
+  EXPECT_THROW(AlignFeatures(broken, target_set), std::invalid_argument);
+}
+
 TEST(AlignFeatures, FailsAsDataOnATexturelessImage) {
   const SensorFrame target = Render(Pose::Identity());
   SensorFrame blank = target;

@@ -1,8 +1,14 @@
 #include "slam/registration/icp.hpp"
 
+#include <filesystem>
+#include <numbers>
+
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include "scenes/scene.hpp"
+#include "sim/sensors/kinect.hpp"
+#include "sim/world/world_model.hpp"
 #include "slam/filters/voxel_grid.hpp"
 #include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/fast_icp.hpp"
@@ -35,7 +41,7 @@ struct Pair {
 };
 
 Pair MakePair(const Pose& T_target_source) {
-  // the one place where test clouds come from (emulator frames will replace it)
+  // two independent samplings of the synthetic room corner (EmulatorPair below: Kinect frames)
   const PointCloud target = testing::RoomCornerCloud(1);
   const PointCloud source_in_target = testing::RoomCornerCloud(2);
   return {
@@ -199,6 +205,147 @@ TEST(AlignIcpFast, ProjectiveAssociationAlignsTwoDepthFrames) {
   // projective association needs the pixels
   const FastIcpConfig projective{.association = "projective"};
   EXPECT_THROW(AlignIcpFast(source, IcpTarget(source, projective), Pose::Identity(), projective),
+               std::invalid_argument);
+}
+
+// --- Kinect emulator frames ---------------------------------------------------------------------
+
+constexpr char kLabDesk[] = "scenes/lab_desk.yaml";
+
+// a Kinect 1.3 m up in the middle of the lab, looking at its far right corner (two walls, the
+// floor, a chair) 3 m away: IR optical frame (x right, y down, z forward)
+Pose CornerCamera() {
+  const Eigen::Vector3d eye(4.0, 0.0, 1.3);
+  const Eigen::Vector3d z = (Eigen::Vector3d(6.1, -1.65, 0.5) - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  Pose T_world_ir = Pose::Identity();
+  T_world_ir.linear() << x, z.cross(x), z;
+  T_world_ir.translation() = eye;
+  return T_world_ir;
+}
+
+struct EmulatorFrames {
+  SensorFrame target;
+  SensorFrame source;
+  SensorFrame target_again;  // the target's pose, other random draws
+  Pose T_target_source;
+};
+
+// two frames of the Kinect (depth left in the IR camera): from the corner camera, and from 10 cm
+// and 5 degrees away (camera frame: offset along `direction`, rotation about `axis` through the
+// camera). `device`: the default preset (projector shadow, disparity quantisation, noise, edge
+// effects), else the noiseless one (exact depth, projector shadow).
+EmulatorFrames CaptureOffsetPair(const Eigen::Vector3d& direction,
+                                 const Eigen::Vector3d& axis,
+                                 bool device) {
+  static const sim::WorldModel world(scenes::LoadScene(kLabDesk));
+  sim::KinectConfig config = device ? sim::KinectConfig{} : sim::KinectConfig::Noiseless();
+  config.register_depth = false;
+  const sim::KinectSensor kinect(config, world);
+  Pose offset = Pose::Identity();
+  offset.linear() = Eigen::AngleAxisd(5.0 * std::numbers::pi / 180.0, axis.normalized()).matrix();
+  offset.translation() = 0.10 * direction.normalized();
+  const auto frame = [&](const Pose& T_world_ir, std::uint64_t index) {
+    SensorFrame f;
+    f.index = index;
+    f.intrinsics = config.ir_intrinsics;
+    f.depth = kinect.Capture(T_world_ir, 0, 1, index).depth;
+    return f;
+  };
+  return {frame(CornerCamera(), 0),
+          frame(CornerCamera() * offset, 1),
+          frame(CornerCamera(), 2),
+          offset};
+}
+
+// the offset variant and the preset
+class EmulatorIcp : public ::testing::TestWithParam<std::tuple<int, bool>> {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(kLabDesk)) GTEST_SKIP() << kLabDesk << " not found";
+    const Eigen::Vector3d directions[3] = {{1, 0.3, 0.2}, {-0.2, 0.1, 1}, {0.3, -1, -0.5}};
+    const Eigen::Vector3d axes[3] = {{0, 1, 0.1}, {0.2, -1, 0.3}, {1, 0.2, 0}};
+    const auto [variant, device] = GetParam();
+    frames_ = CaptureOffsetPair(directions[variant], axes[variant], device);
+    // the target, and a second capture from its pose (independent noise) moved by the known
+    // offset; up to 4 m, voxelised at 3 cm (3DLM's 2 cm makes PCL's ICP take a minute here)
+    const DepthToCloudConfig range{.max_range_m = 4.0};
+    const VoxelGridConfig voxel{.leaf_size_m = 0.03};
+    pair_ = {testing::Transformed(VoxelDownsample(DepthToCloud(frames_.target_again, range), voxel),
+                                  frames_.T_target_source.inverse()),
+             VoxelDownsample(DepthToCloud(frames_.target, range), voxel),
+             frames_.T_target_source};
+  }
+  EmulatorFrames frames_;
+  Pair pair_;
+};
+
+// The known offset applied to a second capture from the target's pose: the clouds differ by the
+// offset and by the sensor's independent noise. (Between the clouds of two different views the
+// point-to-point ICPs end 10-140 mm off, even on the noiseless preset and with PCL and ours in
+// agreement to 0.1 mm: what one view sees and the other does not pulls within the 0.15 m gate.
+// Looking at the desk in the corner instead of the empty corner, they stop 20-40 mm off in a
+// local minimum even on identical clouds. The projective test below uses the two views.)
+TEST_P(EmulatorIcp, PclAndFastIcpRecoverTenCentimetresAndFiveDegrees) {
+  ASSERT_GT(pair_.source.size(), 5000u);
+  const IcpConfig tight{.transformation_epsilon = kTightEpsilon};
+  const IcpResult pcl = AlignIcpPcl(pair_.source, pair_.target, Pose::Identity(), tight);
+  EXPECT_TRUE(pcl.converged);
+  EXPECT_TRUE(PoseNear(pcl.T_target_source, pair_.T_target_source, kTransTolM, kRotTolDeg))
+      << "pcl: " << pcl.iterations << " iterations";
+  const IcpResult p2p = AlignIcpFast(
+      pair_.source, pair_.target, Pose::Identity(), {.icp = tight, .metric = "point_to_point"});
+  EXPECT_TRUE(PoseNear(p2p.T_target_source, pair_.T_target_source, kTransTolM, kRotTolDeg))
+      << "fast point_to_point: " << p2p.iterations << " iterations";
+  const IcpResult p2plane = AlignIcpFast(pair_.source, pair_.target, Pose::Identity());
+  EXPECT_TRUE(PoseNear(p2plane.T_target_source, pair_.T_target_source, kTransTolM, kRotTolDeg))
+      << "fast point_to_plane: " << p2plane.iterations << " iterations";
+}
+
+// the two views: the source frame's cloud against the target frame's organised cloud
+TEST_P(EmulatorIcp, ProjectiveIcpAgainstTheOrganisedTargetRecoversTheOffset) {
+  const FastIcpConfig config{.association = "projective", .projective_window_px = 1};
+  const IcpTarget target(DepthToOrganizedCloud(frames_.target), frames_.target.intrinsics, config);
+  EXPECT_FALSE(target.has_tree());
+  const PointCloud source = VoxelDownsample(DepthToCloud(frames_.source, {.max_range_m = 4.0}));
+  const IcpResult r = AlignIcpFast(source, target, Pose::Identity(), config);
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(PoseNear(r.T_target_source, pair_.T_target_source, kTransTolM, kRotTolDeg))
+      << r.iterations << " iterations, " << ToString(r.termination);
+  // an organised target has no k-d tree
+  EXPECT_THROW(AlignIcpFast(source, target, Pose::Identity(), FastIcpConfig{}),
+               std::invalid_argument);
+}
+
+INSTANTIATE_TEST_SUITE_P(OffsetsAndPresets,
+                         EmulatorIcp,
+                         ::testing::Combine(::testing::Values(0, 1, 2), ::testing::Bool()));
+
+TEST(AlignIcpFast, FixedPairsHoldTheDirectionThePlaneLeavesFree) {
+  // one wall: alone, point-to-plane recovers only the offset along its normal (z); three fixed
+  // pairs moved by the true offset give the rest
+  std::vector<testing::Patch> wall = {{{0, 0, 2}, {1.5, 0, 0}, {0, 1.0, 0}}};
+  const Pose truth(Eigen::Translation3d(0.03, -0.02, 0.05));
+  const PointCloud target = testing::SamplePatches(wall, 1e4, 0.0, 0.02, 1);
+  const PointCloud source =
+      testing::Transformed(testing::SamplePatches(wall, 1e4, 0.0, 0.02, 2), truth.inverse());
+  const PointCloud anchors_source = {{0.1, 0.2, 2.0}, {-0.4, 0.1, 1.5}, {0.3, -0.3, 2.5}};
+  FixedPairs fixed{anchors_source, testing::Transformed(anchors_source, truth), 0.05};
+  const FastIcpConfig config;
+  const IcpTarget icp_target(target, config);
+  const IcpResult r = AlignIcpFast(source, icp_target, Pose::Identity(), config, &fixed);
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(PoseNear(r.T_target_source, truth, 1e-3, 0.05))
+      << r.T_target_source.translation().transpose();
+  const IcpResult alone = AlignIcpFast(source, target, Pose::Identity());
+  EXPECT_GT((alone.T_target_source.translation() - truth.translation()).norm(), 0.03);
+
+  fixed.weight = 1.0;
+  EXPECT_THROW(AlignIcpFast(source, icp_target, Pose::Identity(), config, &fixed),
+               std::invalid_argument);
+  fixed.weight = 0.05;
+  fixed.target.pop_back();
+  EXPECT_THROW(AlignIcpFast(source, icp_target, Pose::Identity(), config, &fixed),
                std::invalid_argument);
 }
 
