@@ -10,6 +10,7 @@
 
 #include "core/nvp.hpp"
 #include "core/types.hpp"
+#include "slam/filters/fpfh.hpp"
 #include "slam/mapping/decision_rule.hpp"
 #include "slam/mapping/filter_chain.hpp"
 #include "slam/mapping/frame_stats.hpp"
@@ -33,7 +34,10 @@ struct Mapper3dlmConfig {
   /// 3DLM Table B.4's gates and stopping rules, on rgbdlab's fast backend with PCL's
   /// point-to-point metric (the same correspondences, stopping rules and fitness as "pcl").
   IcpStageConfig icp{.backend = "fast", .icp = {}, .metric = "point_to_point"};
-  SacIaConfig sac_ia;           ///< 3DLM Tables B.2 to B.4.
+  SacIaConfig sac_ia;  ///< 3DLM Tables B.2 to B.4.
+  /// "fast": AlignSacIaIcpFast() (PCL's features and SAC-IA algorithm, rgbdlab's search, the
+  /// refining ICP on the `icp` backend with sac_ia.icp's gates); "pcl": AlignSacIaIcp() (all PCL).
+  std::string sac_ia_backend = "fast";
   DecisionRuleConfig decision;  ///< fitness < 0.01, forced after 3 rejections (3DLM 4.2.5).
   VoxelMapConfig map;           ///< The map's 2 cm voxels (3DLM 4.2.5, "Final Process").
 
@@ -47,10 +51,29 @@ struct Mapper3dlmConfig {
     a->Visit(RGBDLAB_NVP(registration));
     a->Visit(RGBDLAB_NVP(icp));
     a->Visit(RGBDLAB_NVP(sac_ia));
+    a->Visit(RGBDLAB_NVP(sac_ia_backend));
     a->Visit(RGBDLAB_NVP(decision));
     a->Visit(RGBDLAB_NVP(map));
   }
 };
+
+/// The feature parameters of a SacIaConfig.
+FpfhCloudConfig FpfhConfigOf(const SacIaConfig& config);
+
+/// rgbdlab's SAC-IA + ICP: pcl::SampleConsensusInitialAlignment's algorithm (samples at least
+/// min_sample_distance_m apart, each matched to one of its correspondence_randomness nearest
+/// target features, a rigid fit, kept when its truncated error sum
+/// sum min(d^2, max_correspondence_m^2) / max_correspondence_m^2 is the lowest so far) with
+/// rgbdlab's seeded Rng instead of std::rand, an exact k-d tree instead of FLANN, and a sum
+/// that stops once it exceeds the best one (the same decision). The refinement is AlignIcp()
+/// with `refine` from the SAC-IA pose. Deterministic; safe to run concurrently.
+/// @param target_features ComputeFpfhCloud(target, FpfhConfigOf(config)), to be reused.
+/// @throws std::exception if a config is invalid.
+SacIaResult AlignSacIaIcpFast(const PointCloud& source,
+                              const PointCloud& target,
+                              const FpfhCloud& target_features,
+                              const SacIaConfig& config,
+                              const IcpStageConfig& refine);
 
 /// 3DLM's offline map reconstruction, one cloud at a time (3DLM Figure 4.3).
 ///
@@ -84,12 +107,13 @@ class Mapper3dlm {
   // T_map_camera before registration (3DLM 4.2.2)
   Pose PriorPose(const SensorFrame& frame);
   // ICP, then SAC-IA + ICP when configured and ICP alone is not acceptable (3DLM 4.2.3-4.2.4)
-  IcpResult Register(const PointCloud& cloud_map) const;
+  IcpResult Register(const PointCloud& cloud_map);
 
   Mapper3dlmConfig config_;
   DecisionRule decision_rule_;
   VoxelMap map_;
-  PointCloud last_included_map_;  // target of the next registration, map frame
+  PointCloud last_included_map_;              // target of the next registration, map frame
+  std::optional<FpfhCloud> target_features_;  // its SAC-IA features, once computed
   PriorSource prior_source_ = PriorSource::kUnknown;
   Trajectory trajectory_;
 };

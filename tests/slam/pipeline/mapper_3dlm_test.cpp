@@ -11,6 +11,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 namespace rgbdlab::slam {
 namespace {
@@ -178,9 +179,10 @@ TEST(Mapper3dlm, IcpMovesAnOffsetLocalizerPoseTowardsTheTruth) {
 
 TEST(Mapper3dlm, SacIaRescuesACloudThatIcpAloneCannotAlign) {
   const std::vector<Pose> truth = Drive(2);
-  for (const std::string registration : {"icp", "sac_ia_icp"}) {
+  for (const std::string registration : {"icp", "sac_ia_icp", "sac_ia_icp pcl"}) {
     Mapper3dlmConfig config = FastConfig();
-    config.registration = registration;
+    config.registration = registration.substr(0, registration.find(' '));
+    if (registration.ends_with("pcl")) config.sac_ia_backend = "pcl";
     Mapper3dlm mapper(config);
     SensorFrame first = Render(0, truth[0]);
     first.T_map_body_localizer = truth[0];
@@ -276,6 +278,40 @@ TEST(Mapper3dlmConfig, DefaultsAreValidAndInvalidOnesAreNamed) {
   ASSERT_TRUE(config.Validate().has_value());
   EXPECT_THAT(*config.Validate(), HasSubstr("Mapper3dlmConfig::registration"));
   EXPECT_THROW(Mapper3dlm{config}, std::invalid_argument);
+  EXPECT_EQ(Mapper3dlmConfig{}.sac_ia_backend, "fast");
+  Mapper3dlmConfig backend;
+  backend.sac_ia_backend = "flann";
+  ASSERT_TRUE(backend.Validate().has_value());
+  EXPECT_THAT(*backend.Validate(), HasSubstr("Mapper3dlmConfig::sac_ia_backend"));
+}
+
+TEST(AlignSacIaIcpFast, IsDeterministicAndIndependentOfThreadCount) {
+  // the rescue pair of SacIaRescuesACloudThatIcpAloneCannotAlign, in the map frame
+  const std::vector<Pose> truth = Drive(2);
+  const Mapper3dlmConfig config;
+  const auto cloud_map = [&](const SensorFrame& frame, const Pose& T_map_body) {
+    PointCloud out;
+    for (const auto& p : ApplyFilterChain(DepthToCloud(frame), FastConfig().filters)) {
+      out.push_back(T_map_body * frame.T_body_camera * p);
+    }
+    return out;
+  };
+  const PointCloud target = cloud_map(Render(0, truth[0]), truth[0]);
+  const PointCloud source = cloud_map(Render(1, truth[1]), truth[1] * Planar(0.3, 0.25, 15.0));
+  const FpfhCloud features = ComputeFpfhCloud(target, FpfhConfigOf(config.sac_ia));
+  ASSERT_GT(features.points.size(), 100u);
+  ASSERT_EQ(features.fpfh.size(), features.points.size());
+  SacIaResult one;
+  SacIaResult two;
+  tbb::task_arena(1).execute(
+      [&] { one = AlignSacIaIcpFast(source, target, features, config.sac_ia, config.icp); });
+  tbb::task_arena(2).execute(
+      [&] { two = AlignSacIaIcpFast(source, target, features, config.sac_ia, config.icp); });
+  EXPECT_TRUE(one.T_target_source_initial.isApprox(two.T_target_source_initial, 0.0));
+  EXPECT_TRUE(one.icp.T_target_source.isApprox(two.icp.T_target_source, 0.0));
+  EXPECT_EQ(one.icp.fitness, two.icp.fitness);
+  EXPECT_LT(one.icp.fitness, 0.01);
+  EXPECT_GT(one.initial_fitness, 0.0);
 }
 
 }  // namespace
