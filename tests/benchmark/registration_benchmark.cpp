@@ -1,11 +1,16 @@
 // Registration throughput on frames of the Kinect emulator (scenes/scenarios/corridor_walk.yaml:
-// the corridor of paper 001 walked at 0.8 m/s). Run from the repository root.
+// the corridor of paper 001 walked at 0.8 m/s; the frames of its last second, where the walker
+// turns left into the side room: a straight stretch of corridor leaves ICP nothing to hold on to
+// along its axis). Run from the repository root.
 //
 // BM_IcpPcl (PCL's IterativeClosestPoint, the reference) against BM_IcpFast (rgbdlab's) on one
-// pair of frames three apart (~8 cm), both voxelised at 2 cm, from the identity; each
+// pair of frames three apart (3 degrees, 37 mm), both voxelised at 2 cm, from the identity; each
 // registration builds its own target search structure. items/s = registrations/s; counters give
 // the error against the true relative pose. Goal: BM_IcpFast >= 5x BM_IcpPcl, with an error no
-// larger than the reference's + 0.5 mm and 0.05 deg.
+// larger than the reference's + 0.5 mm and 0.05 deg. truth_depth:0 is the device's depth: its
+// disparity steps (3-5 cm at 3-4 m, fixed in the camera) hold every ICP near the identity, so the
+// errors there measure the sensor; truth_depth:1, the same cameras' noise-free depth, measures
+// the ICPs.
 //
 // BM_FrameToFrame/raw|random|bionic: one whole frame of the RGB-D ICP pipeline
 // (slam/configs/rgbd_icp_*.yaml: features, clouds, ICP, keyframes into the map) over the walk's
@@ -32,17 +37,20 @@ namespace rgbdlab::slam {
 namespace {
 
 constexpr char kScenario[] = "scenes/scenarios/corridor_walk.yaml";
-constexpr int kWalkFrames = 30;  // one second of the walk
-constexpr int kPairGap = 3;      // frames between source and target of the ICP pair
+constexpr int kFirstFrame = 300;  // 10 s into the walk: turning left into the side room
+constexpr int kWalkFrames = 30;   // one second of the walk
+constexpr int kPairGap = 3;       // frames between source and target of the ICP pair
 
-// the first kWalkFrames frames of the walk (empty when not run from the repository root)
+// frames kFirstFrame.. of the walk (empty when not run from the repository root)
 const std::vector<Frame>& Walk() {
   static const std::vector<Frame> frames = [] {
     std::vector<Frame> out;
     if (!std::filesystem::exists(kScenario)) return out;
     sim::Simulator simulator(
-        sim::LoadScenario(kScenario, {"frames=" + std::to_string(kWalkFrames)}));
-    while (auto frame = simulator.Next()) out.push_back(std::move(*frame));
+        sim::LoadScenario(kScenario, {"frames=" + std::to_string(kFirstFrame + kWalkFrames)}));
+    for (int i = 0; auto frame = simulator.Next(); ++i) {
+      if (i >= kFirstFrame) out.push_back(std::move(*frame));
+    }
     return out;
   }();
   return frames;
@@ -54,18 +62,26 @@ struct Pair {
   Pose T_target_source;
 };
 
-// frames 0 and kPairGap of the walk, each in its own camera frame, voxelised at 2 cm
-const Pair& CorridorPair() {
-  static const Pair pair = [] {
+// frames 0 and kPairGap of the turn, each in its own camera frame, voxelised at 2 cm; from the
+// device's depth (arg 0) or from the frames' truth depth (arg 1: the same cameras, noise-free)
+const Pair& CorridorPair(bool truth_depth) {
+  static const auto make = [](bool truth) {
     const std::vector<Frame>& walk = Walk();
     if (walk.size() <= kPairGap) return Pair{};
+    const auto cloud = [truth](const Frame& frame) {
+      SensorFrame sensors = frame.sensors;
+      if (truth) sensors.depth = frame.truth.depth;
+      return VoxelDownsample(DepthToCloud(sensors));
+    };
     const Frame& target = walk[0];
     const Frame& source = walk[kPairGap];
-    return Pair{VoxelDownsample(DepthToCloud(source.sensors)),
-                VoxelDownsample(DepthToCloud(target.sensors)),
+    return Pair{cloud(source),
+                cloud(target),
                 target.truth.T_world_camera.inverse() * source.truth.T_world_camera};
-  }();
-  return pair;
+  };
+  static const Pair device = make(false);
+  static const Pair noise_free = make(true);
+  return truth_depth ? noise_free : device;
 }
 
 bool SkipWithoutScenario(benchmark::State& state) {
@@ -85,7 +101,7 @@ void ReportErrors(benchmark::State& state, const Pair& pair, const IcpResult& r)
 
 void BM_IcpPcl(benchmark::State& state) {
   if (SkipWithoutScenario(state)) return;
-  const Pair& pair = CorridorPair();
+  const Pair& pair = CorridorPair(state.range(0) == 1);
   IcpResult r;
   for (auto _ : state) {
     r = AlignIcpPcl(pair.source, pair.target, Pose::Identity());
@@ -93,11 +109,16 @@ void BM_IcpPcl(benchmark::State& state) {
   }
   ReportErrors(state, pair, r);
 }
-BENCHMARK(BM_IcpPcl)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_IcpPcl)
+    ->ArgName("truth_depth")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_IcpFast(benchmark::State& state, const std::string& metric) {
   if (SkipWithoutScenario(state)) return;
-  const Pair& pair = CorridorPair();
+  const Pair& pair = CorridorPair(state.range(0) == 1);
   const FastIcpConfig config{.metric = metric};
   IcpResult r;
   for (auto _ : state) {
@@ -108,9 +129,15 @@ void BM_IcpFast(benchmark::State& state, const std::string& metric) {
   ReportErrors(state, pair, r);
 }
 BENCHMARK_CAPTURE(BM_IcpFast, point_to_plane, std::string("point_to_plane"))
+    ->ArgName("truth_depth")
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_IcpFast, point_to_point, std::string("point_to_point"))
+    ->ArgName("truth_depth")
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
