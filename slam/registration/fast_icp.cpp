@@ -382,16 +382,21 @@ IcpResult AlignIcpFast(const PointCloud& source,
   return AlignIcpFast(source, IcpTarget(target, config), guess, config);
 }
 
-double ComputeFitness(const PointCloud& source,
-                      const KdTree& target_tree,
-                      const Pose& T_target_source,
-                      double max_distance_m) {
+namespace {
+
+// mean squared distance of the moved source points to the target points that `nearest(p,
+// max_d2, &d2)` finds within max_distance_m (0: no limit); -1 when it finds none
+template <typename Nearest>
+double MeanNearestDistanceSq(const PointCloud& source,
+                             const Pose& T_target_source,
+                             double max_distance_m,
+                             const Nearest& nearest) {
   const double max_d2 =
       max_distance_m > 0.0 ? max_distance_m * max_distance_m : std::numeric_limits<double>::max();
   const std::vector<Accumulator> partial =
       ForEachChunk(source.size(), [&](size_t i, Accumulator* acc) {
         double d2 = 0.0;
-        if (target_tree.Nearest(T_target_source * source[i], max_d2, &d2) < 0) return;
+        if (nearest(T_target_source * source[i], max_d2, &d2) < 0) return;
         acc->sum_d2 += d2;
         ++acc->count;
       });
@@ -404,29 +409,31 @@ double ComputeFitness(const PointCloud& source,
   return count > 0 ? sum / count : -1.0;
 }
 
+}  // namespace
+
+double ComputeFitness(const PointCloud& source,
+                      const KdTree& target_tree,
+                      const Pose& T_target_source,
+                      double max_distance_m) {
+  return MeanNearestDistanceSq(source,
+                               T_target_source,
+                               max_distance_m,
+                               [&](const Eigen::Vector3d& p, double max_d2, double* d2) {
+                                 return target_tree.Nearest(p, max_d2, d2);
+                               });
+}
+
 double ProjectiveFitness(const PointCloud& source,
                          const IcpTarget& target,
                          const Pose& T_target_source,
                          int window_px,
                          double max_distance_m) {
-  const double max_d2 =
-      max_distance_m > 0.0 ? max_distance_m * max_distance_m : std::numeric_limits<double>::max();
-  const std::vector<Accumulator> partial =
-      ForEachChunk(source.size(), [&](size_t i, Accumulator* acc) {
-        double d2 = 0.0;
-        if (ProjectiveNearest(target, T_target_source * source[i], window_px, max_d2, &d2) < 0) {
-          return;
-        }
-        acc->sum_d2 += d2;
-        ++acc->count;
-      });
-  double sum = 0.0;
-  int count = 0;
-  for (const Accumulator& a : partial) {
-    sum += a.sum_d2;
-    count += a.count;
-  }
-  return count > 0 ? sum / count : -1.0;
+  return MeanNearestDistanceSq(source,
+                               T_target_source,
+                               max_distance_m,
+                               [&](const Eigen::Vector3d& p, double max_d2, double* d2) {
+                                 return ProjectiveNearest(target, p, window_px, max_d2, d2);
+                               });
 }
 
 }  // namespace rgbdlab::slam
