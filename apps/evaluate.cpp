@@ -41,9 +41,12 @@ constexpr const char* kDescription =
     "the SLAM map frame (auto: trajectory.txt starts at the identity and groundtruth.txt does\n"
     "not, or RESULT/result.json says {\"map_frame\": \"map\"}) is moved into the world with the\n"
     "ATE alignment. Map points off the static surface and near a dynamic object's truth pixels\n"
-    "count as ghost points. A dataset without scene.ply (a real TUM sequence) gets trajectory\n"
-    "metrics only; the map fields and integrity are null. Any value that cannot be computed is\n"
-    "null.";
+    "count as ghost points. overlap: the share of each processed frame's truth-depth pixels\n"
+    "that the previous processed frame also saw (true poses). RESULT/map_error.ply: the map\n"
+    "points in the world frame with their distance to scene.ply (float x y z distance, at most\n"
+    "200000 points). A dataset without scene.ply (a real TUM sequence) gets trajectory\n"
+    "metrics only; the map fields and integrity are null, and without truth/ overlap is too.\n"
+    "Any value that cannot be computed is null.";
 
 // "0.05 m" or "null" for the summary line
 std::string Number(double value, const char* format) {
@@ -77,6 +80,7 @@ int EvaluateMain(const CommandArgs& argv) {
 
   const eval::Evaluation evaluation = eval::EvaluateFolders(dataset, result, config);
   eval::WriteMetricsJson(output, evaluation);
+  eval::WriteMapErrorPly((std::filesystem::path(result) / "map_error.ply").string(), evaluation);
   std::printf("evaluate: ATE rmse %s m (%d pairs), RPE %s m / %s deg, ",
               Number(evaluation.ate.error_m.rmse, "%.4f").c_str(),
               evaluation.ate.pairs(),

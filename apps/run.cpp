@@ -58,7 +58,8 @@ constexpr const char* kDescription =
     "`rgbdlab evaluate`). Writes RUN/ (each part replaced only on success):\n"
     "  dataset/   the dataset folder of INTERFACE.md, as `rgbdlab simulate` writes it\n"
     "  result/    trajectory.txt, map.ply, frames.csv, pipeline.yaml and metrics.json, the one\n"
-    "             place a run's metrics live\n"
+    "             place a run's metrics live, and map_error.ply (map points, world frame, with\n"
+    "             their distance to the true surface)\n"
     "  run.json   how the run was made: scenario, pipeline, overrides, realtime, slowdown\n"
     "Without --realtime every frame is processed and the run is deterministic: the same\n"
     "trajectory.txt, map.ply and frames.csv bytes, except the time_ms column. With --realtime\n"
@@ -166,6 +167,7 @@ int RunMain(const CommandArgs& argv) {
   const eval::Evaluation evaluation =
       eval::EvaluateFolders(dataset_dir, result.staging_path(), evaluate_config);
   eval::WriteMetricsJson(result.File("metrics.json"), evaluation);
+  eval::WriteMapErrorPly(result.File("map_error.ply"), evaluation);
   result.Commit();
   io::WriteFileAtomic((fs::path(*output) / "run.json").string(),
                       RunJson(scenario_path,

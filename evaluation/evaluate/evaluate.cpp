@@ -1,7 +1,9 @@
 #include "evaluation/evaluate/evaluate.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <numbers>
 #include <stdexcept>
@@ -163,6 +165,61 @@ void AddDynamicPoints(const DepthImage& depth,
   }
 }
 
+// overlap of consecutive processed frames (accepted, rejected, forced) from their truth depth
+void MeasureOverlap(const std::string& dataset_dir,
+                    const Trajectory& truth,
+                    const std::vector<FrameRow>& rows,
+                    const OverlapConfig& config,
+                    Evaluation* evaluation) {
+  if (!fs::is_directory(PathIn(dataset_dir, "truth/depth"))) {
+    evaluation->overlap_message = dataset_dir + " has no truth/depth: no overlap";
+    return;
+  }
+  const std::string list = PathIn(dataset_dir, "depth.txt");
+  const std::vector<io::ImageEntry> entries = io::ReadImageList(RequireFile(list));
+  std::vector<TimestampNs> stamps;
+  for (const io::ImageEntry& e : entries) stamps.push_back(e.stamp_ns);
+  if (!std::is_sorted(stamps.begin(), stamps.end())) {
+    throw std::runtime_error(list + ": timestamps are not in increasing order");
+  }
+
+  // the processed rows' truth images and true poses
+  std::vector<std::string> paths;
+  std::vector<Pose> poses;
+  for (const FrameRow& row : rows) {
+    if (row.decision == "skipped" || row.decision == "dropped") continue;
+    const auto it = std::lower_bound(stamps.begin(), stamps.end(), row.stamp_ns);
+    size_t best = stamps.size();
+    TimestampNs best_diff = 20'000'000;
+    for (auto c : {it, it == stamps.begin() ? it : it - 1}) {
+      if (c == stamps.end() || std::llabs(*c - row.stamp_ns) > best_diff) continue;
+      best_diff = std::llabs(*c - row.stamp_ns);
+      best = static_cast<size_t>(c - stamps.begin());
+    }
+    if (best == stamps.size()) {
+      throw std::runtime_error(list + ": no image within 0.02 s of frames.csv row " +
+                               io::FormatNsAsSeconds(row.stamp_ns));
+    }
+    paths.push_back(PathIn(dataset_dir, (fs::path("truth") / entries[best].file).string()));
+    poses.push_back(TruthPoseAt(truth,
+                                entries[best].stamp_ns,
+                                list + " entry " + entries[best].file,
+                                PathIn(dataset_dir, "groundtruth.txt")));
+  }
+  if (poses.size() < 2) {
+    evaluation->overlap_message = "fewer than two processed frames: no overlap";
+    return;
+  }
+  const io::DatasetCalibration calibration = io::DatasetReader(dataset_dir).calibration();
+  const auto load = [&](size_t i) {
+    return io::ReadDepthPng(RequireFile(paths[i]), calibration.depth_scale);
+  };
+  evaluation->overlap = SequenceOverlap(poses, load, calibration.depth_intrinsics(), config);
+  if (evaluation->overlap.pairs == 0) {
+    evaluation->overlap_message = "no processed frame has truth depth: no overlap";
+  }
+}
+
 struct CellHash {
   size_t operator()(const Eigen::Vector3i& c) const {
     return static_cast<size_t>(c.x()) * 73856093u ^ static_cast<size_t>(c.y()) * 19349663u ^
@@ -197,6 +254,7 @@ std::optional<std::string> EvaluateConfig::Validate() const {
   if (!(sample_spacing_m > 0.0)) return "EvaluateConfig::sample_spacing_m must be > 0";
   if (max_truth_frames < 1) return "EvaluateConfig::max_truth_frames must be >= 1";
   if (auto e = observation.Validate()) return "EvaluateConfig::observation: " + *e;
+  if (auto e = overlap.Validate()) return "EvaluateConfig::overlap: " + *e;
   if (map_frame != "auto" && map_frame != "world" && map_frame != "map") {
     return "EvaluateConfig::map_frame must be \"auto\", \"world\" or \"map\", got \"" + map_frame +
            "\"";
@@ -333,6 +391,7 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
   evaluation.rpe = ComputeRpe(truth, estimate, config.rpe);
   evaluation.decisions = ComputeDecisionStats(rows);
   evaluation.timing = ComputeTimingStats(rows);
+  MeasureOverlap(dataset_dir, truth, rows, config.overlap, &evaluation);
 
   // the map frame: a result may say it in result.json
   std::string map_frame = config.map_frame;
@@ -405,6 +464,7 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
       ScoreMap(mesh, SelectObserved(samples.points_world, observed), map_world, score_config);
   score.ghost_points = CountGhostPoints(map_world, score.distances_m, dynamic_world, config.tau_m);
   evaluation.map = std::move(score);
+  evaluation.map_points_world = std::move(map_world);
   return evaluation;
 }
 
@@ -440,11 +500,49 @@ nlohmann::ordered_json EvaluationToJson(const Evaluation& e) {
                  {"frame_ms_p95", NumberOrNull(t.frame_ms_p95)},
                  {"frame_ms_max", NumberOrNull(t.frame_ms_max)},
                  {"realtime_factor", NumberOrNull(t.realtime_factor)}};
+  j["overlap"] = Ordered(OverlapToJson(e.overlap), {"mean", "min", "median", "max", "pairs"});
   return j;
 }
 
 void WriteMetricsJson(const std::string& path, const Evaluation& evaluation) {
   io::WriteFileAtomic(path, EvaluationToJson(evaluation).dump(2) + "\n");
+}
+
+bool WriteMapErrorPly(const std::string& path, const Evaluation& evaluation, size_t max_points) {
+  if (max_points < 1) throw std::invalid_argument("WriteMapErrorPly: max_points must be >= 1");
+  const PointCloud& points = evaluation.map_points_world;
+  if (!evaluation.map || evaluation.map->distances_m.size() != points.size()) {
+    std::error_code ec;
+    fs::remove(path, ec);
+    return false;
+  }
+  const std::vector<float>& distances = evaluation.map->distances_m;
+
+  // every point, or max_points of them evenly spread over map.ply's order
+  const size_t n = points.size();
+  const size_t kept = std::min(n, max_points);
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\n"
+      "comment rgbdlab map_error: map points in the world frame and their distance to the true "
+      "surface [m]\n"
+      "element vertex " +
+      std::to_string(kept) +
+      "\nproperty float x\nproperty float y\nproperty float z\nproperty float distance\n"
+      "end_header\n";
+  static_assert(std::endian::native == std::endian::little, "PLY is written little-endian");
+  std::vector<unsigned char> bytes(header.begin(), header.end());
+  bytes.resize(header.size() + kept * 4 * sizeof(float));
+  unsigned char* out = bytes.data() + header.size();
+  for (size_t k = 0; k < kept; ++k) {
+    const size_t i = static_cast<size_t>(static_cast<std::uint64_t>(k) * n / kept);
+    const float record[4] = {static_cast<float>(points[i].x()),
+                             static_cast<float>(points[i].y()),
+                             static_cast<float>(points[i].z()),
+                             distances[i]};
+    std::memcpy(out + k * sizeof(record), record, sizeof(record));
+  }
+  io::WriteFileAtomic(path, bytes);
+  return true;
 }
 
 }  // namespace rgbdlab::eval

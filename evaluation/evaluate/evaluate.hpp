@@ -20,6 +20,14 @@
 ///      the static surface and within tau of such a point is a ghost.
 /// A dataset without scene.ply (a real TUM sequence) is scored on its trajectory only; the map
 /// fields are null.
+///
+/// Overlap of consecutive clouds (paper 001 Tables 5.2, 5.3, measured here): for each processed
+/// frame of frames.csv (accepted, rejected or forced) after the first, the share of its truth-depth
+/// pixels that the previous processed frame also saw (SequenceOverlap, at the true poses of
+/// groundtruth.txt); null when the dataset has no truth/ folder.
+///
+/// Map error: the map points in the world frame (after step 3) with their distance to the true
+/// surface (step 4), for RESULT/map_error.ply (WriteMapErrorPly).
 
 #include <optional>
 #include <string>
@@ -32,6 +40,7 @@
 #include "evaluation/evaluate/frames_csv.hpp"
 #include "evaluation/metrics/ate.hpp"
 #include "evaluation/metrics/map_score.hpp"
+#include "evaluation/metrics/overlap.hpp"
 #include "evaluation/metrics/rpe.hpp"
 
 namespace rgbdlab::eval {
@@ -52,6 +61,7 @@ struct EvaluateConfig {
   /// within 0.5 m and 30 deg of the truth's nearest in time (a pipeline that maps in the world,
   /// e.g. 3dlm on the localizer), otherwise "map". @pre one of these.
   std::string map_frame = "auto";
+  OverlapConfig overlap;  ///< Overlap of consecutive processed truth frames.
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -64,6 +74,7 @@ struct EvaluateConfig {
     a->Visit(RGBDLAB_NVP(max_truth_frames));
     a->Visit(RGBDLAB_NVP(observation));
     a->Visit(RGBDLAB_NVP(map_frame));
+    a->Visit(RGBDLAB_NVP(overlap));
   }
 };
 
@@ -79,6 +90,12 @@ struct Evaluation {
   int surface_samples = 0;      ///< Samples of scene.ply (observed or not).
   DecisionStats decisions;
   TimingStats timing;
+  /// Overlap of each processed frame with the processed frame before it (0 pairs when the
+  /// dataset has no truth depth).
+  OverlapStats overlap;
+  std::string overlap_message;  ///< Why there are no overlap pairs, or "".
+  /// The scored map in the world frame, one point per map->distances_m; empty without `map`.
+  PointCloud map_points_world;
 };
 
 /// How a map-frame estimate is moved onto the truth: p_world = s R p_map + t.
@@ -125,11 +142,25 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
                            const EvaluateConfig& config = {});
 
 /// The metrics.json document of INTERFACE.md: ate, rpe, map, integrity, decisions, timing, with
-/// INTERFACE.md's fields first (then the documented extras of metrics_json.hpp); null for
-/// values that could not be computed.
+/// INTERFACE.md's fields first (then the documented extras of metrics_json.hpp), then overlap
+/// (OverlapToJson); null for values that could not be computed.
 nlohmann::ordered_json EvaluationToJson(const Evaluation& evaluation);
 
 /// Writes EvaluationToJson() to `path` atomically. @throws std::exception naming the path.
 void WriteMetricsJson(const std::string& path, const Evaluation& evaluation);
+
+/// Most points WriteMapErrorPly() writes by default: about 3 MB.
+inline constexpr size_t kMapErrorMaxPoints = 200'000;
+
+/// Writes RESULT/map_error.ply: binary little-endian PLY, `element vertex N` with `property float
+/// x`, `y`, `z` (world frame, after the map alignment the map score used) and `property float
+/// distance` (to the true surface scene.ply [m], the map score's closest-point distance). A map of
+/// more than `max_points` points is subsampled deterministically to `max_points`: point
+/// floor(k n / max_points) for k = 0 .. max_points - 1, in map.ply's order. When the map was not
+/// scored nothing is written, and a file left at `path` is removed. Returns whether it wrote.
+/// @pre max_points >= 1. @throws std::exception naming the path when it cannot be written.
+bool WriteMapErrorPly(const std::string& path,
+                      const Evaluation& evaluation,
+                      size_t max_points = kMapErrorMaxPoints);
 
 }  // namespace rgbdlab::eval

@@ -1,4 +1,5 @@
-# evaluation metrics: ATE, RPE (TUM benchmark semantics), map scores (Embree closest point)
+# evaluation metrics: ATE, RPE (TUM benchmark semantics), map scores (Embree closest point),
+# overlap of consecutive truth frames
 rgbdlab_add_library(evaluation_metrics
   SOURCES
     error_stats.cpp
@@ -7,5 +8,6 @@ rgbdlab_add_library(evaluation_metrics
     rpe.cpp
     metrics_json.cpp
     map_score.cpp
+    overlap.cpp
   DEPS rgbdlab::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS embree TBB::tbb)

@@ -65,4 +65,15 @@ nlohmann::json MapScoreToJson(const MapScore& map) {
   };
 }
 
+nlohmann::json OverlapToJson(const OverlapStats& overlap) {
+  const bool any = overlap.pairs > 0;
+  return {
+      {"mean", any ? NumberOrNull(overlap.mean) : nlohmann::json(nullptr)},
+      {"min", any ? NumberOrNull(overlap.min) : nlohmann::json(nullptr)},
+      {"median", any ? NumberOrNull(overlap.median) : nlohmann::json(nullptr)},
+      {"max", any ? NumberOrNull(overlap.max) : nlohmann::json(nullptr)},
+      {"pairs", overlap.pairs},
+  };
+}
+
 }  // namespace rgbdlab::eval

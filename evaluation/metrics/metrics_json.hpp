@@ -7,6 +7,7 @@
 
 #include "evaluation/metrics/ate.hpp"
 #include "evaluation/metrics/map_score.hpp"
+#include "evaluation/metrics/overlap.hpp"
 #include "evaluation/metrics/rpe.hpp"
 
 namespace rgbdlab::eval {
@@ -21,5 +22,8 @@ nlohmann::json RpeToJson(const RpeResult& rpe, const RpeConfig& config);
 /// The "map" object: tau_m, accuracy_mean_m, accuracy_median_m, precision, recall, fscore, points,
 /// and ghost_points, observed_samples. metrics.json's top-level "integrity" is its recall.
 nlohmann::json MapScoreToJson(const MapScore& map);
+
+/// The "overlap" object: mean, min, median, max (null without pairs) and pairs.
+nlohmann::json OverlapToJson(const OverlapStats& overlap);
 
 }  // namespace rgbdlab::eval

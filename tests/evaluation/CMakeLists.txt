@@ -6,6 +6,7 @@ rgbdlab_add_test(trajectory_commands_test DEPS rgbdlab::evaluation_metrics)
 target_sources(trajectory_commands_test PRIVATE
   ${PROJECT_SOURCE_DIR}/apps/ate.cpp ${PROJECT_SOURCE_DIR}/apps/rpe.cpp ${PROJECT_SOURCE_DIR}/apps/args.cpp)
 rgbdlab_add_test(map_score_test DEPS rgbdlab::evaluation_metrics)
+rgbdlab_add_test(overlap_test DEPS rgbdlab::evaluation_metrics)
 rgbdlab_add_test(sweep_spec_test DEPS rgbdlab::evaluation_sweep)
 rgbdlab_add_test(sweep_runner_test DEPS rgbdlab::evaluation_sweep)
 rgbdlab_add_test(evaluate_test DEPS rgbdlab::evaluation_evaluate)

@@ -1,9 +1,11 @@
 // Tests of `rgbdlab evaluate` on a simulated turntable dataset (lab_turntable_45): results made
-// from the truth itself (the test may read truth), a shifted map, half a sweep, and errors.
+// from the truth itself (the test may read truth), a shifted map, half a sweep, the overlap of
+// consecutive frames, map_error.ply, and errors.
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <system_error>
@@ -241,6 +243,75 @@ TEST_F(EvaluateSimulated, MapInTheFirstCameraFrameIsMovedByTheAteAlignment) {
   EXPECT_LT(e.ate.error_m.rmse, 1e-4);
   EXPECT_GT(e.map->precision, 0.99);
   EXPECT_GT(e.map->recall, kPerfectRecall);
+}
+
+TEST_F(EvaluateSimulated, OverlapIsTakenOverProcessedFramesFromTruth) {
+  const fs::path result = TempDir("overlap") / "result";
+  WriteTruthResult(*dataset_, result, 0, kFrames, Eigen::Vector3d::Zero());
+  const Evaluation all = EvaluateFolders(dataset_->string(), result.string());
+  EXPECT_EQ(all.overlap.pairs, kFrames - 1);
+  // the turntable turns 1.5 deg between frames at 30 Hz: nearly everything is seen again
+  EXPECT_GT(all.overlap.min, 0.9);
+  EXPECT_LE(all.overlap.max, 1.0);
+  EXPECT_LE(all.overlap.min, all.overlap.median);
+  EXPECT_LE(all.overlap.median, all.overlap.max);
+
+  // every other frame skipped: pairs of processed frames twice as far apart, less overlap
+  const std::vector<io::ImageEntry> entries = io::ReadImageList((*dataset_ / "depth.txt").string());
+  std::string csv = "timestamp,decision,fitness,iterations,points_in,points_used,time_ms\n";
+  for (size_t i = 0; i < entries.size(); ++i) {
+    csv += io::FormatNsAsSeconds(entries[i].stamp_ns) +
+           (i % 2 == 0 ? ",accepted,0.0001,5,300000,20000,20.000\n" : ",skipped,-1,-1,-1,-1,-1\n");
+  }
+  io::WriteFileAtomic((result / "frames.csv").string(), csv);
+  const Evaluation half = EvaluateFolders(dataset_->string(), result.string());
+  EXPECT_EQ(half.overlap.pairs, kFrames / 2 - 1);
+  EXPECT_LT(half.overlap.mean, all.overlap.mean);
+  EXPECT_GT(half.overlap.mean, 0.8);
+  const nlohmann::json j = EvaluationToJson(half);
+  EXPECT_EQ(j["overlap"]["pairs"], kFrames / 2 - 1);
+  EXPECT_DOUBLE_EQ(j["overlap"]["mean"].get<double>(), half.overlap.mean);
+}
+
+TEST_F(EvaluateSimulated, MapErrorPlyHoldsTheScoredPointsAndTheirDistances) {
+  // the map moved by 2 cm along z: the floor and ceiling points are 2 cm off, walls nearly 0
+  const fs::path result = TempDir("map_error") / "result";
+  WriteTruthResult(*dataset_, result, 0, kFrames, Eigen::Vector3d(0, 0, 0.02));
+  const CommandResult r = RunRgbdlab("evaluate " + dataset_->string() + " " + result.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j =
+      nlohmann::json::parse(io::ReadTextFile((result / "metrics.json").string()));
+  const int points = j["map"]["points"].get<int>();
+  ASSERT_GT(points, static_cast<int>(kMapErrorMaxPoints));  // so that it is subsampled
+
+  const std::string bytes = io::ReadTextFile((result / "map_error.ply").string());
+  const std::string end = "end_header\n";
+  const size_t body = bytes.find(end) + end.size();
+  EXPECT_THAT(bytes.substr(0, body),
+              HasSubstr("element vertex " + std::to_string(kMapErrorMaxPoints) + "\n"));
+  ASSERT_EQ(bytes.size() - body, kMapErrorMaxPoints * 4 * sizeof(float));
+  std::vector<std::array<float, 4>> records(kMapErrorMaxPoints);
+  std::memcpy(records.data(), bytes.data() + body, bytes.size() - body);
+
+  // world-frame points (inside the lab) whose distances average as the map score's do
+  const io::PlyMesh scene = io::ReadPly((*dataset_ / "scene.ply").string());
+  Eigen::Vector3f lo = scene.vertices.front();
+  Eigen::Vector3f hi = lo;
+  for (const Eigen::Vector3f& v : scene.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  double sum = 0;
+  for (const auto& rec : records) {
+    const Eigen::Vector3f p(rec[0], rec[1], rec[2]);
+    ASSERT_TRUE((p.array() >= lo.array() - 0.05f).all() && (p.array() <= hi.array() + 0.05f).all())
+        << p.transpose();
+    ASSERT_GE(rec[3], 0.0f);
+    ASSERT_LT(rec[3], 0.03f);
+    sum += rec[3];
+  }
+  EXPECT_NEAR(sum / records.size(), j["map"]["accuracy_mean_m"].get<double>(), 5e-4);
+  EXPECT_GT(sum / records.size(), 0.002);
 }
 
 TEST_F(EvaluateSimulated, CommandErrorsAreOneLineNamingTheFile) {

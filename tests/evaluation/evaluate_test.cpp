@@ -1,17 +1,22 @@
 // Tests of evaluation/evaluate on hand-written folders: frames.csv parsing and its statistics,
-// ghost points, the map-frame rule, a TUM-like dataset without truth files, and errors.
+// ghost points, the map-frame rule, a TUM-like dataset without truth files, errors, and
+// map_error.ply.
 
 #include "evaluation/evaluate/evaluate.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "core/io/file_io.hpp"
+#include "core/io/ply_io.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "evaluation/evaluate/frames_csv.hpp"
 
@@ -272,10 +277,17 @@ TEST(EvaluateFolders, TumLikeDatasetGetsTrajectoryMetricsAndNullMapFields) {
   EXPECT_THAT(e.map_message, HasSubstr("scene.ply"));
 
   const nlohmann::json j = nlohmann::json::parse(EvaluationToJson(e).dump());
-  for (const char* key : {"ate", "rpe", "map", "integrity", "decisions", "timing"}) {
+  for (const char* key : {"ate", "rpe", "map", "integrity", "decisions", "timing", "overlap"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  EXPECT_EQ(j.size(), 6u);
+  EXPECT_EQ(j.size(), 7u);
+  // no truth depth: no overlap
+  EXPECT_THAT(e.overlap_message, HasSubstr("truth/depth"));
+  EXPECT_EQ(j["overlap"]["pairs"], 0);
+  for (const char* key : {"mean", "min", "median", "max"}) {
+    ASSERT_TRUE(j["overlap"].contains(key)) << key;
+    EXPECT_TRUE(j["overlap"][key].is_null()) << key;
+  }
   for (const char* key : {"tau_m",
                           "accuracy_mean_m",
                           "accuracy_median_m",
@@ -348,6 +360,78 @@ TEST(EvaluateFolders, ResultJsonNamesTheMapFrame) {
               HasSubstr("result.json"));
   fs::remove(f.result / "result.json");
   EXPECT_EQ(EvaluateFolders(f.dataset.string(), f.result.string()).map_frame, "map");
+}
+
+// the vertices and distances of a map_error.ply as WriteMapErrorPly() writes it
+struct MapErrorFile {
+  std::string header;
+  std::vector<std::array<float, 4>> records;
+};
+
+MapErrorFile ReadMapError(const fs::path& path) {
+  const std::string bytes = io::ReadTextFile(path.string());
+  const std::string end = "end_header\n";
+  const size_t body = bytes.find(end) + end.size();
+  MapErrorFile f;
+  f.header = bytes.substr(0, body);
+  f.records.resize((bytes.size() - body) / sizeof(std::array<float, 4>));
+  std::memcpy(f.records.data(), bytes.data() + body, f.records.size() * sizeof(f.records[0]));
+  return f;
+}
+
+// an evaluation whose map has `n` points (i, 0, 0) at distance i / 1000 m
+Evaluation WithMap(int n) {
+  Evaluation e;
+  e.map = MapScore{};
+  for (int i = 0; i < n; ++i) {
+    e.map_points_world.emplace_back(i, 0, 0);
+    e.map->distances_m.push_back(static_cast<float>(i) / 1000.0f);
+  }
+  e.map->points = n;
+  return e;
+}
+
+TEST(WriteMapErrorPly, WritesEveryPointWithItsDistance) {
+  const fs::path path = TempDir("map_error") / "map_error.ply";
+  ASSERT_TRUE(WriteMapErrorPly(path.string(), WithMap(5)));
+  const MapErrorFile f = ReadMapError(path);
+  EXPECT_THAT(f.header, HasSubstr("format binary_little_endian 1.0\n"));
+  EXPECT_THAT(f.header, HasSubstr("element vertex 5\n"));
+  EXPECT_THAT(f.header,
+              HasSubstr("property float x\nproperty float y\nproperty float z\n"
+                        "property float distance\nend_header\n"));
+  ASSERT_EQ(f.records.size(), 5u);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(f.records[i][0], static_cast<float>(i));
+    EXPECT_EQ(f.records[i][3], static_cast<float>(i) / 1000.0f);
+  }
+  // the points are what io::ReadPly reads from it (the extra property skipped)
+  EXPECT_EQ(io::ReadPly(path.string()).vertices.size(), 5u);
+}
+
+TEST(WriteMapErrorPly, SubsamplesLargeMapsEvenlyAndDeterministically) {
+  const fs::path path = TempDir("map_error_sub") / "map_error.ply";
+  ASSERT_TRUE(WriteMapErrorPly(path.string(), WithMap(10), 4));
+  const MapErrorFile f = ReadMapError(path);
+  EXPECT_THAT(f.header, HasSubstr("element vertex 4\n"));
+  ASSERT_EQ(f.records.size(), 4u);
+  // floor(k 10 / 4) for k = 0..3
+  const float expected[] = {0, 2, 5, 7};
+  for (size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(f.records[k][0], expected[k]);
+    EXPECT_EQ(f.records[k][3], expected[k] / 1000.0f);
+  }
+  const std::string first = io::ReadTextFile(path.string());
+  ASSERT_TRUE(WriteMapErrorPly(path.string(), WithMap(10), 4));
+  EXPECT_EQ(io::ReadTextFile(path.string()), first);
+}
+
+TEST(WriteMapErrorPly, UnscoredMapWritesNothingAndRemovesAStaleFile) {
+  const fs::path path = TempDir("map_error_none") / "map_error.ply";
+  io::WriteFileAtomic(path.string(), "stale");
+  EXPECT_FALSE(WriteMapErrorPly(path.string(), Evaluation{}));
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_THROW(WriteMapErrorPly(path.string(), WithMap(3), 0), std::invalid_argument);
 }
 
 }  // namespace

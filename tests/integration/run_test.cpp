@@ -102,7 +102,9 @@ TEST_F(Run, WritesDatasetAndResultWithMetricsDeterministically) {
 
   const nlohmann::json j =
       nlohmann::json::parse(io::ReadTextFile((out / "result" / "metrics.json").string()));
-  EXPECT_EQ(j.size(), 6u);
+  EXPECT_EQ(j.size(), 7u);  // INTERFACE.md's six, then overlap
+  EXPECT_EQ(j["overlap"]["pairs"], kFrames - 1);
+  EXPECT_TRUE(fs::exists(out / "result" / "map_error.ply"));
   EXPECT_EQ(j["decisions"]["frames"], kFrames);
   EXPECT_EQ(j["decisions"]["dropped_pct"], 0.0);
   EXPECT_EQ(j["ate"]["pairs"], kFrames);
