@@ -61,18 +61,35 @@ void VoxelMap::Insert(const PointCloud& points_camera,
     throw std::invalid_argument("VoxelMap::Insert: " + std::to_string(colors.size()) +
                                 " colours for " + std::to_string(points_camera.size()) + " points");
   }
+  // consecutive points that fall into one voxel (neighbouring pixels of a depth image mostly
+  // do) are summed first and enter the hash table once
+  Voxel run;
+  Eigen::Vector3i run_key = Eigen::Vector3i::Zero();
+  const auto flush = [&] {
+    if (run.count == 0) return;
+    Voxel& voxel = voxels_[run_key];
+    voxel.sum_m += run.sum_m;
+    voxel.sum_rgb += run.sum_rgb;
+    voxel.count += run.count;
+    voxel.color_count += run.color_count;
+    run = Voxel{};
+  };
   for (std::size_t i = 0; i < points_camera.size(); ++i) {
     const Eigen::Vector3d p_map = T_map_camera * points_camera[i];
     Eigen::Vector3i key;
     if (!KeyOf(p_map, config_.voxel_size_m, &key)) continue;
-    Voxel& voxel = voxels_[key];
-    voxel.sum_m += p_map;
-    ++voxel.count;
+    if (key != run_key) {
+      flush();
+      run_key = key;
+    }
+    run.sum_m += p_map;
+    ++run.count;
     if (!colors.empty()) {
-      voxel.sum_rgb += colors[i].cast<double>();
-      ++voxel.color_count;
+      run.sum_rgb += colors[i].cast<double>();
+      ++run.color_count;
     }
   }
+  flush();
 }
 
 void VoxelMap::Revoxelize(double voxel_size_m) {
