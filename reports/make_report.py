@@ -11,7 +11,9 @@ report.md holds: what was run and what failed, findings computed from the number
 (means and standard deviations over seeds when there are several), one PNG of metric-versus-parameter
 plots for each swept numeric key, the per-frame registration time of each run (result/frames.csv)
 and top-view trajectories (dataset/groundtruth.txt, result/trajectory.txt aligned to it as ATE does,
-dataset/odometry.txt). Needs Python 3, numpy and matplotlib (Agg backend); nothing else.
+dataset/odometry.txt), and top-view pictures of a few runs' maps coloured by the distance of each
+point to the true surface (result/map_error.ply). Needs Python 3, numpy and matplotlib (Agg
+backend); nothing else.
 """
 
 import argparse
@@ -41,6 +43,7 @@ METRICS = [
     ("map_recall", "map recall", False),
     ("map_fscore", "map F-score", False),
     ("integrity", "integrity", False),
+    ("overlap_mean", "overlap, mean", False),
     ("decisions_accepted_pct", "accepted [%]", False),
     ("decisions_rejected_pct", "rejected [%]", True),
     ("decisions_forced_pct", "forced [%]", True),
@@ -56,6 +59,9 @@ PLOTTED = ["ate_rmse_m", "rpe_trans_rmse_m", "map_fscore", "integrity", "decisio
            "decisions_dropped_pct", "timing_frame_ms_mean", "timing_realtime_factor"]
 MAX_RUN_PLOTS = 8
 MAX_TABLE_ROWS = 200
+# map error pictures: at most this many runs, colours clipped at this distance
+MAX_MAP_ERROR_RUNS = 6
+MAP_ERROR_CLIP_CM = 10.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -142,6 +148,46 @@ def read_tum(path):
 def read_frames(path):
     with open(path) as f:
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "<i2",
+             "int16": "<i2", "ushort": "<u2", "uint16": "<u2", "int": "<i4", "int32": "<i4",
+             "uint": "<u4", "uint32": "<u4", "float": "<f4", "float32": "<f4", "double": "<f8",
+             "float64": "<f8"}
+
+
+def read_vertex_ply(path):
+    """The vertex element of a binary little-endian PLY without list properties (as
+    result/map_error.ply), as a numpy structured array; None when the file is not of that form."""
+    with open(path, "rb") as f:
+        data = f.read()
+    end = data.find(b"end_header\n")
+    if not data.startswith(b"ply\n") or end < 0:
+        return None
+    header = data[:end].decode("ascii", "replace").splitlines()
+    if "format binary_little_endian 1.0" not in header:
+        return None
+    count, fields, element = None, [], None
+    for line in header:
+        parts = line.split()
+        if parts[:1] == ["element"] and len(parts) == 3:
+            if element == "vertex":
+                break  # the vertex element must come first; later elements are ignored
+            element = parts[1]
+            if element != "vertex":
+                return None
+            count = int(parts[2])
+        elif parts[:1] == ["property"] and element == "vertex":
+            if len(parts) != 3 or parts[1] not in PLY_TYPES:
+                return None
+            fields.append((parts[2], PLY_TYPES[parts[1]]))
+    if count is None or not fields:
+        return None
+    dtype = np.dtype(fields)
+    body = end + len(b"end_header\n")
+    if len(data) - body < count * dtype.itemsize:
+        return None
+    return np.frombuffer(data, dtype=dtype, count=count, offset=body)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -636,6 +682,79 @@ def trajectory_plots(rep, ok):
     rep.figure(fig, "trajectories.png", "top-view trajectories")
 
 
+def map_error_runs(ok):
+    """A handful of runs for the map error pictures: per scenario and pipeline, the run at the
+    first and at the middle matrix point (run order), among runs with result/map_error.ply."""
+    groups = {}
+    for r in ok:
+        if run_file(r, "result/map_error.ply", "map_error.ply"):
+            groups.setdefault((r.get("scenario"), r.get("pipeline")), []).append(r)
+    chosen = []
+    for members in groups.values():
+        for r in (members[0], members[len(members) // 2]):
+            if not any(r is c for c in chosen):
+                chosen.append(r)
+    # first runs of every group before middle runs, when there are too many
+    firsts = [m[0] for m in groups.values()]
+    order = sorted(range(len(chosen)), key=lambda i: (not any(chosen[i] is f for f in firsts), i))
+    return [chosen[i] for i in order][:MAX_MAP_ERROR_RUNS], len(chosen)
+
+
+def map_error_plots(rep, ok):
+    runs, available = map_error_runs(ok)
+    if not runs:
+        rep.add("No result/map_error.ply in the runs: no map error pictures (runs made before "
+                "`rgbdlab evaluate` wrote it, or maps that were not scored).")
+        rep.add()
+        return
+    rep.add("Map points seen from above (world x-y, z up), coloured by their distance to the true "
+            "surface (`result/map_error.ply`, after the map alignment the map score uses), clipped "
+            "at %g cm; the worst points are drawn last, on top. The black line is the true camera "
+            "path. One run per scenario and pipeline at the first and the middle matrix point." %
+            MAP_ERROR_CLIP_CM)
+    rep.add()
+    body = []
+    for r in runs:
+        path = run_file(r, "result/map_error.ply", "map_error.ply")
+        cloud = read_vertex_ply(path)
+        if cloud is None or not {"x", "y", "distance"} <= set(cloud.dtype.names or ()):
+            body.append([r["run_id"], "unreadable", "", "", ""])
+            continue
+        d_cm = 100.0 * np.asarray(cloud["distance"], float)
+        finite = np.isfinite(d_cm)
+        x, y, d_cm = np.asarray(cloud["x"])[finite], np.asarray(cloud["y"])[finite], d_cm[finite]
+        order = np.argsort(d_cm, kind="stable")
+        fig, ax = plt.subplots(figsize=(7.0, 5.2))
+        # small markers, smaller the more points there are
+        size = float(np.clip(60000.0 / max(len(d_cm), 1), 0.4, 4.0))
+        sc = ax.scatter(x[order], y[order], c=np.clip(d_cm[order], 0, MAP_ERROR_CLIP_CM), s=size,
+                        marker="o", linewidths=0, cmap="viridis", vmin=0, vmax=MAP_ERROR_CLIP_CM,
+                        rasterized=True)
+        gt = run_file(r, "dataset/groundtruth.txt")
+        if gt:
+            _, p_gt, _ = read_tum(gt)
+            if len(p_gt):
+                ax.plot(p_gt[:, 0], p_gt[:, 1], "k-", lw=0.8)
+        bar = fig.colorbar(sc, ax=ax)
+        bar.set_label("distance to the true surface [cm] (clipped at %g)" % MAP_ERROR_CLIP_CM)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_title(r["run_id"], fontsize=8)
+        ax.grid(alpha=0.3)
+        name = "map_error_" + "".join(ch if ch.isalnum() or ch in "._-" else "_"
+                                      for ch in r["run_id"]) + ".png"
+        rep.figure(fig, name, "map error, top view: " + r["run_id"])
+        tau_cm = 100.0 * (number(r.get("map_tau_m")) or 0.05)
+        body.append([r["run_id"], len(d_cm), fmt(float(np.median(d_cm)) if len(d_cm) else None),
+                     fmt(float(np.percentile(d_cm, 95)) if len(d_cm) else None),
+                     fmt(100.0 * float(np.mean(d_cm <= tau_cm)) if len(d_cm) else None)])
+    rep.table(["run", "points drawn", "median [cm]", "p95 [cm]", "within tau [%]"], body)
+    if available > len(runs):
+        rep.add("(%d more runs not drawn)" % (available - len(runs)))
+        rep.add()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("input", help="sweep folder (results.sqlite) or run folder")
@@ -702,6 +821,9 @@ def main():
     rep.add("## Trajectories (top view)")
     rep.add()
     trajectory_plots(rep, ok)
+    rep.add("## Map error (top view)")
+    rep.add()
+    map_error_plots(rep, ok)
     rep.write()
     print("report: wrote %s" % os.path.join(args.output, "report.md"))
 

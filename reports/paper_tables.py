@@ -4,7 +4,8 @@
     python3 reports/paper_tables.py SWEEP_DIR [-o TABLES.md]
 
 prints (or writes) markdown tables that put a sweep's results beside the numbers typed in from
-the paper texts in /work/shared/papers/ (paper000 Table I and II, paper001 Tables 5.4, 5.5, 5.14).
+the paper texts in /work/shared/papers/ (paper000 Table I and II, paper001 Tables 5.2, 5.3, 5.4,
+5.5, 5.10, 5.13, 5.14).
 make_report.py may import it and call `sections(name, ok_rows)` (rows as make_report.load_sweep
 returns them: dicts of the runs table with "_dir" = the run folder); it returns a list of
 markdown lines, empty for a study it does not know. Only the standard library is used.
@@ -46,6 +47,19 @@ P001_DECISIONS = {
                  "rejected": [19.9, 48.3, 26.7, 46.2, 10.6, 24.9, 13.1, 25.0],
                  "forced": [5.8, 15.0, 8.0, 14.5, 3.3, 7.9, 3.3, 7.6]},
 }
+# Table 5.2 (straight motion, sigma = 6 m - delta) and Table 5.3 (turning by tau): the paper's
+# estimated overlap of consecutive clouds [%], T1..T8.
+P001_OVERLAP = {"straight": [98.3, 96.7, 98.3, 96.7, 99.2, 98.3, 99.2, 98.3],
+                "turn": [64.3, 64.3, 32.5, 32.5, 81.1, 81.1, 64.3, 64.3]}
+# Table 5.13: instantaneous linear speed v_Rovi, mean / std [mm/s] and share above v_Rovmax / 2
+# [%]; Table 5.10: instantaneous rotational speed v_Roti, mean / std [deg/s] and share above
+# 10 deg/s [%]; T1..T8.
+P001_LINEAR = {"mean": [69.7, 129.6, 74.2, 133.8, 69.8, 128.8, 74.5, 134.1],
+               "std": [39.3, 83.0, 36.6, 80.7, 39.1, 82.9, 36.5, 80.7],
+               "above": [63.6, 58.7, 69.0, 60.5, 63.6, 58.3, 69.0, 61.2]}
+P001_ANGULAR = {"mean": [1.3, 2.3, 2.1, 3.4, 1.3, 2.3, 2.0, 3.6],
+                "std": [2.5, 3.2, 4.4, 5.8, 2.6, 3.4, 4.2, 6.0],
+                "above": [2.9, 5.0, 4.9, 10.1, 2.7, 0.4, 4.9, 10.5]}
 # Table 5.14: registration time mean / std [s], T1..T8.
 P001_TIME = {
     "3dlm_icp": ([1.18, 0.76, 1.15, 0.78, 1.60, 1.16, 1.68, 1.26],
@@ -157,6 +171,23 @@ def pair_error(row):
     return angle_deg(g[0]), angle_deg(err[0]), math.sqrt(sum(v * v for v in err[1]))
 
 
+def dataset_speed(row):
+    """The "speed" object of the run's dataset/meta.json (instantaneous speeds of the body), or {}."""
+    path = os.path.join(row.get("_dir", ""), "dataset", "meta.json")
+    if not os.path.isfile(path):
+        return {}
+    try:
+        with open(path) as f:
+            speed = json.load(f).get("speed")
+    except (OSError, ValueError):
+        return {}
+    return speed if isinstance(speed, dict) else {}
+
+
+def scaled(values, factor):
+    return [None if v is None else v * factor for v in values]
+
+
 def matrix_value(row, key):
     for k in (key, "scenario." + key):
         if k in row and row[k] is not None:
@@ -237,8 +268,10 @@ def paper001_3dlm(rows):
            "Accepted / rejected / forced clouds [%] and mean ± std registration time per test "
            "T1..T8 (Table 5.1); paper values in brackets (Table 5.4 SAC-IA + ICP, Table 5.5 ICP "
            "only, Table 5.14 times). Times here are whole-frame times from a loaded 2-core "
-           "machine.", ""]
+           "machine. ATE RMSE and map accuracy (mean distance of the map points to the true "
+           "surface) have no paper counterpart.", ""]
     body = []
+    motion = []
     for pipe in ("3dlm_icp", "3dlm_sacia_icp"):
         for i, (t, (v, w, f)) in enumerate(P001_TESTS.items()):
             sel = [r for r in rows if stem(r.get("pipeline")) == pipe
@@ -258,11 +291,41 @@ def paper001_3dlm(rows):
             cells.append("%s (%s)" % (ms([x / 1000 for x in tmean if x is not None]), tm[i]))
             cells.append("%s (%s)" % (ms([x / 1000 for x in tstd if x is not None]), ts[i]))
             cells.append(ms([num(r.get("ate_rmse_m")) for r in sel]))
+            cells.append(ms([num(r.get("map_accuracy_mean_m")) for r in sel]))
             body.append(cells)
+
+            # overlap measured from truth, speeds from the dataset's meta.json
+            speeds = [dataset_speed(r) for r in sel]
+            overlap = scaled([num(r.get("overlap_mean")) for r in sel], 100.0)
+            cells = [pipe, t, len(sel),
+                     "%s (%s / %s)" % (ms(overlap), P001_OVERLAP["straight"][i],
+                                       P001_OVERLAP["turn"][i]),
+                     ms(scaled([num(r.get("overlap_min")) for r in sel], 100.0))]
+            for key, factor, paper in (("linear_mean_mps", 1000.0, P001_LINEAR["mean"]),
+                                       ("linear_std_mps", 1000.0, P001_LINEAR["std"]),
+                                       ("linear_above_half_max_pct", 1.0, P001_LINEAR["above"]),
+                                       ("angular_mean_dps", 1.0, P001_ANGULAR["mean"]),
+                                       ("angular_std_dps", 1.0, P001_ANGULAR["std"]),
+                                       ("angular_above_10dps_pct", 1.0, P001_ANGULAR["above"])):
+                values = scaled([num(sp.get(key)) for sp in speeds], factor)
+                cells.append("%s (%s)" % (ms(values), paper[i]))
+            motion.append(cells)
     if not body:
         return []
     out += table(["pipeline", "test", "n", "accepted [%]", "rejected [%]", "forced [%]",
-                  "time mean [s]", "time std [s]", "ATE RMSE [m]"], body)
+                  "time mean [s]", "time std [s]", "ATE RMSE [m]", "map accuracy [m]"], body)
+    out += ["### Overlap and speeds: Tables 5.2, 5.3, 5.10 and 5.13", "",
+            "Overlap: the mean share of a processed cloud's truth-depth pixels that the previous "
+            "processed cloud also saw (metrics.json `overlap`, measured at the true poses); the "
+            "paper estimated it on paper for straight motion (Table 5.2) and for turning at "
+            "v_Rotmax (Table 5.3), both in brackets as (straight / turn). Speeds: the "
+            "instantaneous linear (Table 5.13, share above v_Rovmax / 2) and rotational "
+            "(Table 5.10, share above 10 deg/s) speeds of the robot, from the dataset's "
+            "meta.json; paper values in brackets.", ""]
+    out += table(["pipeline", "test", "n", "overlap mean [%] (paper: straight / turn)",
+                  "overlap min [%]", "v_lin mean [mm/s]", "v_lin std [mm/s]",
+                  "v_lin > v_max/2 [%]", "v_rot mean [deg/s]", "v_rot std [deg/s]",
+                  "v_rot > 10 deg/s [%]"], motion)
     return out
 
 
