@@ -172,7 +172,7 @@ def pair_error(row):
 
 
 def dataset_speed(row):
-    """The "speed" object of the run's dataset/meta.json (instantaneous speeds of the body), or {}."""
+    """The "speed" object of the run's dataset/meta.json (instantaneous body speeds), or {}."""
     path = os.path.join(row.get("_dir", ""), "dataset", "meta.json")
     if not os.path.isfile(path):
         return {}
