@@ -6,6 +6,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -148,6 +151,27 @@ std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
   return mean_dist;
 }
 
+// pcl::StatisticalOutlierRemoval on float copies of the points; the kept points are returned
+PointCloud RemoveStatisticalOutliersPcl(const PointCloud& cloud,
+                                        const StatisticalOutlierConfig& config) {
+  auto input = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  input->reserve(cloud.size());
+  for (const Eigen::Vector3d& p : cloud) {
+    const Eigen::Vector3f f = p.cast<float>();
+    input->push_back(pcl::PointXYZ(f.x(), f.y(), f.z()));
+  }
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+  sor.setInputCloud(input);
+  sor.setMeanK(config.mean_k);
+  sor.setStddevMulThresh(config.stddev_mul);
+  pcl::Indices kept;
+  sor.filter(kept);
+  PointCloud out;
+  out.reserve(kept.size());
+  for (const auto i : kept) out.push_back(cloud[static_cast<size_t>(i)]);
+  return out;
+}
+
 }  // namespace
 
 std::optional<std::string> StatisticalOutlierConfig::Validate() const {
@@ -170,6 +194,7 @@ PointCloud RemoveStatisticalOutliers(const PointCloud& cloud,
   }
   const PointCloud& finite = all_finite ? cloud : finite_copy;
   if (finite.size() < 2) return finite;
+  if (config.use_pcl) return RemoveStatisticalOutliersPcl(finite, config);
 
   // mean distance of each point to its k nearest neighbours, the point itself excluded
   const std::vector<double> mean_dist = MeanNeighbourDistances(finite, config.mean_k);

@@ -199,6 +199,7 @@ TEST(StatisticalOutlierConfig, RejectsInvalid) {
 
 TEST(StatisticalOutlierConfig, YamlRoundTrip) {
   EXPECT_TRUE(YamlRoundTrips(StatisticalOutlierConfig{.mean_k = 12, .stddev_mul = 2.5}));
+  EXPECT_TRUE(YamlRoundTrips(StatisticalOutlierConfig{.use_pcl = true}));
 }
 
 TEST(RemoveStatisticalOutliers, MatchesPclStatisticalOutlierRemoval) {
@@ -284,6 +285,8 @@ TEST(RemoveStatisticalOutliers, KeepsTheSameSetAsPclOnARealisticScan) {
     ASSERT_EQ(ours[i].cast<float>(), theirs[i].getVector3fMap()) << "point " << i;
   }
   EXPECT_LT(ours.size(), cloud.size() - cloud.size() / 200);  // the scattered points are gone
+  // use_pcl runs that filter
+  EXPECT_EQ(RemoveStatisticalOutliers(cloud, {.use_pcl = true}), ours);
 }
 
 TEST(RemoveStatisticalOutliers, EqualsTheKdTreeReference) {

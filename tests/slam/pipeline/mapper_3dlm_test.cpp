@@ -272,13 +272,14 @@ TEST(Mapper3dlm, SkipsAFrameWithoutPoints) {
 }
 
 TEST(Mapper3dlmConfig, DefaultsAreValidAndInvalidOnesAreNamed) {
-  EXPECT_EQ(Mapper3dlmConfig{}.Validate(), std::nullopt);
+  const Mapper3dlmConfig defaults;
+  EXPECT_EQ(defaults.Validate(), std::nullopt);
   Mapper3dlmConfig config;
   config.registration = "gicp";
   ASSERT_TRUE(config.Validate().has_value());
   EXPECT_THAT(*config.Validate(), HasSubstr("Mapper3dlmConfig::registration"));
   EXPECT_THROW(Mapper3dlm{config}, std::invalid_argument);
-  EXPECT_EQ(Mapper3dlmConfig{}.sac_ia_backend, "fast");
+  EXPECT_EQ(defaults.sac_ia_backend, "fast");
   Mapper3dlmConfig backend;
   backend.sac_ia_backend = "flann";
   ASSERT_TRUE(backend.Validate().has_value());
