@@ -14,6 +14,7 @@ rgbdlab_add_library(slam_filters
     filters/voxel_grid.cpp
     filters/outlier_removal.cpp
     filters/mls.cpp
+    filters/fpfh.cpp
     filters/random_sampling.cpp
     filters/bionic_filter.cpp
   DEPS rgbdlab::core
@@ -32,6 +33,7 @@ rgbdlab_add_library(slam_registration
 
 # GCC 12 reports -Warray-bounds false positives inside PCL's inlined Eigen code
 set_source_files_properties(registration/icp_pcl.cpp registration/sac_ia.cpp filters/mls.cpp
+  filters/fpfh.cpp
   PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 
 # mapping (voxel map, 3DLM mapper), odometry (RGB-D ICP) and the pipeline that composes them
@@ -43,6 +45,7 @@ rgbdlab_add_library(slam_mapping
     mapping/colorize.cpp
     mapping/filter_chain.cpp
     mapping/icp_stage.cpp
+    mapping/sac_ia_stage.cpp
     mapping/mapper_3dlm.cpp
   DEPS rgbdlab::core rgbdlab::slam_preprocess rgbdlab::slam_filters rgbdlab::slam_registration)
 

@@ -10,14 +10,13 @@
 
 #include "core/nvp.hpp"
 #include "core/types.hpp"
-#include "slam/filters/fpfh.hpp"
 #include "slam/mapping/decision_rule.hpp"
 #include "slam/mapping/filter_chain.hpp"
 #include "slam/mapping/frame_stats.hpp"
 #include "slam/mapping/icp_stage.hpp"
+#include "slam/mapping/sac_ia_stage.hpp"
 #include "slam/mapping/voxel_map.hpp"
 #include "slam/preprocess/depth_to_cloud.hpp"
-#include "slam/registration/sac_ia.hpp"
 
 namespace rgbdlab::slam {
 
@@ -56,24 +55,6 @@ struct Mapper3dlmConfig {
     a->Visit(RGBDLAB_NVP(map));
   }
 };
-
-/// The feature parameters of a SacIaConfig.
-FpfhCloudConfig FpfhConfigOf(const SacIaConfig& config);
-
-/// rgbdlab's SAC-IA + ICP: pcl::SampleConsensusInitialAlignment's algorithm (samples at least
-/// min_sample_distance_m apart, each matched to one of its correspondence_randomness nearest
-/// target features, a rigid fit, kept when its truncated error sum
-/// sum min(d^2, max_correspondence_m^2) / max_correspondence_m^2 is the lowest so far) with
-/// rgbdlab's seeded Rng instead of std::rand, an exact k-d tree instead of FLANN, and a sum
-/// that stops once it exceeds the best one (the same decision). The refinement is AlignIcp()
-/// with `refine` from the SAC-IA pose. Deterministic; safe to run concurrently.
-/// @param target_features ComputeFpfhCloud(target, FpfhConfigOf(config)), to be reused.
-/// @throws std::exception if a config is invalid.
-SacIaResult AlignSacIaIcpFast(const PointCloud& source,
-                              const PointCloud& target,
-                              const FpfhCloud& target_features,
-                              const SacIaConfig& config,
-                              const IcpStageConfig& refine);
 
 /// 3DLM's offline map reconstruction, one cloud at a time (3DLM Figure 4.3).
 ///

@@ -105,8 +105,12 @@ TEST(DepthToOrganizedCloud, NormalsOfTheBoxRoomAreItsWallNormals) {
       // 1e-7 relative); the floor is seen at a grazing angle, so its windows reach far in depth
       const bool back = std::abs(p.z() - 3.5) < 1e-4 && p.y() < 0.6 && std::abs(p.x()) < 1.0;
       const bool floor = std::abs(p.y() - 0.8) < 1e-4 && p.z() < 2.0 && std::abs(p.x()) < 1.0;
-      if (back) EXPECT_NEAR(n.z(), -1.0, 1e-4);
-      if (floor) EXPECT_NEAR(n.y(), -1.0, 1e-4);
+      if (back) {
+        EXPECT_NEAR(n.z(), -1.0, 1e-4);
+      }
+      if (floor) {
+        EXPECT_NEAR(n.y(), -1.0, 1e-4);
+      }
       if (back || floor) {
         ++checked;
         // a flat wall's surface point is the point itself
