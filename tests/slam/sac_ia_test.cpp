@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "slam/mapping/sac_ia_stage.hpp"
 #include "slam/registration/icp.hpp"
 #include "tests/slam/config_testing.hpp"
 #include "tests/slam/synthetic_clouds.hpp"
@@ -68,7 +69,8 @@ Pair MakePair() {
           truth};
 }
 
-// Table B.3's 1000 iterations take over a minute here; 200 find the basin on this scene
+// PCL's SAC-IA at Table B.3's 1000 iterations takes over a minute here; 200 find the basin on
+// this scene (rgbdlab's SAC-IA runs the 1000 below)
 SacIaConfig TestConfig() {
   SacIaConfig config;
   config.max_iterations = 200;
@@ -90,6 +92,24 @@ TEST(AlignSacIaIcp, RecoversThirtyDegreesWhereIcpAloneFails) {
   EXPECT_TRUE(PoseNear(r.icp.T_target_source, pair.T_target_source, 0.005, 0.2));
   EXPECT_TRUE(r.icp.converged);
   EXPECT_LT(r.icp.fitness, 1e-4);
+}
+
+// Table B.3's 1000 iterations, on rgbdlab's SAC-IA (the 3DLM mapper's default)
+TEST(AlignSacIaIcpFast, RecoversThirtyDegreesWithTableB3Iterations) {
+  const Pair pair = MakePair();
+  SacIaConfig config;
+  ASSERT_EQ(config.max_iterations, 1000);
+  config.icp.transformation_epsilon = 1e-8;
+  IcpStageConfig refine;
+  refine.backend = "fast";
+  refine.metric = "point_to_point";
+  const FpfhCloud target_features = ComputeFpfhCloud(pair.target, FpfhConfigOf(config));
+  const SacIaResult r =
+      AlignSacIaIcpFast(pair.source, pair.target, target_features, config, refine);
+  EXPECT_GT(r.source_features, 1000);
+  EXPECT_TRUE(PoseNear(r.T_target_source_initial, pair.T_target_source, 0.3, 10.0));
+  EXPECT_TRUE(PoseNear(r.icp.T_target_source, pair.T_target_source, 0.005, 0.2));
+  EXPECT_TRUE(r.icp.converged);
 }
 
 TEST(AlignSacIaIcp, IsRepeatableWithTheSameSeed) {
