@@ -15,6 +15,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "slam/filters/finite_points.hpp"
 #include "slam/filters/voxel_grid.hpp"
 #include "slam/search/cell_grid.hpp"
 
@@ -262,16 +263,8 @@ PointCloud SmoothMls(const PointCloud& cloud,
                      std::vector<Eigen::Vector3d>* normals) {
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
   if (normals != nullptr) normals->clear();
-  // the finite points (a copy only when some are not)
-  const bool all_finite = std::all_of(
-      cloud.begin(), cloud.end(), [](const Eigen::Vector3d& p) { return p.allFinite(); });
   PointCloud finite_copy;
-  if (!all_finite) {
-    for (const Eigen::Vector3d& p : cloud) {
-      if (p.allFinite()) finite_copy.push_back(p);
-    }
-  }
-  const PointCloud& finite = all_finite ? cloud : finite_copy;
+  const PointCloud& finite = FinitePoints(cloud, &finite_copy);
   if (finite.empty()) return {};
   if (config.backend == "pcl") return SmoothMlsPcl(finite, config, normals);
   return SmoothMlsFast(finite, config, normals);

@@ -12,6 +12,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "slam/filters/finite_points.hpp"
 #include "slam/search/cell_grid.hpp"
 
 namespace rgbdlab::slam {
@@ -183,16 +184,8 @@ std::optional<std::string> StatisticalOutlierConfig::Validate() const {
 PointCloud RemoveStatisticalOutliers(const PointCloud& cloud,
                                      const StatisticalOutlierConfig& config) {
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
-  // the finite points (a copy only when some are not)
-  const bool all_finite = std::all_of(
-      cloud.begin(), cloud.end(), [](const Eigen::Vector3d& p) { return p.allFinite(); });
   PointCloud finite_copy;
-  if (!all_finite) {
-    for (const Eigen::Vector3d& p : cloud) {
-      if (p.allFinite()) finite_copy.push_back(p);
-    }
-  }
-  const PointCloud& finite = all_finite ? cloud : finite_copy;
+  const PointCloud& finite = FinitePoints(cloud, &finite_copy);
   if (finite.size() < 2) return finite;
   if (config.use_pcl) return RemoveStatisticalOutliersPcl(finite, config);
 
