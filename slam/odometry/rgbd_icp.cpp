@@ -31,6 +31,7 @@ std::optional<std::string> RgbdIcpConfig::Validate() const {
   }
   if (!(keyframe_translation_m >= 0.0)) return "RgbdIcpConfig::keyframe_translation_m must be >= 0";
   if (!(keyframe_rotation_deg >= 0.0)) return "RgbdIcpConfig::keyframe_rotation_deg must be >= 0";
+  if (map_pixel_stride < 1) return "RgbdIcpConfig::map_pixel_stride must be >= 1";
   if (auto e = map.Validate()) return "RgbdIcpConfig::map: " + *e;
   return std::nullopt;
 }
@@ -77,7 +78,16 @@ void RgbdIcpOdometry::MaybeAddKeyframe(const SensorFrame& frame,
       return;
     }
   }
-  map_.Insert(points, ColorsFromImage(points, frame), T_map_camera);
+  // every map_pixel_stride-th pixel: the 2 cm voxels still get several points each
+  PointCloud map_points;
+  if (config_.map_pixel_stride == 1) {
+    map_points = points;
+  } else {
+    DepthToCloudConfig sparse = config_.depth_to_cloud;
+    sparse.pixel_stride = config_.depth_to_cloud.pixel_stride * config_.map_pixel_stride;
+    map_points = DepthToCloud(frame, sparse);
+  }
+  map_.Insert(map_points, ColorsFromImage(map_points, frame), T_map_camera);
   T_map_keyframe_ = T_map_camera;
 }
 

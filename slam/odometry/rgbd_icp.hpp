@@ -54,6 +54,9 @@ struct RgbdIcpConfig {
   /// ... or turned this far [deg] (ours). @pre >= 0.
   double keyframe_rotation_deg = 5.0;
   VoxelMapConfig map;  ///< Voxel map of the keyframes (paper 000 II.A step 5), 2 cm.
+  /// A keyframe enters the map with every n-th pixel in u and v (ours: 2, which keeps 3 or more
+  /// points per 2 cm voxel side out to 3.5 m at a quarter of the cost). @pre >= 1.
+  int map_pixel_stride = 2;
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -73,6 +76,7 @@ struct RgbdIcpConfig {
     a->Visit(RGBDLAB_NVP(keyframe_translation_m));
     a->Visit(RGBDLAB_NVP(keyframe_rotation_deg));
     a->Visit(RGBDLAB_NVP(map));
+    a->Visit(RGBDLAB_NVP(map_pixel_stride));
   }
 
   /// The default ICP stage: the fast backend, point-to-plane with projective association (the
