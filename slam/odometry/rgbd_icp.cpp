@@ -25,6 +25,10 @@ std::optional<std::string> RgbdIcpConfig::Validate() const {
   if (icp.association == "projective" && icp.backend != "fast") {
     return "RgbdIcpConfig::icp: projective association needs backend \"fast\"";
   }
+  if (icp.association == "projective" && depth_to_cloud.pixel_stride != 1) {
+    return "RgbdIcpConfig::depth_to_cloud: projective association needs pixel_stride 1 (the "
+           "target is the whole organised frame)";
+  }
   if (auto e = target_normals.Validate()) return "RgbdIcpConfig::target_normals: " + *e;
   if (!(feature_weight >= 0.0 && feature_weight < 1.0)) {
     return "RgbdIcpConfig::feature_weight must be in [0, 1)";
