@@ -83,7 +83,9 @@ TEST(Dataset, WriteThenReadGivesTheSameSensorFrames) {
 }
 
 TEST(Dataset, AFailedRunLeavesTheOldDatasetUntouched) {
-  const fs::path dir = TempDir("untouched");
+  // a folder of its own: the other tests write their .partial folders beside theirs in parallel
+  const fs::path dir = TempDir("untouched") / "dataset";
+  fs::create_directories(dir.parent_path());
   {
     DatasetWriter writer(dir.string(), SmallCalibration());
     writer.Write(MakeFrame(0));
