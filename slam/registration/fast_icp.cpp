@@ -136,6 +136,7 @@ IcpTarget::IcpTarget(const PointCloud& points, const FastIcpConfig& config) {
     if (p.allFinite()) points_.push_back(p);
   }
   tree_ = std::make_shared<const KdTree>(points_);
+  near_ = std::make_shared<const CellHash>(points_, kShortSearchM);
   if (config.metric == "point_to_plane") {
     normals_ = EstimateNormals(points_, *tree_, config.normal_neighbors);
   }
@@ -177,6 +178,11 @@ IcpTarget::IcpTarget(const OrganizedCloud& cloud,
     }
   }
   IndexPixels(pixels, K);
+}
+
+int IcpTarget::Nearest(const Eigen::Vector3d& p, double max_dist_sq, double* dist_sq) const {
+  return max_dist_sq <= kShortSearchM * kShortSearchM ? near_->Nearest(p, max_dist_sq, dist_sq)
+                                                      : tree_->Nearest(p, max_dist_sq, dist_sq);
 }
 
 void IcpTarget::IndexPixels(const std::vector<Eigen::Vector2i>& pixels, const CameraIntrinsics& K) {
@@ -228,6 +234,84 @@ int ProjectiveNearest(const IcpTarget& target,
 
 }  // namespace
 
+namespace {
+
+// mean squared distance of the moved source points to the target points that `nearest(i, p,
+// max_d2, &d2)` finds for source point i moved to p within max_distance_m (0: no limit); -1 when
+// it finds none
+template <typename Nearest>
+double MeanNearestDistanceSq(const PointCloud& source,
+                             const Pose& T_target_source,
+                             double max_distance_m,
+                             const Nearest& nearest) {
+  const double max_d2 =
+      max_distance_m > 0.0 ? max_distance_m * max_distance_m : std::numeric_limits<double>::max();
+  const std::vector<Accumulator> partial =
+      ForEachChunk(source.size(), [&](size_t i, Accumulator* acc) {
+        double d2 = 0.0;
+        if (nearest(i, T_target_source * source[i], max_d2, &d2) < 0) return;
+        acc->sum_d2 += d2;
+        ++acc->count;
+      });
+  double sum = 0.0;
+  int count = 0;
+  for (const Accumulator& a : partial) {
+    sum += a.sum_d2;
+    count += a.count;
+  }
+  return count > 0 ? sum / count : -1.0;
+}
+
+}  // namespace
+
+double ComputeFitness(const PointCloud& source,
+                      const KdTree& target_tree,
+                      const Pose& T_target_source,
+                      double max_distance_m) {
+  return MeanNearestDistanceSq(source,
+                               T_target_source,
+                               max_distance_m,
+                               [&](size_t, const Eigen::Vector3d& p, double max_d2, double* d2) {
+                                 return target_tree.Nearest(p, max_d2, d2);
+                               });
+}
+
+namespace {
+
+// ComputeFitness() where hints[i] is a target point near source point i (or -1): its distance
+// bounds the search, which gives the same nearest point sooner
+double ComputeFitnessWithHints(const PointCloud& source,
+                               const IcpTarget& target,
+                               const Pose& T_target_source,
+                               double max_distance_m,
+                               const std::vector<int>& hints) {
+  return MeanNearestDistanceSq(
+      source,
+      T_target_source,
+      max_distance_m,
+      [&](size_t i, const Eigen::Vector3d& p, double max_d2, double* d2) {
+        const double bound_d2 =
+            hints[i] >= 0 ? std::min(max_d2, (p - target.points()[hints[i]]).squaredNorm())
+                          : max_d2;
+        return target.Nearest(p, bound_d2, d2);
+      });
+}
+
+}  // namespace
+
+double ProjectiveFitness(const PointCloud& source,
+                         const IcpTarget& target,
+                         const Pose& T_target_source,
+                         int window_px,
+                         double max_distance_m) {
+  return MeanNearestDistanceSq(source,
+                               T_target_source,
+                               max_distance_m,
+                               [&](size_t, const Eigen::Vector3d& p, double max_d2, double* d2) {
+                                 return ProjectiveNearest(target, p, window_px, max_d2, d2);
+                               });
+}
+
 IcpResult AlignIcpFast(const PointCloud& source,
                        const IcpTarget& target,
                        const Pose& guess,
@@ -272,8 +356,16 @@ IcpResult AlignIcpFast(const PointCloud& source,
   ConvergenceCriteria criteria(config.icp);
   Pose T = guess;
   result.iterations = 0;
-  // last iteration's match per source point: its distance bounds the next search (exact, faster)
+  // What the last iteration learnt about each source point, which makes the k-d tree searches
+  // cheaper and gives the same matches: its match, whose distance bounds the next search; and
+  // for a point without one, how far it may move from where it was searched before a target
+  // point could come within the gate (its nearest one then lay at the gate plus that
+  // clearance), so that it is not searched again until it has (triangle inequality).
   std::vector<int> previous(source.size(), -1);
+  std::vector<double> clearance(projective ? 0 : source.size(), 0.0);
+  std::vector<Eigen::Vector3d> searched_at(projective ? 0 : source.size());
+  const double gate = config.icp.max_correspondence_m;
+  const double wide_d2 = 4.0 * max_d2;  // an unmatched point looks for its nearest this far
 
   while (true) {
     // correspondences: nearest target point within the gate, in parallel
@@ -283,13 +375,20 @@ IcpResult AlignIcpFast(const PointCloud& source,
         ForEachChunk(source.size(), [&](size_t i, Accumulator* acc) {
           const Eigen::Vector3d p = R * source[i] + t;
           double d2 = 0.0;
-          double bound_d2 = max_d2;
-          if (const int jp = previous[i]; jp >= 0) {
-            bound_d2 = std::min(bound_d2, (p - target_points[jp]).squaredNorm());
+          int j = -1;
+          if (projective) {
+            j = ProjectiveNearest(target, p, config.projective_window_px, max_d2, &d2);
+          } else if (const int jp = previous[i]; jp >= 0) {
+            j = target.Nearest(p, std::min(max_d2, (p - target_points[jp]).squaredNorm()), &d2);
+          } else if (clearance[i] <= 0.0 || (p - searched_at[i]).norm() >= clearance[i]) {
+            j = target.Nearest(p, wide_d2, &d2);
+            if (j < 0 || d2 > max_d2) {
+              // the margin keeps a point at the gate's rounding from being skipped
+              clearance[i] = (j < 0 ? 2.0 * gate : std::sqrt(d2)) - gate * (1.0 + 1e-9) - 1e-12;
+              searched_at[i] = p;
+              j = -1;
+            }
           }
-          const int j = projective
-                            ? ProjectiveNearest(target, p, config.projective_window_px, max_d2, &d2)
-                            : target.tree().Nearest(p, bound_d2, &d2);
           previous[i] = j;
           if (j < 0) return;
           acc->sum_d2 += d2;
@@ -371,7 +470,7 @@ IcpResult AlignIcpFast(const PointCloud& source,
       projective
           ? ProjectiveFitness(
                 source, target, T, config.projective_window_px, config.icp.fitness_max_distance_m)
-          : ComputeFitness(source, target.tree(), T, config.icp.fitness_max_distance_m);
+          : ComputeFitnessWithHints(source, target, T, config.icp.fitness_max_distance_m, previous);
   return result;
 }
 
@@ -380,60 +479,6 @@ IcpResult AlignIcpFast(const PointCloud& source,
                        const Pose& guess,
                        const FastIcpConfig& config) {
   return AlignIcpFast(source, IcpTarget(target, config), guess, config);
-}
-
-namespace {
-
-// mean squared distance of the moved source points to the target points that `nearest(p,
-// max_d2, &d2)` finds within max_distance_m (0: no limit); -1 when it finds none
-template <typename Nearest>
-double MeanNearestDistanceSq(const PointCloud& source,
-                             const Pose& T_target_source,
-                             double max_distance_m,
-                             const Nearest& nearest) {
-  const double max_d2 =
-      max_distance_m > 0.0 ? max_distance_m * max_distance_m : std::numeric_limits<double>::max();
-  const std::vector<Accumulator> partial =
-      ForEachChunk(source.size(), [&](size_t i, Accumulator* acc) {
-        double d2 = 0.0;
-        if (nearest(T_target_source * source[i], max_d2, &d2) < 0) return;
-        acc->sum_d2 += d2;
-        ++acc->count;
-      });
-  double sum = 0.0;
-  int count = 0;
-  for (const Accumulator& a : partial) {
-    sum += a.sum_d2;
-    count += a.count;
-  }
-  return count > 0 ? sum / count : -1.0;
-}
-
-}  // namespace
-
-double ComputeFitness(const PointCloud& source,
-                      const KdTree& target_tree,
-                      const Pose& T_target_source,
-                      double max_distance_m) {
-  return MeanNearestDistanceSq(source,
-                               T_target_source,
-                               max_distance_m,
-                               [&](const Eigen::Vector3d& p, double max_d2, double* d2) {
-                                 return target_tree.Nearest(p, max_d2, d2);
-                               });
-}
-
-double ProjectiveFitness(const PointCloud& source,
-                         const IcpTarget& target,
-                         const Pose& T_target_source,
-                         int window_px,
-                         double max_distance_m) {
-  return MeanNearestDistanceSq(source,
-                               T_target_source,
-                               max_distance_m,
-                               [&](const Eigen::Vector3d& p, double max_d2, double* d2) {
-                                 return ProjectiveNearest(target, p, window_px, max_d2, d2);
-                               });
 }
 
 }  // namespace rgbdlab::slam

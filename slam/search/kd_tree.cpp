@@ -87,33 +87,46 @@ int KdTree::Nearest(const Eigen::Vector3d& q, double max_dist_sq, double* dist_s
   // best_d2 starts just above the bound so that a point at exactly the bound is accepted
   double best_d2 = std::nextafter(max_dist_sq, std::numeric_limits<double>::infinity());
   int best = -1;
-  // explicit stack of (node, lower bound of its squared distance), near side popped first
-  std::pair<int, double> stack[128];
+  // descend to the near side at once; the far sides wait on a stack with the lower bound of their
+  // squared distance (uninitialised: zeroing it cost as much as a query's descent). The depth of
+  // a median-split tree is below 32, and each level pushes at most one far side.
+  int far_id[64];
+  double far_bound[64];
   int top = 0;
-  stack[top++] = {0, 0.0};
-  while (top > 0) {
-    const auto [id, bound_d2] = stack[--top];
-    if (bound_d2 >= best_d2) continue;
+  int id = 0;
+  double bound_d2 = 0.0;
+  while (true) {
     const Node& n = nodes_[id];
-    if (n.left < 0) {
-      for (int i = n.begin; i < n.end; ++i) {
-        const double d2 = (points_[i] - q).squaredNorm();
-        if (d2 < best_d2) {
-          best_d2 = d2;
-          best = i;
-        }
+    if (n.left >= 0) {
+      const double diff = q[n.dim] - n.split;
+      const double diff2 = diff * diff;
+      if (diff2 < best_d2) {
+        RGBDLAB_CHECK(top < 64, "KdTree: stack overflow");
+        far_id[top] = diff < 0 ? n.right : n.left;
+        far_bound[top++] = std::max(bound_d2, diff2);
       }
+      id = diff < 0 ? n.left : n.right;
       continue;
     }
-    const double diff = q[n.dim] - n.split;
-    const double diff2 = diff * diff;
-    if (diff2 < best_d2) stack[top++] = {diff < 0 ? n.right : n.left, std::max(bound_d2, diff2)};
-    stack[top++] = {diff < 0 ? n.left : n.right, bound_d2};
-    RGBDLAB_CHECK(top < 126, "KdTree: stack overflow");
+    for (int i = n.begin; i < n.end; ++i) {
+      const double d2 = (points_[i] - q).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = i;
+      }
+    }
+    // the nearest waiting far side that could still hold a closer point
+    do {
+      if (top == 0) {
+        if (best < 0) return -1;
+        if (dist_sq != nullptr) *dist_sq = best_d2;
+        return indices_[best];
+      }
+      --top;
+      id = far_id[top];
+      bound_d2 = far_bound[top];
+    } while (bound_d2 >= best_d2);
   }
-  if (best < 0) return -1;
-  if (dist_sq != nullptr) *dist_sq = best_d2;
-  return indices_[best];
 }
 
 void KdTree::Knn(const Eigen::Vector3d& q,

@@ -361,6 +361,60 @@ TEST(AlignIcpFast, PointToPlaneTakesNoHugeStepOnASinglePlane) {
   EXPECT_LT(r.T_target_source.translation().head<2>().norm(), 0.01);
 }
 
+// AlignIcpFast skips the k-d tree search for points that cannot have come within the gate and
+// bounds the others by their last match: each iteration must still use exactly the brute-force
+// nearest target point within the gate of every source point
+TEST(AlignIcpFast, PointToPointUsesTheExactNearestNeighbourOfEveryPoint) {
+  const Pose offset = KnownOffset(1);
+  const PointCloud target = testing::RoomCornerCloud(1, 0.04);
+  PointCloud source_in_target = testing::RoomCornerCloud(2, 0.04);
+  // points that are never matched (free space), and points just inside the gate off the walls,
+  // which the offset moves beyond it on one side and ICP brings back
+  for (int a = 0; a < 20; ++a) {
+    for (int b = 0; b < 20; ++b) source_in_target.emplace_back(1.3 + 0.02 * a, 1.3 + 0.02 * b, 1.5);
+  }
+  for (const double off : {0.10, 0.12, 0.14}) {
+    for (int a = 0; a < 10; ++a) {
+      for (int b = 0; b < 10; ++b) {
+        source_in_target.emplace_back(off, 0.3 + 0.05 * a, 0.8 + 0.08 * b);
+        source_in_target.emplace_back(0.3 + 0.05 * a, off, 0.8 + 0.08 * b);
+      }
+    }
+  }
+  const PointCloud source = testing::Transformed(source_in_target, offset.inverse());
+  const double gate = 0.15;
+  Pose T_before = Pose::Identity();
+  for (int k = 1; k <= 6; ++k) {
+    const FastIcpConfig config{.icp = {.max_correspondence_m = gate, .max_iterations = k},
+                               .metric = "point_to_point"};
+    const IcpResult r = AlignIcpFast(source, target, Pose::Identity(), config);
+    ASSERT_EQ(r.iterations, k);
+    // iteration k searched from T_before, the result of k - 1 iterations
+    RigidMoments moments;
+    int matched = 0;
+    for (const Eigen::Vector3d& s : source) {
+      const Eigen::Vector3d p = T_before * s;
+      int best = -1;
+      double best_d2 = gate * gate;
+      for (size_t j = 0; j < target.size(); ++j) {
+        const double d2 = (target[j] - p).squaredNorm();
+        if (d2 <= best_d2 && (best < 0 || d2 < best_d2)) {
+          best = static_cast<int>(j);
+          best_d2 = d2;
+        }
+      }
+      if (best < 0) continue;
+      moments.Add(p, target[static_cast<size_t>(best)]);
+      ++matched;
+    }
+    EXPECT_EQ(r.num_correspondences, matched) << "iteration " << k;
+    EXPECT_LT(matched, static_cast<int>(source.size()) - 400) << "the free-space points match";
+    const Pose expected = FitRigid(moments) * T_before;
+    EXPECT_TRUE(r.T_target_source.isApprox(expected, 1e-9)) << "iteration " << k;
+    T_before = r.T_target_source;
+  }
+}
+
 TEST(AlignIcpFast, StopsAtMaxIterationsLikePcl) {
   const Pair pair = MakePair(KnownOffset(0));
   const IcpConfig icp{.max_iterations = 3};
