@@ -6,6 +6,7 @@ find_package(yaml-cpp REQUIRED)                                               # 
 find_package(nlohmann_json 3 REQUIRED)                                        # nlohmann_json::nlohmann_json
 find_package(embree 3 REQUIRED)                                               # embree
 find_package(TBB REQUIRED)                                                    # TBB::tbb
+find_package(PNG REQUIRED)                                                    # PNG::PNG
 find_package(SQLite3 REQUIRED)                                                # SQLite::SQLite3
 if(RGBDLAB_BUILD_TESTS)
   find_package(GTest REQUIRED)                                                # GTest::gtest_main

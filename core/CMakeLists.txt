@@ -7,4 +7,5 @@ rgbdlab_add_library(core
     io/ply_io.cpp
     io/image_io.cpp
     io/dataset.cpp
-  DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_imgproc Threads::Threads)
+  DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_imgproc Threads::Threads
+  PRIVATE_DEPS PNG::PNG)
