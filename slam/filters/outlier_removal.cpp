@@ -60,24 +60,24 @@ struct Candidates {
       }
     }
   }
-  // squared distances to q that are <= bound_d2, appended to *d2
-  void Within(const Eigen::Vector3d& q,
-              double bound_d2,
-              std::vector<double>* all,
-              std::vector<double>* d2) const {
+  // squared distances to q that are <= bound_d2, appended to *d2 in candidate order (branch-free:
+  // every distance is stored, and the slot advances only for those within the bound)
+  void Within(const Eigen::Vector3d& q, double bound_d2, std::vector<double>* d2) const {
     const size_t n = x.size();
-    all->resize(n);
-    double* out = all->data();
+    const size_t base = d2->size();
+    d2->resize(base + n);
+    double* out = d2->data() + base;
     const double qx = q.x(), qy = q.y(), qz = q.z();
+    size_t kept = 0;
     for (size_t j = 0; j < n; ++j) {
       const double dx = x[j] - qx;
       const double dy = y[j] - qy;
       const double dz = z[j] - qz;
-      out[j] = dx * dx + dy * dy + dz * dz;
+      const double d = dx * dx + dy * dy + dz * dz;
+      out[kept] = d;
+      kept += d <= bound_d2 ? 1 : 0;
     }
-    for (size_t j = 0; j < n; ++j) {
-      if (out[j] <= bound_d2) d2->push_back(out[j]);
-    }
+    d2->resize(base + kept);
   }
 };
 
@@ -94,7 +94,6 @@ std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
     std::vector<CellGrid::Range> ranges;
     Candidates near_block;
     Candidates far_block;
-    std::vector<double> all;
     std::vector<double> d2;
     bool have_previous = false;
     Eigen::Vector3d previous_q = Eigen::Vector3d::Zero();
@@ -117,11 +116,11 @@ std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
         for (std::int64_t radius = 1;; ++radius) {
           d2.clear();
           if (radius == 1) {
-            near_block.Within(q, bound_d2, &all, &d2);
+            near_block.Within(q, bound_d2, &d2);
           } else {
             grid.BlockRanges(c, radius, &ranges);
             far_block.Fill(grid, ranges);
-            far_block.Within(q, bound_d2, &all, &d2);
+            far_block.Within(q, bound_d2, &d2);
           }
           const bool covers = grid.BlockCoversGrid(c, radius);
           if (d2.size() >= wanted) {
