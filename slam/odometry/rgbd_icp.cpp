@@ -115,10 +115,8 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
         points = DepthToCloud(frame, config_.depth_to_cloud);
         cloud = FilterInput(points, frame.index);
         if (projective() && !cloud.empty()) {
-          next.target.emplace(
-              DepthToOrganizedCloud(frame, config_.depth_to_cloud, config_.target_normals),
-              frame.intrinsics,
-              config_.icp.fast());
+          DepthToOrganizedCloud(frame, config_.depth_to_cloud, config_.target_normals, &organized_);
+          next.target.emplace(organized_, frame.intrinsics, config_.icp.fast());
         }
       });
   stats.points_in = static_cast<int>(points.size());

@@ -127,6 +127,9 @@ class RgbdIcpOdometry {
   std::optional<Reference> reference_;
   Pose T_last_delta_ = Pose::Identity();  // last accepted T_previous_current: fallback guess
   std::optional<Pose> T_map_keyframe_;
+  // scratch of each frame's organised cloud (the target is built from it), kept so that its
+  // 7 MB arrays are allocated once
+  OrganizedCloud organized_;
 };
 
 }  // namespace rgbdlab::slam

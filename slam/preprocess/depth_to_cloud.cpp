@@ -60,17 +60,20 @@ namespace {
 // sums of the valid points (and their count) over a rectangle of pixels, from an integral image
 class PointIntegral {
  public:
+  // every entry is written by the two parallel passes (no serial zero fill of ~10 MB)
   PointIntegral(const std::vector<Eigen::Vector3d>& points, int width, int height)
-      : stride_(width + 1),
-        sums_(static_cast<size_t>(width + 1) * (height + 1), Eigen::Vector4d::Zero()) {
+      : stride_(width + 1), sums_(static_cast<size_t>(width + 1) * (height + 1)) {
     // prefix sums along each row, then down each column (both passes in parallel)
-    tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const auto& rows) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, height + 1), [&](const auto& rows) {
       for (int v = rows.begin(); v != rows.end(); ++v) {
         Eigen::Vector4d acc = Eigen::Vector4d::Zero();
+        at(0, v) = acc;
         for (int u = 0; u < width; ++u) {
-          const Eigen::Vector3d& p = points[static_cast<size_t>(v) * width + u];
-          if (!std::isnan(p.z())) acc += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
-          at(u + 1, v + 1) = acc;
+          if (v > 0) {
+            const Eigen::Vector3d& p = points[static_cast<size_t>(v - 1) * width + u];
+            if (!std::isnan(p.z())) acc += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+          }
+          at(u + 1, v) = acc;
         }
       }
     });
@@ -101,6 +104,15 @@ class PointIntegral {
 OrganizedCloud DepthToOrganizedCloud(const SensorFrame& frame,
                                      const DepthToCloudConfig& config,
                                      const ImageNormalsConfig& normals) {
+  OrganizedCloud out;
+  DepthToOrganizedCloud(frame, config, normals, &out);
+  return out;
+}
+
+void DepthToOrganizedCloud(const SensorFrame& frame,
+                           const DepthToCloudConfig& config,
+                           const ImageNormalsConfig& normals,
+                           OrganizedCloud* out) {
   CheckInput(frame, config);
   if (config.pixel_stride != 1) {
     throw std::invalid_argument("DepthToOrganizedCloud: pixel_stride must be 1");
@@ -111,31 +123,36 @@ OrganizedCloud DepthToOrganizedCloud(const SensorFrame& frame,
   const int H = K.height;
   const double nan = std::numeric_limits<double>::quiet_NaN();
 
-  OrganizedCloud out;
-  out.width = W;
-  out.height = H;
-  out.points.assign(static_cast<size_t>(W) * H, Eigen::Vector3d::Constant(nan));
-  out.normals.assign(out.points.size(), Eigen::Vector3d::Zero());
-  out.surface_points.assign(out.points.size(), Eigen::Vector3d::Constant(nan));
+  // every pass below writes each of its pixels, so the buffers need no fill (and, reused
+  // across frames, no allocation: each is 7 MB at 640 x 480)
+  out->width = W;
+  out->height = H;
+  const size_t n = static_cast<size_t>(W) * H;
+  out->points.resize(n);
+  out->normals.resize(n);
+  out->surface_points.resize(n);
+  std::vector<Eigen::Vector3d>& points = out->points;
+  // the window averages live in surface_points until the last pass replaces each by its pixel's
+  // surface point
+  std::vector<Eigen::Vector3d>& means = out->surface_points;
 
-  // back-projection, row by row
+  // back-projection, row by row; NaN where there is no return in range
   tbb::parallel_for(tbb::blocked_range<int>(0, H), [&](const auto& rows) {
     for (int v = rows.begin(); v != rows.end(); ++v) {
       for (int u = 0; u < W; ++u) {
         const double z = frame.depth.at(u, v);
-        if (!(z >= config.min_range_m && z <= config.max_range_m)) continue;
-        out.points[static_cast<size_t>(v) * W + u] = BackProject(K, u, v, z);
+        points[static_cast<size_t>(v) * W + u] = z >= config.min_range_m && z <= config.max_range_m
+                                                     ? BackProject(K, u, v, z)
+                                                     : Eigen::Vector3d::Constant(nan);
       }
     }
   });
 
-  // normals: cross product of the differences of box-averaged points r pixels to either side
+  // the average of the window centred at each pixel; NaN where too few of its pixels have one
   const int r = normals.window_px;
   const double min_count = 0.5 * (2 * r + 1) * (2 * r + 1);
-  std::vector<Eigen::Vector3d> means(out.points.size(), Eigen::Vector3d::Constant(nan));
   {
-    // the average of the window centred at each pixel; NaN where too few of its pixels have one
-    const PointIntegral integral(out.points, W, H);
+    const PointIntegral integral(points, W, H);
     tbb::parallel_for(tbb::blocked_range<int>(0, H), [&](const auto& rows) {
       for (int v = rows.begin(); v != rows.end(); ++v) {
         const int v0 = std::max(0, v - r);
@@ -143,39 +160,54 @@ OrganizedCloud DepthToOrganizedCloud(const SensorFrame& frame,
         for (int u = 0; u < W; ++u) {
           const Eigen::Vector4d s =
               integral.Box(std::max(0, u - r), v0, std::min(W - 1, u + r), v1);
-          if (s.w() >= min_count) means[static_cast<size_t>(v) * W + u] = s.head<3>() / s.w();
+          means[static_cast<size_t>(v) * W + u] = s.w() >= min_count
+                                                      ? Eigen::Vector3d(s.head<3>() / s.w())
+                                                      : Eigen::Vector3d::Constant(nan);
         }
       }
     });
   }
-  tbb::parallel_for(tbb::blocked_range<int>(r, std::max(r, H - r)), [&](const auto& rows) {
+
+  // normals: cross product of the differences of box-averaged points r pixels to either side;
+  // zero at the border, where a point is missing or at a depth discontinuity
+  const auto normal_at = [&](int u, int v) -> Eigen::Vector3d {
+    if (v < r || v >= H - r || u < r || u >= W - r) return Eigen::Vector3d::Zero();
+    const size_t i = static_cast<size_t>(v) * W + u;
+    const Eigen::Vector3d& p = points[i];
+    if (std::isnan(p.z())) return Eigen::Vector3d::Zero();
+    const Eigen::Vector3d& left = means[i - r];
+    const Eigen::Vector3d& right = means[i + r];
+    const Eigen::Vector3d& up = means[i - static_cast<size_t>(r) * W];
+    const Eigen::Vector3d& down = means[i + static_cast<size_t>(r) * W];
+    const double max_change = normals.max_depth_change * p.z();
+    // NaN fails these tests too
+    if (!(std::abs(left.z() - p.z()) <= max_change && std::abs(right.z() - p.z()) <= max_change &&
+          std::abs(up.z() - p.z()) <= max_change && std::abs(down.z() - p.z()) <= max_change)) {
+      return Eigen::Vector3d::Zero();
+    }
+    Eigen::Vector3d normal = (right - left).cross(down - up);
+    const double norm = normal.norm();
+    if (!(norm > 0.0) || std::isnan(means[i].z())) return Eigen::Vector3d::Zero();
+    normal /= norm;
+    if (normal.dot(p) > 0.0) normal = -normal;  // face the camera
+    return normal;
+  };
+  tbb::parallel_for(tbb::blocked_range<int>(0, H), [&](const auto& rows) {
     for (int v = rows.begin(); v != rows.end(); ++v) {
-      for (int u = r; u < W - r; ++u) {
-        const size_t i = static_cast<size_t>(v) * W + u;
-        const Eigen::Vector3d& p = out.points[i];
-        if (std::isnan(p.z())) continue;
-        const Eigen::Vector3d& left = means[i - r];
-        const Eigen::Vector3d& right = means[i + r];
-        const Eigen::Vector3d& up = means[i - static_cast<size_t>(r) * W];
-        const Eigen::Vector3d& down = means[i + static_cast<size_t>(r) * W];
-        const double max_change = normals.max_depth_change * p.z();
-        // NaN fails these tests too
-        if (!(std::abs(left.z() - p.z()) <= max_change &&
-              std::abs(right.z() - p.z()) <= max_change && std::abs(up.z() - p.z()) <= max_change &&
-              std::abs(down.z() - p.z()) <= max_change)) {
-          continue;
-        }
-        Eigen::Vector3d n = (right - left).cross(down - up);
-        const double norm = n.norm();
-        if (!(norm > 0.0) || std::isnan(means[i].z())) continue;
-        n /= norm;
-        if (n.dot(p) > 0.0) n = -n;  // face the camera
-        out.normals[i] = n;
-        out.surface_points[i] = p - n * n.dot(p - means[i]);
-      }
+      for (int u = 0; u < W; ++u) out->normals[static_cast<size_t>(v) * W + u] = normal_at(u, v);
     }
   });
-  return out;
+
+  // surface points: each point moved along its normal onto its window's plane (reads only its
+  // own pixel's average, so it can overwrite it)
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const auto& range) {
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      const Eigen::Vector3d& normal = out->normals[i];
+      out->surface_points[i] =
+          normal.isZero() ? Eigen::Vector3d::Constant(nan)
+                          : Eigen::Vector3d(points[i] - normal * normal.dot(points[i] - means[i]));
+    }
+  });
 }
 
 PixelCloud DepthToPixelCloud(const SensorFrame& frame, const DepthToCloudConfig& config) {

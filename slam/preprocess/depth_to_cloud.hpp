@@ -92,6 +92,13 @@ OrganizedCloud DepthToOrganizedCloud(const SensorFrame& frame,
                                      const DepthToCloudConfig& config = {},
                                      const ImageNormalsConfig& normals = {});
 
+/// As above, into `out`: a caller that passes the same OrganizedCloud for every frame reuses its
+/// buffers (three 7 MB arrays at 640 x 480) instead of allocating and page-faulting them anew.
+void DepthToOrganizedCloud(const SensorFrame& frame,
+                           const DepthToCloudConfig& config,
+                           const ImageNormalsConfig& normals,
+                           OrganizedCloud* out);
+
 /// Back-projects one pixel (u, v) with depth z [m] through the intrinsics K: camera frame [m].
 inline Eigen::Vector3d BackProject(const CameraIntrinsics& K, double u, double v, double z) {
   return {(u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z};

@@ -165,18 +165,24 @@ IcpTarget::IcpTarget(const OrganizedCloud& cloud,
       cloud.surface_points.size() != cloud.points.size()) {
     throw std::invalid_argument("IcpTarget: the organised cloud does not match the intrinsics");
   }
-  // the pixels with a normal, at their surface points (the terraces of the disparity smoothed)
-  std::vector<Eigen::Vector2i> pixels;
-  for (int v = 0; v < cloud.height; ++v) {
-    for (int u = 0; u < cloud.width; ++u) {
-      const size_t i = static_cast<size_t>(v) * cloud.width + u;
-      if (cloud.normals[i].isZero() || !cloud.surface_points[i].allFinite()) continue;
-      points_.push_back(cloud.surface_points[i]);
-      normals_.push_back(cloud.normals[i]);
-      pixels.emplace_back(u, v);
-    }
+  // the pixels with a normal, at their surface points (the terraces of the disparity smoothed);
+  // counted first, so that each array is allocated once
+  const size_t num_pixels = cloud.points.size();
+  const auto has_normal = [&](size_t i) {
+    return !cloud.normals[i].isZero() && cloud.surface_points[i].allFinite();
+  };
+  size_t count = 0;
+  for (size_t i = 0; i < num_pixels; ++i) count += has_normal(i) ? 1 : 0;
+  points_.reserve(count);
+  normals_.reserve(count);
+  K_ = K;
+  pixel_index_.assign(num_pixels, -1);
+  for (size_t i = 0; i < num_pixels; ++i) {
+    if (!has_normal(i)) continue;
+    pixel_index_[i] = static_cast<int>(points_.size());
+    points_.push_back(cloud.surface_points[i]);
+    normals_.push_back(cloud.normals[i]);
   }
-  IndexPixels(pixels, K);
 }
 
 void IcpTarget::IndexPixels(const std::vector<Eigen::Vector2i>& pixels, const CameraIntrinsics& K) {
