@@ -42,6 +42,35 @@ VoxelMap::VoxelMap(const VoxelMapConfig& config) : config_(config) {
   if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
 }
 
+void VoxelMap::Clear() {
+  voxels_.clear();
+  slots_.clear();
+}
+
+VoxelMap::Voxel& VoxelMap::FindOrAdd(const Eigen::Vector3i& key) {
+  if (2 * (voxels_.size() + 1) > slots_.size()) Grow();
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t s = VoxelKeyHash{}(key)&mask;; s = (s + 1) & mask) {
+    Slot& slot = slots_[s];
+    if (slot.index < 0) {
+      slot = {key, static_cast<std::int32_t>(voxels_.size())};
+      voxels_.push_back(Voxel{.key = key});
+      return voxels_.back();
+    }
+    if (slot.key == key) return voxels_[static_cast<std::size_t>(slot.index)];
+  }
+}
+
+void VoxelMap::Grow() {
+  slots_.assign(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{});
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t i = 0; i < voxels_.size(); ++i) {
+    std::size_t s = VoxelKeyHash{}(voxels_[i].key) & mask;
+    while (slots_[s].index >= 0) s = (s + 1) & mask;
+    slots_[s] = {voxels_[i].key, static_cast<std::int32_t>(i)};
+  }
+}
+
 bool VoxelMap::KeyOf(const Eigen::Vector3d& p_map,
                      double voxel_size_m,
                      Eigen::Vector3i* key) const {
@@ -67,7 +96,7 @@ void VoxelMap::Insert(const PointCloud& points_camera,
   Eigen::Vector3i run_key = Eigen::Vector3i::Zero();
   const auto flush = [&] {
     if (run.count == 0) return;
-    Voxel& voxel = voxels_[run_key];
+    Voxel& voxel = FindOrAdd(run_key);
     voxel.sum_m += run.sum_m;
     voxel.sum_rgb += run.sum_rgb;
     voxel.count += run.count;
@@ -97,35 +126,35 @@ void VoxelMap::Revoxelize(double voxel_size_m) {
   config.voxel_size_m = voxel_size_m;
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
 
-  // each voxel moves, sums and all, into the new voxel holding its centroid
-  std::unordered_map<Eigen::Vector3i, Voxel, VoxelKeyHash> rebinned;
-  rebinned.reserve(voxels_.size());
-  for (const auto& [old_key, voxel] : voxels_) {
+  // each voxel moves, sums and all, into the new voxel holding its centroid (in the order the
+  // voxels were first hit)
+  const std::vector<Voxel> old_voxels = std::move(voxels_);
+  Clear();
+  for (const Voxel& voxel : old_voxels) {
     const Eigen::Vector3d centroid = voxel.sum_m / static_cast<double>(voxel.count);
     Eigen::Vector3i key;
     if (!KeyOf(centroid, voxel_size_m, &key)) continue;
-    Voxel& merged = rebinned[key];
+    Voxel& merged = FindOrAdd(key);
     merged.sum_m += voxel.sum_m;
     merged.sum_rgb += voxel.sum_rgb;
     merged.count += voxel.count;
     merged.color_count += voxel.color_count;
   }
-  voxels_ = std::move(rebinned);
   config_ = config;
 }
 
 MapCloud VoxelMap::Export() const {
   // a fixed order (z, y, x) that does not depend on the hash table
-  std::vector<const std::pair<const Eigen::Vector3i, Voxel>*> entries;
+  std::vector<const Voxel*> entries;
   entries.reserve(voxels_.size());
   bool any_color = false;
-  for (const auto& entry : voxels_) {
-    entries.push_back(&entry);
-    any_color = any_color || entry.second.color_count > 0;
+  for (const Voxel& voxel : voxels_) {
+    entries.push_back(&voxel);
+    any_color = any_color || voxel.color_count > 0;
   }
-  std::sort(entries.begin(), entries.end(), [](const auto* a, const auto* b) {
-    const Eigen::Vector3i& ka = a->first;
-    const Eigen::Vector3i& kb = b->first;
+  std::sort(entries.begin(), entries.end(), [](const Voxel* a, const Voxel* b) {
+    const Eigen::Vector3i& ka = a->key;
+    const Eigen::Vector3i& kb = b->key;
     if (ka.z() != kb.z()) return ka.z() < kb.z();
     if (ka.y() != kb.y()) return ka.y() < kb.y();
     return ka.x() < kb.x();
@@ -134,8 +163,8 @@ MapCloud VoxelMap::Export() const {
   MapCloud out;
   out.points.reserve(entries.size());
   if (any_color) out.colors.reserve(entries.size());
-  for (const auto* entry : entries) {
-    const Voxel& voxel = entry->second;
+  for (const Voxel* entry : entries) {
+    const Voxel& voxel = *entry;
     out.points.push_back(voxel.sum_m / static_cast<double>(voxel.count));
     if (!any_color) continue;
     out.colors.push_back(voxel.color_count > 0 ? MeanColor(voxel.sum_rgb, voxel.color_count)

@@ -1,13 +1,12 @@
 #pragma once
 
 /// The voxel map: one centroid and one mean colour per occupied voxel (KISS-ICP's VoxelHashMap
-/// shape, on std::unordered_map; 3DLM's 2 cm map voxel grid).
+/// shape, on an open-addressing hash table of our own; 3DLM's 2 cm map voxel grid).
 
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -77,22 +76,36 @@ class VoxelMap {
   /// Number of occupied voxels.
   std::size_t size() const { return voxels_.size(); }
   bool empty() const { return voxels_.empty(); }
-  void Clear() { voxels_.clear(); }
+  void Clear();
   const VoxelMapConfig& config() const { return config_; }
 
  private:
   struct Voxel {
+    Eigen::Vector3i key = Eigen::Vector3i::Zero();
     Eigen::Vector3d sum_m = Eigen::Vector3d::Zero();    // sum of the points [m]
     Eigen::Vector3d sum_rgb = Eigen::Vector3d::Zero();  // sum of their colours
     std::int64_t count = 0;
     std::int64_t color_count = 0;
   };
+  // a slot of the hash table: a key and its voxel's index in voxels_ (-1: empty)
+  struct Slot {
+    Eigen::Vector3i key = Eigen::Vector3i::Zero();
+    std::int32_t index = -1;
+  };
 
   // false when p is non-finite or too far out for an int key
   bool KeyOf(const Eigen::Vector3d& p_map, double voxel_size_m, Eigen::Vector3i* key) const;
+  // the voxel of `key`, added empty if it is new
+  Voxel& FindOrAdd(const Eigen::Vector3i& key);
+  // doubles the table and re-enters every key
+  void Grow();
 
   VoxelMapConfig config_;
-  std::unordered_map<Eigen::Vector3i, Voxel, VoxelKeyHash> voxels_;
+  // the voxels in the order they were first hit; a flat table of slots (linear probing, a
+  // power-of-two size, at most half full) finds them: one allocation per doubling instead of one
+  // per voxel, and a probe reads one cache line (std::unordered_map took 15% of a frame)
+  std::vector<Voxel> voxels_;
+  std::vector<Slot> slots_;
 };
 
 }  // namespace rgbdlab::slam
