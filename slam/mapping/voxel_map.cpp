@@ -47,10 +47,19 @@ void VoxelMap::Clear() {
   slots_.clear();
 }
 
+std::size_t VoxelMap::FirstSlot(const Eigen::Vector3i& key) {
+  // the 4 x 4 x 4 voxels of a block share 64 consecutive slots: the neighbouring voxels that
+  // neighbouring pixels fall into are found in cache lines that are already loaded
+  const Eigen::Vector3i block(key.x() >> 2, key.y() >> 2, key.z() >> 2);
+  const std::size_t offset =
+      static_cast<std::size_t>((key.x() & 3) | (key.y() & 3) << 2 | (key.z() & 3) << 4);
+  return VoxelKeyHash{}(block) << 6 | offset;
+}
+
 VoxelMap::Voxel& VoxelMap::FindOrAdd(const Eigen::Vector3i& key) {
   if (2 * (voxels_.size() + 1) > slots_.size()) Grow();
   const std::size_t mask = slots_.size() - 1;
-  for (std::size_t s = VoxelKeyHash{}(key)&mask;; s = (s + 1) & mask) {
+  for (std::size_t s = FirstSlot(key) & mask;; s = (s + 1) & mask) {
     Slot& slot = slots_[s];
     if (slot.index < 0) {
       slot = {key, static_cast<std::int32_t>(voxels_.size())};
@@ -65,7 +74,7 @@ void VoxelMap::Grow() {
   slots_.assign(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{});
   const std::size_t mask = slots_.size() - 1;
   for (std::size_t i = 0; i < voxels_.size(); ++i) {
-    std::size_t s = VoxelKeyHash{}(voxels_[i].key) & mask;
+    std::size_t s = FirstSlot(voxels_[i].key) & mask;
     while (slots_[s].index >= 0) s = (s + 1) & mask;
     slots_[s] = {voxels_[i].key, static_cast<std::int32_t>(i)};
   }

@@ -95,6 +95,8 @@ class VoxelMap {
 
   // false when p is non-finite or too far out for an int key
   bool KeyOf(const Eigen::Vector3d& p_map, double voxel_size_m, Eigen::Vector3i* key) const;
+  // where the search for `key` starts in slots_ (before the mask)
+  static std::size_t FirstSlot(const Eigen::Vector3i& key);
   // the voxel of `key`, added empty if it is new
   Voxel& FindOrAdd(const Eigen::Vector3i& key);
   // doubles the table and re-enters every key
