@@ -38,6 +38,9 @@ PointCloud DepthToCloud(const SensorFrame& frame, const DepthToCloudConfig& conf
   const CameraIntrinsics& K = frame.intrinsics;
 
   PointCloud cloud;
+  // room for every pixel: no regrowth (only the pages that are written are touched)
+  const int s = config.pixel_stride;
+  cloud.reserve(static_cast<size_t>((K.width + s - 1) / s) * ((K.height + s - 1) / s));
   for (int v = 0; v < K.height; v += config.pixel_stride) {
     for (int u = 0; u < K.width; u += config.pixel_stride) {
       const double z = frame.depth.at(u, v);

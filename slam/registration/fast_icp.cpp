@@ -165,24 +165,41 @@ IcpTarget::IcpTarget(const OrganizedCloud& cloud,
       cloud.surface_points.size() != cloud.points.size()) {
     throw std::invalid_argument("IcpTarget: the organised cloud does not match the intrinsics");
   }
-  // the pixels with a normal, at their surface points (the terraces of the disparity smoothed);
-  // counted first, so that each array is allocated once
-  const size_t num_pixels = cloud.points.size();
+  // the pixels with a normal, at their surface points (the terraces of the disparity smoothed),
+  // in pixel order: each row's count, their prefix sums, then the rows filled in parallel
+  const int W = cloud.width;
   const auto has_normal = [&](size_t i) {
     return !cloud.normals[i].isZero() && cloud.surface_points[i].allFinite();
   };
-  size_t count = 0;
-  for (size_t i = 0; i < num_pixels; ++i) count += has_normal(i) ? 1 : 0;
-  points_.reserve(count);
-  normals_.reserve(count);
+  std::vector<int> row_start(static_cast<size_t>(cloud.height) + 1, 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, cloud.height), [&](const auto& rows) {
+    for (int v = rows.begin(); v != rows.end(); ++v) {
+      int count = 0;
+      for (int u = 0; u < W; ++u) count += has_normal(static_cast<size_t>(v) * W + u) ? 1 : 0;
+      row_start[static_cast<size_t>(v) + 1] = count;
+    }
+  });
+  for (int v = 0; v < cloud.height; ++v) row_start[v + 1] += row_start[v];
+  points_.resize(static_cast<size_t>(row_start.back()));
+  normals_.resize(points_.size());
   K_ = K;
-  pixel_index_.assign(num_pixels, -1);
-  for (size_t i = 0; i < num_pixels; ++i) {
-    if (!has_normal(i)) continue;
-    pixel_index_[i] = static_cast<int>(points_.size());
-    points_.push_back(cloud.surface_points[i]);
-    normals_.push_back(cloud.normals[i]);
-  }
+  pixel_index_.resize(cloud.points.size());
+  tbb::parallel_for(tbb::blocked_range<int>(0, cloud.height), [&](const auto& rows) {
+    for (int v = rows.begin(); v != rows.end(); ++v) {
+      int k = row_start[v];
+      for (int u = 0; u < W; ++u) {
+        const size_t i = static_cast<size_t>(v) * W + u;
+        if (!has_normal(i)) {
+          pixel_index_[i] = -1;
+          continue;
+        }
+        pixel_index_[i] = k;
+        points_[k] = cloud.surface_points[i];
+        normals_[k] = cloud.normals[i];
+        ++k;
+      }
+    }
+  });
 }
 
 void IcpTarget::IndexPixels(const std::vector<Eigen::Vector2i>& pixels, const CameraIntrinsics& K) {
