@@ -100,16 +100,21 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
   stats.index = frame.index;
   stats.stamp_ns = frame.stamp_ns;
 
-  // preprocess, beside the features: depth image -> camera-frame points; the ICP input is the
-  // stadia range, thinned (paper 000 Fig. 6-8); the organised target this frame will be when it
-  // is the reference
+  // preprocess, beside the features and their match to the reference's (paper 000 II.A steps
+  // 1-2): depth image -> camera-frame points; the ICP input is the stadia range, thinned (paper
+  // 000 Fig. 6-8); the organised target this frame will be when it is the reference
   PointCloud points;
   PointCloud cloud;
   Reference next;
+  std::optional<FeatureAlignmentResult> features;
   const bool use_features = config_.features_enabled && !frame.rgb.empty();
   tbb::parallel_invoke(
       [&] {
-        if (use_features) next.features = DetectFeatures(frame, config_.features);
+        if (!use_features) return;
+        next.features = DetectFeatures(frame, config_.features);
+        if (reference_ && reference_->features) {
+          features = AlignFeatures(*next.features, *reference_->features, config_.features);
+        }
       },
       [&] {
         points = DepthToCloud(frame, config_.depth_to_cloud);
@@ -136,15 +141,11 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
   // initial guess: ORB features + RANSAC, else the last motion (paper 000 II.A steps 1-2)
   Pose guess = T_last_delta_;
   FixedPairs feature_pairs;
-  if (next.features && reference_->features) {
-    FeatureAlignmentResult features =
-        AlignFeatures(*next.features, *reference_->features, config_.features);
-    if (features.success) {
-      guess = features.T_target_source;
-      feature_pairs = {std::move(features.inlier_source),
-                       std::move(features.inlier_target),
-                       config_.feature_weight};
-    }
+  if (features && features->success) {
+    guess = features->T_target_source;
+    feature_pairs = {std::move(features->inlier_source),
+                     std::move(features->inlier_target),
+                     config_.feature_weight};
   }
 
   // frame-to-frame ICP from the guess (paper 000 II.A step 3), with the feature inliers in its
