@@ -1,6 +1,7 @@
 #include "slam/preprocess/depth_to_cloud.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include <gtest/gtest.h>
 
@@ -141,6 +142,28 @@ TEST(DepthToOrganizedCloud, DepthJumpsGetNoNormal) {
   }
   EXPECT_NEAR(cloud.normals[static_cast<size_t>(v) * K.width + 100].z(), -1.0, 1e-9);
   EXPECT_NEAR(cloud.normals[static_cast<size_t>(v) * K.width + 500].z(), -1.0, 1e-9);
+}
+
+// the bytes of a vector of points (NaN compares equal to itself here)
+bool SameBytes(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), a.size() * sizeof(Eigen::Vector3d)) == 0;
+}
+
+TEST(DepthToOrganizedCloud, AReusedCloudIsOverwrittenWhole) {
+  // the buffers hold another frame's points, normals and averages first
+  const SensorFrame room = testing::RenderBoxRoomDepth(Pose::Identity());
+  SensorFrame holes = room;
+  for (size_t i = 0; i < holes.depth.depth_m.size(); i += 7) holes.depth.depth_m[i] = 0.0f;
+  OrganizedCloud reused;
+  DepthToOrganizedCloud(room, {}, {}, &reused);
+  DepthToOrganizedCloud(holes, {}, {}, &reused);
+  const OrganizedCloud fresh = DepthToOrganizedCloud(holes);
+  EXPECT_EQ(reused.width, fresh.width);
+  EXPECT_EQ(reused.height, fresh.height);
+  EXPECT_TRUE(SameBytes(reused.points, fresh.points));
+  EXPECT_TRUE(SameBytes(reused.normals, fresh.normals));
+  EXPECT_TRUE(SameBytes(reused.surface_points, fresh.surface_points));
 }
 
 }  // namespace
