@@ -81,7 +81,7 @@ class VoxelMap {
 
  private:
   struct Voxel {
-    Eigen::Vector3i key = Eigen::Vector3i::Zero();
+    Eigen::Vector3i key = Eigen::Vector3i::Zero();      // its voxel coordinate
     Eigen::Vector3d sum_m = Eigen::Vector3d::Zero();    // sum of the points [m]
     Eigen::Vector3d sum_rgb = Eigen::Vector3d::Zero();  // sum of their colours
     std::int64_t count = 0;
