@@ -166,18 +166,41 @@ IcpTarget::IcpTarget(const OrganizedCloud& cloud,
       cloud.surface_points.size() != cloud.points.size()) {
     throw std::invalid_argument("IcpTarget: the organised cloud does not match the intrinsics");
   }
-  // the pixels with a normal, at their surface points (the terraces of the disparity smoothed)
-  std::vector<Eigen::Vector2i> pixels;
-  for (int v = 0; v < cloud.height; ++v) {
-    for (int u = 0; u < cloud.width; ++u) {
-      const size_t i = static_cast<size_t>(v) * cloud.width + u;
-      if (cloud.normals[i].isZero() || !cloud.surface_points[i].allFinite()) continue;
-      points_.push_back(cloud.surface_points[i]);
-      normals_.push_back(cloud.normals[i]);
-      pixels.emplace_back(u, v);
+  // the pixels with a normal, at their surface points (the terraces of the disparity smoothed),
+  // in pixel order: each row's count, their prefix sums, then the rows filled in parallel
+  const int W = cloud.width;
+  const auto has_normal = [&](size_t i) {
+    return !cloud.normals[i].isZero() && cloud.surface_points[i].allFinite();
+  };
+  std::vector<int> row_start(static_cast<size_t>(cloud.height) + 1, 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, cloud.height), [&](const auto& rows) {
+    for (int v = rows.begin(); v != rows.end(); ++v) {
+      int count = 0;
+      for (int u = 0; u < W; ++u) count += has_normal(static_cast<size_t>(v) * W + u) ? 1 : 0;
+      row_start[static_cast<size_t>(v) + 1] = count;
     }
-  }
-  IndexPixels(pixels, K);
+  });
+  for (int v = 0; v < cloud.height; ++v) row_start[v + 1] += row_start[v];
+  points_.resize(static_cast<size_t>(row_start.back()));
+  normals_.resize(points_.size());
+  K_ = K;
+  pixel_index_.resize(cloud.points.size());
+  tbb::parallel_for(tbb::blocked_range<int>(0, cloud.height), [&](const auto& rows) {
+    for (int v = rows.begin(); v != rows.end(); ++v) {
+      int k = row_start[v];
+      for (int u = 0; u < W; ++u) {
+        const size_t i = static_cast<size_t>(v) * W + u;
+        if (!has_normal(i)) {
+          pixel_index_[i] = -1;
+          continue;
+        }
+        pixel_index_[i] = k;
+        points_[k] = cloud.surface_points[i];
+        normals_[k] = cloud.normals[i];
+        ++k;
+      }
+    }
+  });
 }
 
 int IcpTarget::Nearest(const Eigen::Vector3d& p, double max_dist_sq, double* dist_sq) const {
