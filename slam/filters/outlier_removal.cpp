@@ -81,6 +81,43 @@ struct Candidates {
   }
 };
 
+// the m smallest of `values` (m <= size): the sum of their square roots and the largest of them.
+// A histogram over [0, max] finds the bin of the m-th smallest; the values of the bins below are
+// all in, and only that bin's few values are sorted. (nth_element's unpredictable branches cost
+// more than the distances did.)
+struct Smallest {
+  double sum_sqrt = 0.0;
+  double largest = 0.0;
+};
+Smallest SmallestOf(const std::vector<double>& values, size_t m, std::vector<double>* in_bin) {
+  Smallest out;
+  if (m == 0) return out;
+  double hi = 0.0;
+  for (const double v : values) hi = std::max(hi, v);
+  constexpr int kBins = 64;
+  const double scale = hi > 0.0 ? kBins / hi : 0.0;
+  const auto bin_of = [&](double v) {
+    return std::min(kBins - 1, static_cast<int>(v * scale));
+  };
+  size_t count[kBins] = {};
+  for (const double v : values) ++count[bin_of(v)];
+  size_t below = 0;
+  int bin = 0;
+  while (below + count[bin] < m) below += count[bin++];
+  in_bin->clear();
+  for (const double v : values) {
+    const int b = bin_of(v);
+    const double root = std::sqrt(v);
+    out.sum_sqrt += b < bin ? root : 0.0;
+    if (b == bin) in_bin->push_back(v);
+  }
+  std::sort(in_bin->begin(), in_bin->end());
+  const size_t take = m - below;
+  for (size_t j = 0; j < take; ++j) out.sum_sqrt += std::sqrt((*in_bin)[j]);
+  out.largest = (*in_bin)[take - 1];
+  return out;
+}
+
 // mean distance of every point to its k nearest neighbours, the point itself excluded; fewer
 // neighbours when the cloud has fewer points. Exact: the block of cells around a point grows
 // until the k-th distance lies inside it. The k-th distance of the previous point plus the step
@@ -95,6 +132,7 @@ std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
     Candidates near_block;
     Candidates far_block;
     std::vector<double> d2;
+    std::vector<double> in_bin;
     bool have_previous = false;
     Eigen::Vector3d previous_q = Eigen::Vector3d::Zero();
     double previous_kth = 0.0;  // distance of the previous point's farthest selected neighbour
@@ -113,6 +151,7 @@ std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
           const double bound = previous_kth + (q - previous_q).norm();
           bound_d2 = bound * bound * (1.0 + 1e-9) + 1e-18;
         }
+        Smallest nearest;  // of the k + 1 nearest, the point itself (0) among them
         for (std::int64_t radius = 1;; ++radius) {
           d2.clear();
           if (radius == 1) {
@@ -124,27 +163,20 @@ std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
           }
           const bool covers = grid.BlockCoversGrid(c, radius);
           if (d2.size() >= wanted) {
-            std::nth_element(d2.begin(), d2.begin() + k, d2.end());
+            nearest = SmallestOf(d2, wanted, &in_bin);
             const double clearance = grid.BlockClearance(q, c, radius);
-            if (covers || (clearance > 0.0 && d2[static_cast<size_t>(k)] <= clearance * clearance))
-              break;
+            if (covers || (clearance > 0.0 && nearest.largest <= clearance * clearance)) break;
           } else if (covers) {
+            nearest = SmallestOf(d2, d2.size(), &in_bin);
             break;
           }
         }
-        // the k + 1 smallest are d2[0, m), the point itself (0) among them
         const size_t m = std::min(wanted, d2.size());
-        double sum = 0.0;
-        double kth_d2 = 0.0;
-        for (size_t j = 0; j < m; ++j) {
-          sum += std::sqrt(d2[j]);
-          kth_d2 = std::max(kth_d2, d2[j]);
-        }
         mean_dist[static_cast<size_t>(grid.index(i))] =
-            m > 1 ? sum / static_cast<double>(m - 1) : 0.0;
+            m > 1 ? nearest.sum_sqrt / static_cast<double>(m - 1) : 0.0;
         have_previous = true;
         previous_q = q;
-        previous_kth = std::sqrt(kth_d2);
+        previous_kth = std::sqrt(nearest.largest);
       }
     }
   });
