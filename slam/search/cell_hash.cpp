@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "slam/search/next_above.hpp"
+
 namespace rgbdlab::slam {
 
 namespace {
@@ -29,7 +31,11 @@ std::uint64_t Hash(std::uint64_t key) {
 }  // namespace
 
 std::int64_t CellHash::CellOf(double x) const {
-  return static_cast<std::int64_t>(std::floor(x * inverse_));
+  // floor without libm's call (SSE2 has no rounding instruction); clamped far beyond the 2^20
+  // cells of a key, so that the conversion is defined for every finite x
+  const double scaled = std::clamp(x * inverse_, -1e12, 1e12);
+  const auto truncated = static_cast<std::int64_t>(scaled);
+  return truncated - (scaled < static_cast<double>(truncated) ? 1 : 0);
 }
 
 CellHash::CellHash(const PointCloud& points, double cell_size_m)
@@ -43,6 +49,9 @@ CellHash::CellHash(const PointCloud& points, double cell_size_m)
   // (key, input index) pairs are unique, so the sorted order is fully determined
   std::vector<std::pair<std::uint64_t, int>> keyed(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) {
+      throw std::invalid_argument("CellHash: point " + std::to_string(i) + " is not finite");
+    }
     std::int64_t c[3];
     for (int d = 0; d < 3; ++d) {
       c[d] = CellOf(points[i][d]);
@@ -72,17 +81,16 @@ CellHash::CellHash(const PointCloud& points, double cell_size_m)
   const std::uint64_t capacity = std::bit_ceil(std::max<std::uint64_t>(16, 2 * cells.size()));
   mask_ = capacity - 1;
   slots_.assign(capacity, Slot{kEmpty, 0, 0});
-  const int shift = 64 - std::countr_zero(capacity);
+  shift_ = 64 - std::countr_zero(capacity);
   for (const Slot& cell : cells) {
-    std::uint64_t s = Hash(cell.key) >> shift;
+    std::uint64_t s = Hash(cell.key) >> shift_;
     while (slots_[s].key != kEmpty) s = (s + 1) & mask_;
     slots_[s] = cell;
   }
 }
 
 const CellHash::Slot* CellHash::Find(std::uint64_t key) const {
-  const int shift = 64 - std::countr_zero(mask_ + 1);
-  for (std::uint64_t s = Hash(key) >> shift;; s = (s + 1) & mask_) {
+  for (std::uint64_t s = Hash(key) >> shift_;; s = (s + 1) & mask_) {
     const Slot& slot = slots_[s];
     if (slot.key == key) return &slot;
     if (slot.key == kEmpty) return nullptr;
@@ -90,7 +98,7 @@ const CellHash::Slot* CellHash::Find(std::uint64_t key) const {
 }
 
 int CellHash::Nearest(const Eigen::Vector3d& q, double max_dist_sq, double* dist_sq) const {
-  if (points_.empty() || !(max_dist_sq >= 0.0)) return -1;
+  if (points_.empty() || !(max_dist_sq >= 0.0) || !q.allFinite()) return -1;
   // the cells of the box around the search ball; the margin covers the rounding of the bound
   const double r = std::sqrt(max_dist_sq) * (1.0 + 1e-12) + 1e-12;
   std::int64_t lo[3], hi[3];
@@ -100,7 +108,7 @@ int CellHash::Nearest(const Eigen::Vector3d& q, double max_dist_sq, double* dist
     if (lo[d] > hi[d]) return -1;
   }
   // best_d2 starts just above the bound so that a point at exactly the bound is accepted
-  double best_d2 = std::nextafter(max_dist_sq, std::numeric_limits<double>::infinity());
+  double best_d2 = NextAbove(max_dist_sq);
   int best = -1;
   for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
     for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {

@@ -49,6 +49,7 @@ class CellHash {
   std::vector<int> indices_;             // sorted position -> input index
   std::vector<Slot> slots_;              // open addressing, linear probing; size a power of 2
   std::uint64_t mask_ = 0;
+  int shift_ = 64;  // a hash's top bits index the slots
 };
 
 }  // namespace rgbdlab::slam

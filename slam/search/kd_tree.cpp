@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/check.hpp"
+#include "slam/search/next_above.hpp"
 
 namespace rgbdlab::slam {
 
@@ -85,7 +86,7 @@ int KdTree::Build(int begin, int end, int max_leaf_size) {
 int KdTree::Nearest(const Eigen::Vector3d& q, double max_dist_sq, double* dist_sq) const {
   if (nodes_.empty()) return -1;
   // best_d2 starts just above the bound so that a point at exactly the bound is accepted
-  double best_d2 = std::nextafter(max_dist_sq, std::numeric_limits<double>::infinity());
+  double best_d2 = NextAbove(max_dist_sq);
   int best = -1;
   // descend to the near side at once; the far sides wait on a stack with the lower bound of their
   // squared distance (uninitialised: zeroing it cost as much as a query's descent). The depth of

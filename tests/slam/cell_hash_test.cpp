@@ -82,6 +82,8 @@ TEST(CellHash, NegativeCoordinatesEmptyCloudsAndBadInput) {
   EXPECT_EQ(two.Nearest({0.5, 0.5, 0.5}, 1e-4, nullptr), -1);
   EXPECT_THROW(CellHash(PointCloud{{0, 0, 0}}, 0.0), std::invalid_argument);
   EXPECT_THROW(CellHash(PointCloud{{1e9, 0, 0}}, 0.04), std::invalid_argument);
+  EXPECT_THROW(CellHash(PointCloud{{0, std::nan(""), 0}}, 0.04), std::invalid_argument);
+  EXPECT_EQ(two.Nearest({std::nan(""), 0, 0}, 1.0, nullptr), -1);
 }
 
 }  // namespace
