@@ -890,10 +890,10 @@ void CastRgbRays(const KinectConfig& config,
         alignas(64) int valid[kPacket];
         FillPacket(camera, u0, v0, &rh, valid);
         rtcIntersect16(valid, scene, &context, &rh);
-        // shading and the texture level of each lane's hit: at once when the packet hit one
-        // triangle (the common case), else lane by lane
-        int objects[kPacket];
+        // shading, texture level and texture colour of each lane's hit: at once when the packet
+        // hit one triangle (the common case), else lane by lane
         float lights[kPacket], footprints_m[kPacket];
+        float colours[3 * kPacket];
         const int object0 =
             OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
         if (object0 >= 0) {
@@ -901,12 +901,25 @@ void CastRgbRays(const KinectConfig& config,
           ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
           const std::uint16_t id = scene_model.objects[object0].id;
           for (int k = 0; k < kPacket; ++k) {
-            objects[k] = object0;
             const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
             z_out[i] = rh.ray.tfar[k];
             ids_out[i] = id;
           }
+          static_assert(WorldSnapshot::kAlbedoLanes == kPacket);
+          float albedo[3][kPacket];
+          world.AlbedoLanes(object0,
+                            rh.hit.primID[0],
+                            rh.hit.u,
+                            rh.hit.v,
+                            footprints_m,
+                            albedo[0],
+                            albedo[1],
+                            albedo[2]);
+          for (int k = 0; k < kPacket; ++k) {
+            for (int c = 0; c < 3; ++c) colours[3 * k + c] = lights[k] * albedo[c][k];
+          }
         } else {
+          int objects[kPacket];
           for (int k = 0; k < kPacket; ++k) {
             objects[k] = -1;
             if (valid[k] == 0) continue;
@@ -931,17 +944,16 @@ void CastRgbRays(const KinectConfig& config,
             footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
                               std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
           }
-        }
-        // the texture lookups in a loop of their own, so that their cache misses overlap
-        float colours[3 * kPacket];
-        for (int k = 0; k < kPacket; ++k) {
-          Eigen::Vector3f colour = Eigen::Vector3f::Zero();
-          if (objects[k] >= 0) {
-            colour = lights[k] *
-                     world.Albedo(
-                         objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
+          // the texture lookups in a loop of their own, so that their cache misses overlap
+          for (int k = 0; k < kPacket; ++k) {
+            Eigen::Vector3f colour = Eigen::Vector3f::Zero();
+            if (objects[k] >= 0) {
+              colour = lights[k] *
+                       world.Albedo(
+                           objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
+            }
+            for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
           }
-          for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
         }
         // sensor noise, drawn left to right in each row
         if (rgb_sigma > 0.0f) {

@@ -1,5 +1,7 @@
 #include "sim/world/world_model.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -258,6 +260,78 @@ std::optional<RayHit> WorldSnapshot::CastRay(const Eigen::Vector3d& origin_world
   if (n.dot(d) > 0.0f) n = -n;
   hit.normal_world = n.cast<double>();
   return hit;
+}
+
+void WorldSnapshot::AlbedoLanes(int object_index,
+                                unsigned prim_id,
+                                const float* __restrict u,
+                                const float* __restrict v,
+                                const float* __restrict footprint_m,
+                                float* __restrict r,
+                                float* __restrict g,
+                                float* __restrict b) const {
+  constexpr int kN = kAlbedoLanes;
+  const WorldModel::Appearance& look = model_->appearance_[object_index];
+  if (look.mipmap == nullptr) {
+    std::fill_n(r, kN, look.diffuse_rgb.x());
+    std::fill_n(g, kN, look.diffuse_rgb.y());
+    std::fill_n(b, kN, look.diffuse_rgb.z());
+    return;
+  }
+  const auto& levels = look.mipmap->levels;
+  const WorldModel::TexturedTriangle& t = look.triangles[prim_id];
+  // Albedo()'s level: floor(log2(x)) of x = texels per pixel sqrt 2 in [1, 65535] is the
+  // exponent of the float x, which integer lanes read without Albedo()'s float-to-unsigned
+  // conversion (not in SSE2); below 1 and for 0 the exponent is negative and clamps to level 0
+  const int top = std::min(static_cast<int>(levels.size()) - 1, 15);
+  int level[kN];
+  for (int k = 0; k < kN; ++k) {
+    const float x = footprint_m[k] * t.texels_per_m * std::numbers::sqrt2_v<float>;
+    const int exponent = static_cast<int>(std::bit_cast<std::uint32_t>(x) >> 23) - 127;
+    level[k] = std::max(0, std::min(exponent, top));
+  }
+  int mixed = 0;
+  for (int k = 0; k < kN; ++k) mixed |= level[k] ^ level[0];
+  if (mixed != 0) {  // the packet straddles two levels (rare): lane by lane
+    for (int k = 0; k < kN; ++k) {
+      const Eigen::Vector3f albedo = Albedo(object_index, prim_id, u[k], v[k], footprint_m[k]);
+      r[k] = albedo.x();
+      g[k] = albedo.y();
+      b[k] = albedo.z();
+    }
+    return;
+  }
+  const WorldModel::MipLevel& texture = levels[level[0]];
+  // Albedo()'s wrap, with the whole part by a 32-bit conversion. A float of 2^23 or more is whole
+  // (fractional part 0, and too large to convert): taken as 0 by its exponent bits, integer
+  // operations that, unlike a float comparison, let the compiler vectorise the loop
+  const auto wrap = [](float x, int n) {
+    const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
+    const std::uint32_t keep = ((bits >> 23) & 0xFF) < 127 + 23 ? ~0u : 0u;
+    const float small = std::bit_cast<float>(bits & keep);
+    const float f = small - static_cast<float>(static_cast<int>(small));  // in (-1, 1)
+    const int i = static_cast<int>((f + (f < 0.0f ? 1.0f : 0.0f)) * static_cast<float>(n));
+    return i < n ? i : n - 1;
+  };
+  int index[kN];
+  for (int k = 0; k < kN; ++k) {
+    // Albedo()'s barycentric interpolation, in Eigen's order of operations
+    const float w = 1.0f - u[k] - v[k];
+    const float s = w * t.uv[0].x() + u[k] * t.uv[1].x() + v[k] * t.uv[2].x();
+    const float q = w * t.uv[0].y() + u[k] * t.uv[1].y() + v[k] * t.uv[2].y();
+    const int col = wrap(s, texture.width);
+    const int row = texture.height - 1 - wrap(q, texture.height);
+    // MipLevel::Texel()
+    const int tile = (row >> 2) * texture.tiles_x + (col >> 2);
+    index[k] = 16 * tile + 4 * (row & 3) + (col & 3);
+  }
+  constexpr float kScale = 1.0f / 255.0f;
+  for (int k = 0; k < kN; ++k) {
+    const std::uint32_t texel = texture.tiles[index[k]];
+    r[k] = static_cast<float>(texel & 0xFF) * kScale;
+    g[k] = static_cast<float>((texel >> 8) & 0xFF) * kScale;
+    b[k] = static_cast<float>((texel >> 16) & 0xFF) * kScale;
+  }
 }
 
 }  // namespace rgbdlab::sim

@@ -149,6 +149,19 @@ class WorldSnapshot {
   Eigen::Vector3f Albedo(
       int object_index, unsigned prim_id, float u, float v, float footprint_m = 0.0f) const;
 
+  /// Albedo() of `kAlbedoLanes` hits on one triangle, channel by channel into `r`, `g`, `b`: the
+  /// same values, computed over arrays so that the compiler vectorises them (a ray packet of the
+  /// RGB camera mostly hits one triangle).
+  static constexpr int kAlbedoLanes = 16;
+  void AlbedoLanes(int object_index,
+                   unsigned prim_id,
+                   const float* u,
+                   const float* v,
+                   const float* footprint_m,
+                   float* r,
+                   float* g,
+                   float* b) const;
+
   /// Casts one ray (for tests and tools; sensors use packets). `direction_world` need not be unit.
   /// @returns std::nullopt when nothing is hit within `max_distance_m`.
   std::optional<RayHit> CastRay(const Eigen::Vector3d& origin_world,

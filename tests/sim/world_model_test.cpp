@@ -1,6 +1,9 @@
 #include "sim/world/world_model.hpp"
 
+#include <cstdint>
+#include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -44,6 +47,49 @@ TEST(WorldModel, DynamicObjectsAreWhereTheirPathSaysAtEachTime) {
   const auto beside = world.SceneAt(0).CastRay({0.5, 0, 0}, {0, 0, 1});
   ASSERT_TRUE(beside);
   EXPECT_EQ(beside->object_id, 1);
+}
+
+TEST(WorldModel, AlbedoLanesAreTheAlbedoOfEachLane) {
+  // a noise texture (every texel its own colour, so a wrong texel shows), uvs that repeat, are
+  // negative, and beyond 2^23 (whole floats)
+  auto texture = std::make_shared<RgbImage>();
+  texture->width = 64;
+  texture->height = 36;
+  texture->rgb.resize(3 * 64 * 36);
+  std::uint32_t state = 12345;
+  for (std::uint8_t& byte : texture->rgb) {
+    state = state * 1664525u + 1013904223u;
+    byte = static_cast<std::uint8_t>(state >> 24);
+  }
+  scenes::SceneObject wall = testing::WallAt(2.0);
+  wall.mesh.uvs = {{-3.7f, 0.2f}, {5.1f, -1.3f}, {2e7f, 3e7f}, {0.4f, 9.6f}};
+  wall.material.texture = texture;
+  const WorldModel world(testing::SceneOf({wall}));
+  const WorldSnapshot snapshot = world.SceneAt(0);
+
+  constexpr int kN = WorldSnapshot::kAlbedoLanes;
+  float u[kN], v[kN];
+  for (int k = 0; k < kN; ++k) {
+    u[k] = static_cast<float>(k) / kN * 0.7f;
+    v[k] = static_cast<float>((5 * k) % kN) / kN * 0.3f;
+  }
+  // footprints [m] of one level per call (0 to the coarsest), and of several levels
+  std::vector<std::vector<float>> footprints_m;
+  for (const float f : {0.0f, 0.01f, 0.04f, 0.3f, 100.0f}) footprints_m.emplace_back(kN, f);
+  footprints_m.emplace_back();
+  for (int k = 0; k < kN; ++k) footprints_m.back().push_back(0.002f * static_cast<float>(k * k));
+  for (const unsigned prim : {0u, 1u}) {
+    for (const std::vector<float>& footprint_m : footprints_m) {
+      float r[kN], g[kN], b[kN];
+      snapshot.AlbedoLanes(0, prim, u, v, footprint_m.data(), r, g, b);
+      for (int k = 0; k < kN; ++k) {
+        const Eigen::Vector3f albedo = snapshot.Albedo(0, prim, u[k], v[k], footprint_m[k]);
+        EXPECT_EQ(r[k], albedo.x()) << "lane " << k;
+        EXPECT_EQ(g[k], albedo.y()) << "lane " << k;
+        EXPECT_EQ(b[k], albedo.z()) << "lane " << k;
+      }
+    }
+  }
 }
 
 TEST(WorldModel, RejectsATriangleIndexOutOfRange) {
