@@ -774,46 +774,67 @@ struct DepthFormation {
   float* depth_ir;
 };
 
-// the depth of ir rows [begin, end)
+// the depth of ir rows [begin, end), a row at a time in passes over arrays: the source pixel of
+// each pixel (lateral noise), the axial draws, the axial noise (in float, four pixels at a time),
+// the raw disparity (two at a time), the reported depth
 void FormDepthRows(const DepthFormation& formation, int begin, int end) {
   const DepthFormation f = formation;
   const int W = f.width, H = f.height;
   const AngleRatio& angle_ratio = AngleRatio::Get();
+  const float quantisation_var = static_cast<float>(f.quantisation_var);
+  const float cos_theta0 = f.cos_theta0;
+  std::vector<float> buffers(4 * static_cast<size_t>(W));
+  float* const __restrict inv = buffers.data();  // 1/Z of the source pixel, 0 = no return
+  float* const __restrict ratio = inv + W;       // its angle ratio, 0 below theta_0
+  float* const __restrict draws = ratio + W;     // a standard normal draw per pixel
+  float* const __restrict noise = draws + W;     // axial noise of 1/Z
+  std::vector<int> raws(static_cast<size_t>(W));
   for (int v = begin; v < end; ++v) {
     NormalDraws gaussian(DeriveSeed(f.seed, static_cast<std::uint64_t>(v)));
+    const size_t row = static_cast<size_t>(v) * W;
+    // lateral noise moves depth edges: the pixel reports the disparity sigma_L px away
     for (int u = 0; u < W; ++u) {
-      const size_t own = static_cast<size_t>(v) * W + u;
-      f.depth_ir[own] = 0.0f;
-      size_t i = own;
-      // lateral noise moves depth edges: the pixel reports the disparity sigma_L px away
-      if (f.noise.lateral && f.near_edge[own] != 0) {
+      size_t i = row + u;
+      if (f.noise.lateral && f.near_edge[i] != 0) {
         const double sigma_px =
-            f.noise.lateral_a_px + f.noise.lateral_b_px * angle_ratio(f.cos_ir[own]);
+            f.noise.lateral_a_px + f.noise.lateral_b_px * angle_ratio(f.cos_ir[i]);
         const long du = RoundToLong(sigma_px * gaussian());
         const long dv = RoundToLong(sigma_px * gaussian());
         const long su = std::clamp<long>(u + du, 0, W - 1);
         const long sv = std::clamp<long>(v + dv, 0, H - 1);
         i = static_cast<size_t>(sv) * W + static_cast<size_t>(su);
       }
-      double d = f.inv[i];
-      if (d == 0.0) continue;
-      // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share
-      if (f.noise.axial) {
-        const float c = f.cos_ir[i];
-        const double sigma_d =
-            AxialInverseDepthSigma(f.noise, d, c < f.cos_theta0 ? angle_ratio(c) : 0.0);
-        const double var = sigma_d * sigma_d - f.quantisation_var;
-        if (var > 0.0) d += std::sqrt(var) * gaussian();
+      inv[u] = f.inv[i];
+      const float c = f.cos_ir[i];
+      ratio[u] = c < cos_theta0 ? static_cast<float>(angle_ratio(c)) : 0.0f;
+    }
+    // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share; a draw for
+    // every pixel, also those without a return (cheaper than a choice)
+    if (f.noise.axial) {
+      for (int u = 0; u < W; ++u) draws[u] = static_cast<float>(gaussian());
+      for (int u = 0; u < W; ++u) {
+        const float sigma_d = AxialInverseDepthSigma(f.noise, inv[u], ratio[u]);
+        const float var = sigma_d * sigma_d - quantisation_var;
+        noise[u] = std::sqrt(var > 0.0f ? var : 0.0f) * draws[u];
       }
-      // 11-bit raw disparity and whole millimetres, by table
-      if (f.q.enabled) {
-        const long raw = RawDisparity(f.q, d);
-        if (raw >= 0 && raw < f.q.raw_invalid) f.depth_ir[own] = f.depth_of_raw[raw];
-        continue;
+    } else {
+      std::fill_n(noise, W, 0.0f);
+    }
+    float* const depth = &f.depth_ir[row];
+    if (f.q.enabled) {
+      // 11-bit raw disparity and whole millimetres, by table (its raw_invalid entry is 0)
+      for (int u = 0; u < W; ++u) {
+        const int raw = RawDisparityOrInvalid(f.q, static_cast<double>(inv[u]) + noise[u]);
+        raws[u] = inv[u] != 0.0f ? raw : f.q.raw_invalid;
       }
+      for (int u = 0; u < W; ++u) depth[u] = f.depth_of_raw[raws[u]];
+      continue;
+    }
+    for (int u = 0; u < W; ++u) {
+      const double d = static_cast<double>(inv[u]) + noise[u];
       const double z = d > 0.0 ? 1.0 / d : 0.0;
-      if (z < f.min_depth_m || z > f.max_depth_m) continue;
-      f.depth_ir[own] = static_cast<float>(z);
+      const bool in_range = inv[u] != 0.0f && z >= f.min_depth_m && z <= f.max_depth_m;
+      depth[u] = in_range ? static_cast<float>(z) : 0.0f;
     }
   }
 }
@@ -1187,10 +1208,11 @@ void AssignImage(int width,
   (image->*data).assign(pixels.begin(), pixels.end());
 }
 
-// the depth [m] the device reports for each raw disparity, 0 off the grid or out of range
+// the depth [m] the device reports for each raw disparity in [0, raw_invalid]: 0 off the grid, out
+// of range, and for raw_invalid (no measurement)
 std::vector<float> DepthOfRawTable(const KinectConfig& config) {
   const KinectQuantisationConfig& q = config.quantisation;
-  std::vector<float> depth_of_raw(static_cast<size_t>(q.raw_invalid));
+  std::vector<float> depth_of_raw(static_cast<size_t>(q.raw_invalid) + 1, 0.0f);
   for (int raw = 0; raw < q.raw_invalid; ++raw) {
     const double z = DepthOfRawDisparity(q, raw);
     const bool in_range = z >= config.min_depth_m && z <= config.max_depth_m;

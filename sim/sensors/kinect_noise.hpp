@@ -26,16 +26,18 @@ inline double AxialSigmaM(const KinectNoiseConfig& noise, double z_m, double the
 
 /// The axial noise in 1/Z [1/m], sigma_z(z, theta) / z^2 written in d = 1/Z without a division or
 /// an acos: a d^2 + b (1 - z0 d)^2, plus c d^2.5 r^2 beyond theta_0, where `angle_ratio` r is
-/// theta / (pi/2 - theta) (pass 0 below theta_0). `inv_depth_per_m` > 0.
-inline double AxialInverseDepthSigma(const KinectNoiseConfig& noise,
-                                     double inv_depth_per_m,
-                                     double angle_ratio = 0.0) {
-  const double d = inv_depth_per_m;
-  const double e = 1.0 - noise.axial_z0_m * d;
-  double sigma = noise.axial_a_m * d * d + noise.axial_b_per_m * e * e;
-  if (angle_ratio > 0.0)
-    sigma += noise.axial_c_m * std::sqrt(d) * d * d * angle_ratio * angle_ratio;
-  return sigma;
+/// theta / (pi/2 - theta) (pass 0 below theta_0). `inv_depth_per_m` >= 0. In double, or in float
+/// (the sensor's per-pixel loops, four pixels at a time).
+template <typename Real>
+inline Real AxialInverseDepthSigma(const KinectNoiseConfig& noise,
+                                   Real inv_depth_per_m,
+                                   Real angle_ratio = 0) {
+  const Real d = inv_depth_per_m;
+  const Real e = Real{1} - static_cast<Real>(noise.axial_z0_m) * d;
+  // the angle term adds 0 below theta_0: no branch, so that loops over pixels vectorise
+  return static_cast<Real>(noise.axial_a_m) * d * d +
+         static_cast<Real>(noise.axial_b_per_m) * e * e +
+         static_cast<Real>(noise.axial_c_m) * std::sqrt(d) * d * d * angle_ratio * angle_ratio;
 }
 
 /// Lateral noise [px] ([Nguyen] eq. (3)): sigma_L = a + b theta / (pi/2 - theta).
@@ -55,6 +57,17 @@ inline long RawDisparity(const KinectQuantisationConfig& q, double inv_depth_per
   const double raw = (q.offset_inv_m - inv_depth_per_m) * (1.0 / q.step_inv_m);
   if (!(std::abs(raw) < 1e15)) return raw > 0.0 ? q.raw_invalid : -1;
   return static_cast<long>(raw < 0.0 ? raw - 0.5 : raw + 0.5);
+}
+
+/// RawDisparity(), or `raw_invalid` where that is outside [0, raw_invalid): without a branch, so
+/// that loops over pixels vectorise.
+inline int RawDisparityOrInvalid(const KinectQuantisationConfig& q, double inv_depth_per_m) {
+  const double raw = (q.offset_inv_m - inv_depth_per_m) * (1.0 / q.step_inv_m);
+  const double rounded = raw + (raw < 0.0 ? -0.5 : 0.5);  // truncated below: half away from 0
+  // its truncation is in [0, raw_invalid) iff it is in (-1, raw_invalid); false for NaN
+  const double invalid = q.raw_invalid;
+  const bool valid = (rounded > -1.0) & (rounded < invalid);
+  return static_cast<int>(valid ? rounded : invalid);
 }
 
 /// The depth [m] the device reports for a raw disparity in [0, raw_invalid) (whole millimetres

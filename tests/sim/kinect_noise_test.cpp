@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -76,6 +77,22 @@ TEST(QuantiseInverseDepth, ReturnsZeroOffTheGrid) {
   const KinectQuantisationConfig q;
   EXPECT_EQ(QuantiseInverseDepth(q, 10.0), 0.0);   // 0.1 m: raw < 0
   EXPECT_EQ(QuantiseInverseDepth(q, -10.0), 0.0);  // beyond raw_invalid
+}
+
+TEST(RawDisparityOrInvalid, IsRawDisparityOnTheGridElseRawInvalid) {
+  const KinectQuantisationConfig q;
+  // both sides of the grid's ends and of rounding boundaries, far off it, and not a number
+  std::vector<double> inverse_depths = {-1e300, -10.0, 10.0, 1e300, std::nan("")};
+  for (const double raw : {-1.0, -0.5, 0.0, 0.5, 1.0, 700.5, 2045.5, 2046.0, 2046.5, 2047.0}) {
+    for (const double nudge : {-1e-9, 0.0, 1e-9}) {
+      inverse_depths.push_back(q.offset_inv_m - (raw + nudge) * q.step_inv_m);
+    }
+  }
+  for (const double inv : inverse_depths) {
+    const long raw = RawDisparity(q, inv);
+    const long expected = raw >= 0 && raw < q.raw_invalid ? raw : q.raw_invalid;
+    EXPECT_EQ(RawDisparityOrInvalid(q, inv), expected) << inv;
+  }
 }
 
 }  // namespace
