@@ -264,16 +264,19 @@ class NormalDraws {
 };
 
 // three approximately normal draws from one 64-bit word, each the sum of three 7-bit uniforms
-// (Irwin-Hall, n = 3) scaled to unit variance: for the RGB sensor's noise, where a Box-Muller
-// draw per channel would cost more than the ray casting
-void ApproxGaussian3(RowRng& rng, float out[3]) {
+// (Irwin-Hall, n = 3; ApproxGaussian scales a sum to unit variance): for the RGB sensor's noise,
+// where a Box-Muller draw per channel would cost more than the ray casting
+void ApproxGaussian3(RowRng& rng, int sums[3]) {
   const std::uint64_t bits = rng.Bits();
-  for (int c = 0; c < 3; ++c) {
-    const std::uint64_t b = bits >> (21 * c);
-    const int sum = static_cast<int>((b & 127) + ((b >> 7) & 127) + ((b >> 14) & 127));
-    // mean 3 * 127 / 2, variance 3 * (128^2 - 1) / 12
-    out[c] = (static_cast<float>(sum) - 190.5f) * (1.0f / 63.9981f);
-  }
+  // channel c sums the 7-bit fields at bits 21 c, 21 c + 7 and 21 c + 14: the three sums at once,
+  // in the 21-bit fields of one word (a sum is at most 381: no carry into the next field)
+  constexpr std::uint64_t kFields = 127 | 127ull << 21 | 127ull << 42;
+  const std::uint64_t all = (bits & kFields) + ((bits >> 7) & kFields) + ((bits >> 14) & kFields);
+  for (int c = 0; c < 3; ++c) sums[c] = static_cast<int>((all >> (21 * c)) & 511);
+}
+// the draw of an ApproxGaussian3 sum: mean 3 * 127 / 2, variance 3 * (128^2 - 1) / 12
+float ApproxGaussian(int sum) {
+  return (static_cast<float>(sum) - 190.5f) * (1.0f / 63.9981f);
 }
 
 // the fields of a packet's rays that are the same for every tile of a camera (Embree writes
@@ -982,11 +985,10 @@ void CastRgbRays(const KinectConfig& config,
             RowRng rng = rngs[r];  // a local copy: its state stays in a register
             const int n = std::min(kTileW, W - u0);
             float* const lanes = &colours[3 * kTileW * r];
-            for (int j = 0; j < n; ++j) {
-              float draws[3];
-              ApproxGaussian3(rng, draws);
-              for (int c = 0; c < 3; ++c) lanes[3 * j + c] += rgb_sigma * draws[c];
-            }
+            // the generator's words one after another, their floats over arrays (vectorised)
+            int sums[3 * kTileW];
+            for (int j = 0; j < n; ++j) ApproxGaussian3(rng, &sums[3 * j]);
+            for (int i = 0; i < 3 * n; ++i) lanes[i] += rgb_sigma * ApproxGaussian(sums[i]);
             rngs[r] = rng;
           }
         }
