@@ -617,6 +617,20 @@ void MinMaxOf(const float* __restrict a_lo,
   }
 }
 
+// edge = a return whose window spans more than `jump` in 1/Z, over `width` pixels (no aliasing,
+// and & rather than &&, whose branch would keep the compiler from vectorising the loop)
+void EdgeFlags(const float* __restrict inv,
+               const float* __restrict window_lo,
+               const float* __restrict window_hi,
+               int width,
+               float jump,
+               std::uint8_t* __restrict edge) {
+  for (int u = 0; u < width; ++u) {
+    const float span = window_hi[u] - window_lo[u];
+    edge[u] = static_cast<std::uint8_t>((inv[u] != 0.0f) & (span > jump));
+  }
+}
+
 // step 2a: the pixels near a discontinuity: their correlation window holds another surface (a
 // disparity jump) or no return
 void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
@@ -671,11 +685,12 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
         window_lo = lo;
         window_hi = hi;
       }
-      const float* in = &inv[static_cast<size_t>(v) * W];
-      std::uint8_t* edge = &ws->near_edge[static_cast<size_t>(v) * W];
-      for (int u = 0; u < W; ++u) {
-        edge[u] = (in[u] != 0.0f && window_hi[u] - window_lo[u] > jump) ? 1 : 0;
-      }
+      EdgeFlags(&inv[static_cast<size_t>(v) * W],
+                window_lo,
+                window_hi,
+                W,
+                jump,
+                &ws->near_edge[static_cast<size_t>(v) * W]);
     };
     int v = begin;
     for (; v + 1 < end; v += 2) {
