@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <mutex>
 #include <numbers>
@@ -208,37 +209,6 @@ class NormalQuantiles {
   }
 
   double x_[kN + 1];
-};
-
-// the angle factor theta / (pi/2 - theta) of [Nguyen] eq. (2) and (3) as a function of cos theta,
-// tabulated over [0, 1] and linearly interpolated (relative error < 1e-5 where there are
-// returns, cos theta >= cos 82 deg): no acos per pixel
-class AngleRatio {
- public:
-  static const AngleRatio& Get() {
-    static const AngleRatio table;
-    return table;
-  }
-  double operator()(float cos_incidence) const {
-    const float x = std::clamp(cos_incidence, 0.0f, 1.0f) * static_cast<float>(kN);
-    const int i = std::min(static_cast<int>(x), kN - 1);
-    const double frac = static_cast<double>(x) - i;
-    return r_[i] + frac * (r_[i + 1] - r_[i]);
-  }
-
- private:
-  static constexpr int kN = 4096;
-
-  AngleRatio() {
-    for (int i = 0; i <= kN; ++i) {
-      // theta = 90 deg (cos 0) would be infinite: take half a step in
-      const double c = std::max(static_cast<double>(i), 0.5) / kN;
-      const double theta = std::acos(c);
-      r_[i] = theta / (std::numbers::pi / 2.0 - theta);
-    }
-  }
-
-  double r_[kN + 1];
 };
 
 // two standard normal draws per 64-bit word of a RowRng
@@ -798,33 +768,43 @@ struct DepthFormation {
 void FormDepthRows(const DepthFormation& formation, int begin, int end) {
   const DepthFormation f = formation;
   const int W = f.width, H = f.height;
-  const AngleRatio& angle_ratio = AngleRatio::Get();
   const float quantisation_var = static_cast<float>(f.quantisation_var);
   const float cos_theta0 = f.cos_theta0;
   std::vector<float> buffers(4 * static_cast<size_t>(W));
   float* const __restrict inv = buffers.data();  // 1/Z of the source pixel, 0 = no return
-  float* const __restrict ratio = inv + W;       // its angle ratio, 0 below theta_0
+  float* const __restrict ratio = inv + W;       // its cos theta, then its angle ratio
   float* const __restrict draws = ratio + W;     // a standard normal draw per pixel
   float* const __restrict noise = draws + W;     // axial noise of 1/Z
   std::vector<int> raws(static_cast<size_t>(W));
   for (int v = begin; v < end; ++v) {
     NormalDraws gaussian(DeriveSeed(f.seed, static_cast<std::uint64_t>(v)));
     const size_t row = static_cast<size_t>(v) * W;
-    // lateral noise moves depth edges: the pixel reports the disparity sigma_L px away
-    for (int u = 0; u < W; ++u) {
-      size_t i = row + u;
-      if (f.noise.lateral && f.near_edge[i] != 0) {
+    // 1/Z and cos theta of each pixel; lateral noise moves depth edges: a pixel near one takes
+    // those of the pixel sigma_L px away (the row's edge flags read eight at a time: most are 0)
+    std::copy_n(&f.inv[row], W, inv);
+    std::copy_n(&f.cos_ir[row], W, ratio);
+    for (int u0 = 0; u0 < W && f.noise.lateral; u0 += 8) {
+      const int n = std::min(8, W - u0);
+      std::uint64_t flags = 0;
+      std::memcpy(&flags, &f.near_edge[row + u0], n);
+      if (flags == 0) continue;
+      for (int u = u0; u < u0 + n; ++u) {
+        if (f.near_edge[row + u] == 0) continue;
         const double sigma_px =
-            f.noise.lateral_a_px + f.noise.lateral_b_px * angle_ratio(f.cos_ir[i]);
+            f.noise.lateral_a_px + f.noise.lateral_b_px * AngleRatioOfCos(f.cos_ir[row + u]);
         const long du = RoundToLong(sigma_px * gaussian());
         const long dv = RoundToLong(sigma_px * gaussian());
         const long su = std::clamp<long>(u + du, 0, W - 1);
         const long sv = std::clamp<long>(v + dv, 0, H - 1);
-        i = static_cast<size_t>(sv) * W + static_cast<size_t>(su);
+        const size_t i = static_cast<size_t>(sv) * W + static_cast<size_t>(su);
+        inv[u] = f.inv[i];
+        ratio[u] = f.cos_ir[i];
       }
-      inv[u] = f.inv[i];
-      const float c = f.cos_ir[i];
-      ratio[u] = c < cos_theta0 ? static_cast<float>(angle_ratio(c)) : 0.0f;
+    }
+    // the angle ratio, 0 below theta_0
+    for (int u = 0; u < W; ++u) {
+      const float r = AngleRatioOfCos(ratio[u]);
+      ratio[u] = SelectFloat(ratio[u] < cos_theta0, r, 0.0f);
     }
     // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share; a draw for
     // every pixel, also those without a return (cheaper than a choice)

@@ -3,12 +3,22 @@
 /// The Kinect v1 depth error model as plain functions, each tested against its source's numbers
 /// (tests/sim/kinect_noise_test.cpp). Inline: they run once per pixel.
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "sim/sensors/kinect_config.hpp"
 
 namespace rgbdlab::sim {
+
+/// `choose ? a : b` for floats by bit masks, which GCC vectorises in loops over pixels (with its
+/// default -ftrapping-math, a ?: of computed values often stays a branch).
+inline float SelectFloat(bool choose, float a, float b) {
+  const std::uint32_t mask = choose ? ~0u : 0u;
+  return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & mask) |
+                              (std::bit_cast<std::uint32_t>(b) & ~mask));
+}
 
 /// Axial noise [m], the standard deviation of depth along z ([Nguyen] eq. (1)-(2)):
 /// sigma_z = a + b (z - z0)^2, plus c / sqrt(z) * theta^2 / (pi/2 - theta)^2 beyond theta_0.
@@ -38,6 +48,32 @@ inline Real AxialInverseDepthSigma(const KinectNoiseConfig& noise,
   return static_cast<Real>(noise.axial_a_m) * d * d +
          static_cast<Real>(noise.axial_b_per_m) * e * e +
          static_cast<Real>(noise.axial_c_m) * std::sqrt(d) * d * d * angle_ratio * angle_ratio;
+}
+
+/// The angle factor r = theta / (pi/2 - theta) of [Nguyen] eq. (2) and (3) from cos theta, in float
+/// and without acos, branches or tables, so that loops over pixels vectorise: pi/2 - theta =
+/// asin(cos theta) by the polynomial of Cephes' asinf (relative error of r < 1e-6). `cos_theta` is
+/// clamped to [1/8192, 1]: r grows without bound as theta nears 90 deg.
+inline float AngleRatioOfCos(float cos_theta) {
+  constexpr float kHalfPi = std::numbers::pi_v<float> / 2.0f;
+  const float floored = SelectFloat(cos_theta > 1.0f / 8192.0f, cos_theta, 1.0f / 8192.0f);
+  const float c = SelectFloat(floored < 1.0f, floored, 1.0f);
+  // asin(c) for c <= 1/2 (x = c, z = c^2); above, asin(c) = pi/2 - 2 asin(x) with x = sqrt(z),
+  // z = (1 - c) / 2, which gives theta = 2 asin(x) without cancellation
+  const bool above_half = c > 0.5f;
+  const float z_above = 0.5f * (1.0f - c);
+  const float x = SelectFloat(above_half, std::sqrt(z_above), c);
+  const float z = SelectFloat(above_half, z_above, c * c);
+  // asin(x) = x + x z P(z) with Cephes' polynomial P
+  float poly = 4.2163199048e-2f;
+  poly = poly * z + 2.4181311049e-2f;
+  poly = poly * z + 4.5470025998e-2f;
+  poly = poly * z + 7.4953002686e-2f;
+  poly = poly * z + 1.6666752422e-1f;
+  const float p = x + x * z * poly;
+  const float theta = SelectFloat(above_half, 2.0f * p, kHalfPi - p);
+  const float complement = SelectFloat(above_half, kHalfPi - 2.0f * p, p);  // pi/2 - theta
+  return theta / complement;
 }
 
 /// Lateral noise [px] ([Nguyen] eq. (3)): sigma_L = a + b theta / (pi/2 - theta).

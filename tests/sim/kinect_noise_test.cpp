@@ -35,6 +35,21 @@ TEST(LateralSigma, MatchesNguyen) {
   EXPECT_NEAR(LateralSigmaPx(noise, theta), 0.8 + 0.035 * 1.0, 1e-12);
 }
 
+TEST(AngleRatioOfCos, IsThetaOverNinetyDegreesLessTheta) {
+  for (double deg = 0.5; deg < 89.9; deg += 0.5) {
+    const float c = static_cast<float>(std::cos(deg * kDeg));
+    const double theta = std::acos(static_cast<double>(c));  // of the float cosine
+    const double r = theta / (std::numbers::pi / 2 - theta);
+    EXPECT_NEAR(AngleRatioOfCos(c), r, 1e-6 * r + 1e-7) << deg;
+  }
+  EXPECT_EQ(AngleRatioOfCos(1.0f), 0.0f);
+  EXPECT_EQ(AngleRatioOfCos(2.0f), 0.0f);
+  // finite at and beyond 90 deg, as at cos theta = 1/8192
+  EXPECT_EQ(AngleRatioOfCos(0.0f), AngleRatioOfCos(1.0f / 8192.0f));
+  EXPECT_EQ(AngleRatioOfCos(-0.5f), AngleRatioOfCos(1.0f / 8192.0f));
+  EXPECT_GT(AngleRatioOfCos(0.0f), 5000.0f);
+}
+
 TEST(InverseDepthSigma, IsSigmaZOverZSquared) {
   EXPECT_DOUBLE_EQ(InverseDepthSigma(0.004, 2.0), 0.001);
 }
