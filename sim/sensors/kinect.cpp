@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <mutex>
 #include <numbers>
@@ -210,37 +211,6 @@ class NormalQuantiles {
   double x_[kN + 1];
 };
 
-// the angle factor theta / (pi/2 - theta) of [Nguyen] eq. (2) and (3) as a function of cos theta,
-// tabulated over [0, 1] and linearly interpolated (relative error < 1e-5 where there are
-// returns, cos theta >= cos 82 deg): no acos per pixel
-class AngleRatio {
- public:
-  static const AngleRatio& Get() {
-    static const AngleRatio table;
-    return table;
-  }
-  double operator()(float cos_incidence) const {
-    const float x = std::clamp(cos_incidence, 0.0f, 1.0f) * static_cast<float>(kN);
-    const int i = std::min(static_cast<int>(x), kN - 1);
-    const double frac = static_cast<double>(x) - i;
-    return r_[i] + frac * (r_[i + 1] - r_[i]);
-  }
-
- private:
-  static constexpr int kN = 4096;
-
-  AngleRatio() {
-    for (int i = 0; i <= kN; ++i) {
-      // theta = 90 deg (cos 0) would be infinite: take half a step in
-      const double c = std::max(static_cast<double>(i), 0.5) / kN;
-      const double theta = std::acos(c);
-      r_[i] = theta / (std::numbers::pi / 2.0 - theta);
-    }
-  }
-
-  double r_[kN + 1];
-};
-
 // two standard normal draws per 64-bit word of a RowRng
 class NormalDraws {
  public:
@@ -264,16 +234,19 @@ class NormalDraws {
 };
 
 // three approximately normal draws from one 64-bit word, each the sum of three 7-bit uniforms
-// (Irwin-Hall, n = 3) scaled to unit variance: for the RGB sensor's noise, where a Box-Muller
-// draw per channel would cost more than the ray casting
-void ApproxGaussian3(RowRng& rng, float out[3]) {
+// (Irwin-Hall, n = 3; ApproxGaussian scales a sum to unit variance): for the RGB sensor's noise,
+// where a Box-Muller draw per channel would cost more than the ray casting
+void ApproxGaussian3(RowRng& rng, int sums[3]) {
   const std::uint64_t bits = rng.Bits();
-  for (int c = 0; c < 3; ++c) {
-    const std::uint64_t b = bits >> (21 * c);
-    const int sum = static_cast<int>((b & 127) + ((b >> 7) & 127) + ((b >> 14) & 127));
-    // mean 3 * 127 / 2, variance 3 * (128^2 - 1) / 12
-    out[c] = (static_cast<float>(sum) - 190.5f) * (1.0f / 63.9981f);
-  }
+  // channel c sums the 7-bit fields at bits 21 c, 21 c + 7 and 21 c + 14: the three sums at once,
+  // in the 21-bit fields of one word (a sum is at most 381: no carry into the next field)
+  constexpr std::uint64_t kFields = 127 | 127ull << 21 | 127ull << 42;
+  const std::uint64_t all = (bits & kFields) + ((bits >> 7) & kFields) + ((bits >> 14) & kFields);
+  for (int c = 0; c < 3; ++c) sums[c] = static_cast<int>((all >> (21 * c)) & 511);
+}
+// the draw of an ApproxGaussian3 sum: mean 3 * 127 / 2, variance 3 * (128^2 - 1) / 12
+float ApproxGaussian(int sum) {
+  return (static_cast<float>(sum) - 190.5f) * (1.0f / 63.9981f);
 }
 
 // the fields of a packet's rays that are the same for every tile of a camera (Embree writes
@@ -614,6 +587,20 @@ void MinMaxOf(const float* __restrict a_lo,
   }
 }
 
+// edge = a return whose window spans more than `jump` in 1/Z, over `width` pixels (no aliasing,
+// and & rather than &&, whose branch would keep the compiler from vectorising the loop)
+void EdgeFlags(const float* __restrict inv,
+               const float* __restrict window_lo,
+               const float* __restrict window_hi,
+               int width,
+               float jump,
+               std::uint8_t* __restrict edge) {
+  for (int u = 0; u < width; ++u) {
+    const float span = window_hi[u] - window_lo[u];
+    edge[u] = static_cast<std::uint8_t>((inv[u] != 0.0f) & (span > jump));
+  }
+}
+
 // step 2a: the pixels near a discontinuity: their correlation window holds another surface (a
 // disparity jump) or no return
 void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
@@ -668,11 +655,12 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
         window_lo = lo;
         window_hi = hi;
       }
-      const float* in = &inv[static_cast<size_t>(v) * W];
-      std::uint8_t* edge = &ws->near_edge[static_cast<size_t>(v) * W];
-      for (int u = 0; u < W; ++u) {
-        edge[u] = (in[u] != 0.0f && window_hi[u] - window_lo[u] > jump) ? 1 : 0;
-      }
+      EdgeFlags(&inv[static_cast<size_t>(v) * W],
+                window_lo,
+                window_hi,
+                W,
+                jump,
+                &ws->near_edge[static_cast<size_t>(v) * W]);
     };
     int v = begin;
     for (; v + 1 < end; v += 2) {
@@ -774,46 +762,77 @@ struct DepthFormation {
   float* depth_ir;
 };
 
-// the depth of ir rows [begin, end)
+// the depth of ir rows [begin, end), a row at a time in passes over arrays: the source pixel of
+// each pixel (lateral noise), the axial draws, the axial noise (in float, four pixels at a time),
+// the raw disparity (two at a time), the reported depth
 void FormDepthRows(const DepthFormation& formation, int begin, int end) {
   const DepthFormation f = formation;
   const int W = f.width, H = f.height;
-  const AngleRatio& angle_ratio = AngleRatio::Get();
+  const float quantisation_var = static_cast<float>(f.quantisation_var);
+  const float cos_theta0 = f.cos_theta0;
+  std::vector<float> buffers(4 * static_cast<size_t>(W));
+  float* const __restrict inv = buffers.data();  // 1/Z of the source pixel, 0 = no return
+  float* const __restrict ratio = inv + W;       // its cos theta, then its angle ratio
+  float* const __restrict draws = ratio + W;     // a standard normal draw per pixel
+  float* const __restrict noise = draws + W;     // axial noise of 1/Z
+  std::vector<int> raws(static_cast<size_t>(W));
   for (int v = begin; v < end; ++v) {
     NormalDraws gaussian(DeriveSeed(f.seed, static_cast<std::uint64_t>(v)));
-    for (int u = 0; u < W; ++u) {
-      const size_t own = static_cast<size_t>(v) * W + u;
-      f.depth_ir[own] = 0.0f;
-      size_t i = own;
-      // lateral noise moves depth edges: the pixel reports the disparity sigma_L px away
-      if (f.noise.lateral && f.near_edge[own] != 0) {
+    const size_t row = static_cast<size_t>(v) * W;
+    // 1/Z and cos theta of each pixel; lateral noise moves depth edges: a pixel near one takes
+    // those of the pixel sigma_L px away (the row's edge flags read eight at a time: most are 0)
+    std::copy_n(&f.inv[row], W, inv);
+    std::copy_n(&f.cos_ir[row], W, ratio);
+    for (int u0 = 0; u0 < W && f.noise.lateral; u0 += 8) {
+      const int n = std::min(8, W - u0);
+      std::uint64_t flags = 0;
+      std::memcpy(&flags, &f.near_edge[row + u0], n);
+      if (flags == 0) continue;
+      for (int u = u0; u < u0 + n; ++u) {
+        if (f.near_edge[row + u] == 0) continue;
         const double sigma_px =
-            f.noise.lateral_a_px + f.noise.lateral_b_px * angle_ratio(f.cos_ir[own]);
+            f.noise.lateral_a_px + f.noise.lateral_b_px * AngleRatioOfCos(f.cos_ir[row + u]);
         const long du = RoundToLong(sigma_px * gaussian());
         const long dv = RoundToLong(sigma_px * gaussian());
         const long su = std::clamp<long>(u + du, 0, W - 1);
         const long sv = std::clamp<long>(v + dv, 0, H - 1);
-        i = static_cast<size_t>(sv) * W + static_cast<size_t>(su);
+        const size_t i = static_cast<size_t>(sv) * W + static_cast<size_t>(su);
+        inv[u] = f.inv[i];
+        ratio[u] = f.cos_ir[i];
       }
-      double d = f.inv[i];
-      if (d == 0.0) continue;
-      // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share
-      if (f.noise.axial) {
-        const float c = f.cos_ir[i];
-        const double sigma_d =
-            AxialInverseDepthSigma(f.noise, d, c < f.cos_theta0 ? angle_ratio(c) : 0.0);
-        const double var = sigma_d * sigma_d - f.quantisation_var;
-        if (var > 0.0) d += std::sqrt(var) * gaussian();
+    }
+    // the angle ratio, 0 below theta_0
+    for (int u = 0; u < W; ++u) {
+      const float r = AngleRatioOfCos(ratio[u]);
+      ratio[u] = SelectFloat(ratio[u] < cos_theta0, r, 0.0f);
+    }
+    // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share; a draw for
+    // every pixel, also those without a return (cheaper than a choice)
+    if (f.noise.axial) {
+      for (int u = 0; u < W; ++u) draws[u] = static_cast<float>(gaussian());
+      for (int u = 0; u < W; ++u) {
+        const float sigma_d = AxialInverseDepthSigma(f.noise, inv[u], ratio[u]);
+        const float var = sigma_d * sigma_d - quantisation_var;
+        noise[u] = std::sqrt(var > 0.0f ? var : 0.0f) * draws[u];
       }
-      // 11-bit raw disparity and whole millimetres, by table
-      if (f.q.enabled) {
-        const long raw = RawDisparity(f.q, d);
-        if (raw >= 0 && raw < f.q.raw_invalid) f.depth_ir[own] = f.depth_of_raw[raw];
-        continue;
+    } else {
+      std::fill_n(noise, W, 0.0f);
+    }
+    float* const depth = &f.depth_ir[row];
+    if (f.q.enabled) {
+      // 11-bit raw disparity and whole millimetres, by table (its raw_invalid entry is 0)
+      for (int u = 0; u < W; ++u) {
+        const int raw = RawDisparityOrInvalid(f.q, static_cast<double>(inv[u]) + noise[u]);
+        raws[u] = inv[u] != 0.0f ? raw : f.q.raw_invalid;
       }
+      for (int u = 0; u < W; ++u) depth[u] = f.depth_of_raw[raws[u]];
+      continue;
+    }
+    for (int u = 0; u < W; ++u) {
+      const double d = static_cast<double>(inv[u]) + noise[u];
       const double z = d > 0.0 ? 1.0 / d : 0.0;
-      if (z < f.min_depth_m || z > f.max_depth_m) continue;
-      f.depth_ir[own] = static_cast<float>(z);
+      const bool in_range = inv[u] != 0.0f && z >= f.min_depth_m && z <= f.max_depth_m;
+      depth[u] = in_range ? static_cast<float>(z) : 0.0f;
     }
   }
 }
@@ -890,10 +909,10 @@ void CastRgbRays(const KinectConfig& config,
         alignas(64) int valid[kPacket];
         FillPacket(camera, u0, v0, &rh, valid);
         rtcIntersect16(valid, scene, &context, &rh);
-        // shading and the texture level of each lane's hit: at once when the packet hit one
-        // triangle (the common case), else lane by lane
-        int objects[kPacket];
+        // shading, texture level and texture colour of each lane's hit: at once when the packet
+        // hit one triangle (the common case), else lane by lane
         float lights[kPacket], footprints_m[kPacket];
+        float colours[3 * kPacket];
         const int object0 =
             OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
         if (object0 >= 0) {
@@ -901,12 +920,25 @@ void CastRgbRays(const KinectConfig& config,
           ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
           const std::uint16_t id = scene_model.objects[object0].id;
           for (int k = 0; k < kPacket; ++k) {
-            objects[k] = object0;
             const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
             z_out[i] = rh.ray.tfar[k];
             ids_out[i] = id;
           }
+          static_assert(WorldSnapshot::kAlbedoLanes == kPacket);
+          float albedo[3][kPacket];
+          world.AlbedoLanes(object0,
+                            rh.hit.primID[0],
+                            rh.hit.u,
+                            rh.hit.v,
+                            footprints_m,
+                            albedo[0],
+                            albedo[1],
+                            albedo[2]);
+          for (int k = 0; k < kPacket; ++k) {
+            for (int c = 0; c < 3; ++c) colours[3 * k + c] = lights[k] * albedo[c][k];
+          }
         } else {
+          int objects[kPacket];
           for (int k = 0; k < kPacket; ++k) {
             objects[k] = -1;
             if (valid[k] == 0) continue;
@@ -931,17 +963,16 @@ void CastRgbRays(const KinectConfig& config,
             footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
                               std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
           }
-        }
-        // the texture lookups in a loop of their own, so that their cache misses overlap
-        float colours[3 * kPacket];
-        for (int k = 0; k < kPacket; ++k) {
-          Eigen::Vector3f colour = Eigen::Vector3f::Zero();
-          if (objects[k] >= 0) {
-            colour = lights[k] *
-                     world.Albedo(
-                         objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
+          // the texture lookups in a loop of their own, so that their cache misses overlap
+          for (int k = 0; k < kPacket; ++k) {
+            Eigen::Vector3f colour = Eigen::Vector3f::Zero();
+            if (objects[k] >= 0) {
+              colour = lights[k] *
+                       world.Albedo(
+                           objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
+            }
+            for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
           }
-          for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
         }
         // sensor noise, drawn left to right in each row
         if (rgb_sigma > 0.0f) {
@@ -949,11 +980,10 @@ void CastRgbRays(const KinectConfig& config,
             RowRng rng = rngs[r];  // a local copy: its state stays in a register
             const int n = std::min(kTileW, W - u0);
             float* const lanes = &colours[3 * kTileW * r];
-            for (int j = 0; j < n; ++j) {
-              float draws[3];
-              ApproxGaussian3(rng, draws);
-              for (int c = 0; c < 3; ++c) lanes[3 * j + c] += rgb_sigma * draws[c];
-            }
+            // the generator's words one after another, their floats over arrays (vectorised)
+            int sums[3 * kTileW];
+            for (int j = 0; j < n; ++j) ApproxGaussian3(rng, &sums[3 * j]);
+            for (int i = 0; i < 3 * n; ++i) lanes[i] += rgb_sigma * ApproxGaussian(sums[i]);
             rngs[r] = rng;
           }
         }
@@ -1175,10 +1205,11 @@ void AssignImage(int width,
   (image->*data).assign(pixels.begin(), pixels.end());
 }
 
-// the depth [m] the device reports for each raw disparity, 0 off the grid or out of range
+// the depth [m] the device reports for each raw disparity in [0, raw_invalid]: 0 off the grid, out
+// of range, and for raw_invalid (no measurement)
 std::vector<float> DepthOfRawTable(const KinectConfig& config) {
   const KinectQuantisationConfig& q = config.quantisation;
-  std::vector<float> depth_of_raw(static_cast<size_t>(q.raw_invalid));
+  std::vector<float> depth_of_raw(static_cast<size_t>(q.raw_invalid) + 1, 0.0f);
   for (int raw = 0; raw < q.raw_invalid; ++raw) {
     const double z = DepthOfRawDisparity(q, raw);
     const bool in_range = z >= config.min_depth_m && z <= config.max_depth_m;

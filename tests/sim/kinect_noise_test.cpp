@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -32,6 +33,21 @@ TEST(LateralSigma, MatchesNguyen) {
   EXPECT_NEAR(LateralSigmaPx(noise, 0.0), 0.8, 1e-12);
   const double theta = 45 * kDeg;
   EXPECT_NEAR(LateralSigmaPx(noise, theta), 0.8 + 0.035 * 1.0, 1e-12);
+}
+
+TEST(AngleRatioOfCos, IsThetaOverNinetyDegreesLessTheta) {
+  for (double deg = 0.5; deg < 89.9; deg += 0.5) {
+    const float c = static_cast<float>(std::cos(deg * kDeg));
+    const double theta = std::acos(static_cast<double>(c));  // of the float cosine
+    const double r = theta / (std::numbers::pi / 2 - theta);
+    EXPECT_NEAR(AngleRatioOfCos(c), r, 1e-6 * r + 1e-7) << deg;
+  }
+  EXPECT_EQ(AngleRatioOfCos(1.0f), 0.0f);
+  EXPECT_EQ(AngleRatioOfCos(2.0f), 0.0f);
+  // finite at and beyond 90 deg, as at cos theta = 1/8192
+  EXPECT_EQ(AngleRatioOfCos(0.0f), AngleRatioOfCos(1.0f / 8192.0f));
+  EXPECT_EQ(AngleRatioOfCos(-0.5f), AngleRatioOfCos(1.0f / 8192.0f));
+  EXPECT_GT(AngleRatioOfCos(0.0f), 5000.0f);
 }
 
 TEST(InverseDepthSigma, IsSigmaZOverZSquared) {
@@ -76,6 +92,22 @@ TEST(QuantiseInverseDepth, ReturnsZeroOffTheGrid) {
   const KinectQuantisationConfig q;
   EXPECT_EQ(QuantiseInverseDepth(q, 10.0), 0.0);   // 0.1 m: raw < 0
   EXPECT_EQ(QuantiseInverseDepth(q, -10.0), 0.0);  // beyond raw_invalid
+}
+
+TEST(RawDisparityOrInvalid, IsRawDisparityOnTheGridElseRawInvalid) {
+  const KinectQuantisationConfig q;
+  // both sides of the grid's ends and of rounding boundaries, far off it, and not a number
+  std::vector<double> inverse_depths = {-1e300, -10.0, 10.0, 1e300, std::nan("")};
+  for (const double raw : {-1.0, -0.5, 0.0, 0.5, 1.0, 700.5, 2045.5, 2046.0, 2046.5, 2047.0}) {
+    for (const double nudge : {-1e-9, 0.0, 1e-9}) {
+      inverse_depths.push_back(q.offset_inv_m - (raw + nudge) * q.step_inv_m);
+    }
+  }
+  for (const double inv : inverse_depths) {
+    const long raw = RawDisparity(q, inv);
+    const long expected = raw >= 0 && raw < q.raw_invalid ? raw : q.raw_invalid;
+    EXPECT_EQ(RawDisparityOrInvalid(q, inv), expected) << inv;
+  }
 }
 
 }  // namespace
