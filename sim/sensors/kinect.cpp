@@ -16,6 +16,7 @@
 #endif
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include "core/random.hpp"
@@ -1252,15 +1253,6 @@ void KinectSensor::Capture(const Pose& T_world_ir,
   ws->Resize(n_ir, n_rgb);
   const WorldSnapshot world = world_.SceneAt(t_ns);
 
-  CastIrRays(c, world, T_world_ir, arena, ws.get());
-
-  // depth formation in the ir camera: window edges, lateral and axial noise, raw grid
-  if (c.edges.enabled || c.noise.lateral) FindEdges(c, arena, ws.get());
-  if (c.edges.enabled) {
-    ApplyEdgeEffects(c, DeriveSeed(seed, kStreamEdges, frame_index), arena, ws.get());
-  }
-  FormDepth(c, depth_of_raw_, DeriveSeed(seed, kStreamDepth, frame_index), arena, ws.get());
-
   // rgb camera: colour, and the truth of the rgb camera (kept when registered); every pixel is
   // written, so the reused images need no clearing
   const int Wr = c.rgb_intrinsics.width, Hr = c.rgb_intrinsics.height;
@@ -1270,14 +1262,29 @@ void KinectSensor::Capture(const Pose& T_world_ir,
     out->truth_depth.depth_m.resize(n_rgb);
     out->labels.ids.resize(n_rgb);
   }
-  CastRgbRays(c,
-              world,
-              T_world_ir * c.T_ir_rgb,
-              DeriveSeed(seed, kStreamRgb, frame_index),
-              arena,
-              &out->rgb,
-              c.register_depth ? out->truth_depth.depth_m.data() : ws->z_rgb.data(),
-              c.register_depth ? out->labels.ids.data() : ws->ids_rgb.data());
+  const auto ir_chain = [&] {
+    CastIrRays(c, world, T_world_ir, arena, ws.get());
+    // depth formation in the ir camera: window edges, lateral and axial noise, raw grid
+    if (c.edges.enabled || c.noise.lateral) FindEdges(c, arena, ws.get());
+    if (c.edges.enabled) {
+      ApplyEdgeEffects(c, DeriveSeed(seed, kStreamEdges, frame_index), arena, ws.get());
+    }
+    FormDepth(c, depth_of_raw_, DeriveSeed(seed, kStreamDepth, frame_index), arena, ws.get());
+  };
+  const auto rgb_camera = [&] {
+    CastRgbRays(c,
+                world,
+                T_world_ir * c.T_ir_rgb,
+                DeriveSeed(seed, kStreamRgb, frame_index),
+                arena,
+                &out->rgb,
+                c.register_depth ? out->truth_depth.depth_m.data() : ws->z_rgb.data(),
+                c.register_depth ? out->labels.ids.data() : ws->ids_rgb.data());
+  };
+  // the two are independent until registration: run at once, a thread that finishes its share
+  // of one stage's rows takes rows of the other instead of waiting at the stage's end. Every
+  // stage draws its noise by row, so the bytes do not depend on the schedule.
+  arena.execute([&] { tbb::parallel_invoke(ir_chain, rgb_camera); });
 
   const int Wi = c.ir_intrinsics.width, Hi = c.ir_intrinsics.height;
   if (c.register_depth) {
