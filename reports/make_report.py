@@ -23,6 +23,7 @@ import math
 import os
 import sqlite3
 import sys
+import textwrap
 
 import matplotlib
 
@@ -300,6 +301,14 @@ class Report:
     def write(self):
         with open(os.path.join(self.out_dir, "report.md"), "w") as f:
             f.write("\n".join(self.lines).rstrip() + "\n")
+
+
+def run_title(row):
+    """A run's id for a plot title, wrapped so that neighbouring panels' titles do not overlap."""
+    # break at the underscores between keys, so that a value stays whole
+    words = [w + "_" for w in row["run_id"].split("_")]
+    words[-1] = words[-1][:-1]
+    return "\n".join(line.replace(" ", "") for line in textwrap.wrap(" ".join(words), 44))
 
 
 def short(path):
@@ -674,7 +683,7 @@ def trajectory_plots(rep, ok):
             if len(p_odo):
                 ax.plot(p_odo[:, 0], p_odo[:, 1], "b:", lw=1.0, label="odometry (base)")
         ax.set_aspect("equal", adjustable="datalim")
-        ax.set_title(r["run_id"], fontsize=8)
+        ax.set_title(run_title(r), fontsize=7)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.grid(alpha=0.3)
@@ -740,7 +749,7 @@ def map_error_plots(rep, ok):
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
-        ax.set_title(r["run_id"], fontsize=8)
+        ax.set_title(run_title(r), fontsize=7)
         ax.grid(alpha=0.3)
         name = "map_error_" + "".join(ch if ch.isalnum() or ch in "._-" else "_"
                                       for ch in r["run_id"]) + ".png"
