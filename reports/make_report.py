@@ -305,10 +305,9 @@ class Report:
 
 def run_title(row):
     """A run's id for a plot title, wrapped so that neighbouring panels' titles do not overlap."""
-    # break at the underscores between keys, so that a value stays whole
-    words = [w + "_" for w in row["run_id"].split("_")]
-    words[-1] = words[-1][:-1]
-    return "\n".join(line.replace(" ", "") for line in textwrap.wrap(" ".join(words), 44))
+    # break after the underscores between keys, so that a value stays whole
+    lines = textwrap.wrap(row["run_id"].replace("_", "_ "), 44)
+    return "\n".join(line.replace(" ", "") for line in lines)
 
 
 def short(path):
