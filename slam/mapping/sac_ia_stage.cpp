@@ -9,6 +9,7 @@
 #include "core/random.hpp"
 #include "slam/registration/fast_icp.hpp"
 #include "slam/registration/rigid_fit.hpp"
+#include "slam/search/gate_distance.hpp"
 #include "slam/search/kd_tree.hpp"
 
 namespace rgbdlab::slam {
@@ -62,6 +63,7 @@ Pose SampleConsensusAlignment(const FpfhCloud& src,
   const size_t ns = src.points.size();
   const auto nr_samples = static_cast<size_t>(config.num_samples);
   const double gate_d2 = config.max_correspondence_m * config.max_correspondence_m;
+  const GateDistance gate(tgt.points, config.max_correspondence_m);
   double min_sample_distance = config.min_sample_distance_m;
   std::vector<std::vector<int>> similar(ns);  // nearest features, computed on first use
   std::vector<size_t> samples;
@@ -104,11 +106,20 @@ Pose SampleConsensusAlignment(const FpfhCloud& src,
     }
     const Pose T = FitRigid(sample_points, corresponding_points);
 
-    // truncated error of all source features; a sum already >= the lowest cannot win
+    // truncated error of all source features; a sum already >= the lowest cannot win. The
+    // sum of lower bounds comes first: when it reaches the lowest (less a margin for the
+    // rounding of either sum), no search is needed to know that T loses
+    const double rule_out = lowest_error * (1.0 + 1e-9);
+    double bound = 0.0;
+    for (size_t i = 0; i < ns && bound < rule_out; ++i) {
+      bound += gate.LowerBoundSq(T * src.points[i]) / gate_d2;
+    }
+    if (bound >= rule_out) continue;
     double error = 0.0;
     for (size_t i = 0; i < ns && error < lowest_error; ++i) {
+      const Eigen::Vector3d p = T * src.points[i];
       double d2 = gate_d2;
-      if (tgt_tree.Nearest(T * src.points[i], gate_d2, &d2) < 0) d2 = gate_d2;
+      if (gate.LowerBoundSq(p) < gate_d2 && tgt_tree.Nearest(p, gate_d2, &d2) < 0) d2 = gate_d2;
       error += d2 / gate_d2;
     }
     if (error < lowest_error) {
