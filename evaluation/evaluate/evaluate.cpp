@@ -443,12 +443,13 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
   SurfaceSamplingConfig sampling;
   sampling.spacing_m = config.sample_spacing_m;
   const SurfaceSamples samples = SampleSurface(mesh, sampling);
+  const SampleChunks chunks = ChunkSamples(samples.points_world);
   std::vector<std::uint8_t> observed(samples.points_world.size(), 0);
   PointCloud dynamic_world;
   for (const TruthView& view : views) {
     const DepthImage depth = io::ReadDepthPng(RequireFile(view.depth_path));
     MarkObservedInView(
-        samples.points_world, depth, K, view.T_world_camera, config.observation, &observed);
+        samples.points_world, chunks, depth, K, view.T_world_camera, config.observation, &observed);
     if (dynamic_ids.empty()) continue;
     const LabelImage labels = io::ReadLabelPng(RequireFile(view.labels_path));
     AddDynamicPoints(

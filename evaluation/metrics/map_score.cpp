@@ -305,7 +305,43 @@ SurfaceSamples SampleSurface(const SurfaceMesh& mesh, const SurfaceSamplingConfi
   return samples;
 }
 
+namespace {
+
+// std::lround for |x| < 2^31, without its libm call: the fraction x - trunc(x) is exact
+long RoundHalfAway(double x) {
+  const auto whole = static_cast<long>(x);
+  const double fraction = x - static_cast<double>(whole);
+  return whole + (fraction >= 0.5 ? 1 : 0) - (fraction <= -0.5 ? 1 : 0);
+}
+
+}  // namespace
+
+SampleChunks ChunkSamples(const PointCloud& samples_world) {
+  SampleChunks chunks;
+  const size_t n = samples_world.size();
+  const size_t num_chunks = (n + SampleChunks::kSize - 1) / SampleChunks::kSize;
+  chunks.centers.resize(num_chunks);
+  chunks.radii.resize(num_chunks);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, num_chunks), [&](const auto& r) {
+    for (size_t c = r.begin(); c < r.end(); ++c) {
+      const size_t begin = c * SampleChunks::kSize;
+      const size_t end = std::min(n, begin + SampleChunks::kSize);
+      Eigen::Vector3d lo = samples_world[begin];
+      Eigen::Vector3d hi = lo;
+      for (size_t i = begin + 1; i < end; ++i) {
+        lo = lo.cwiseMin(samples_world[i]);
+        hi = hi.cwiseMax(samples_world[i]);
+      }
+      chunks.centers[c] = 0.5 * (lo + hi);
+      // the margin covers the rounding of the centre
+      chunks.radii[c] = 0.5 * (hi - lo).norm() * (1.0 + 1e-9) + 1e-9;
+    }
+  });
+  return chunks;
+}
+
 void MarkObservedInView(const PointCloud& samples_world,
+                        const SampleChunks& chunks,
                         const DepthImage& truth_depth,
                         const CameraIntrinsics& K,
                         const Pose& T_world_camera,
@@ -325,21 +361,68 @@ void MarkObservedInView(const PointCloud& samples_world,
                                 std::to_string(observed->size()) + " entries for " +
                                 std::to_string(samples_world.size()) + " samples");
   }
+  const size_t num_chunks = chunks.centers.size();
+  if (num_chunks != (samples_world.size() + SampleChunks::kSize - 1) / SampleChunks::kSize ||
+      chunks.radii.size() != num_chunks) {
+    throw std::invalid_argument("MarkObservedInView: " + std::to_string(num_chunks) +
+                                " chunks for " + std::to_string(samples_world.size()) + " samples");
+  }
   const Pose T_camera_world = T_world_camera.inverse();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, samples_world.size()), [&](const auto& r) {
-    for (size_t i = r.begin(); i < r.end(); ++i) {
-      if ((*observed)[i] != 0) continue;
-      const Eigen::Vector3d p = T_camera_world * samples_world[i];
-      const double z = p.z();
-      if (!(z > config.min_range_m) || z > config.max_range_m || z <= 0.0) continue;
-      // nearest pixel centre (pixel centres at integer coordinates)
-      const long u = std::lround(K.fx * p.x() / z + K.cx);
-      const long v = std::lround(K.fy * p.y() / z + K.cy);
-      if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
-      const float depth = truth_depth.at(static_cast<int>(u), static_cast<int>(v));
-      if (depth > 0.0f && std::abs(depth - z) < config.max_depth_difference_m) (*observed)[i] = 1;
+  // the four planes through the camera centre that bound the pixels' rays, a pixel wider on
+  // each side than the image (u = -0.5 .. W - 0.5 round into it), unit normals pointing in
+  const auto plane = [](double a, double b, double c) {
+    return Eigen::Vector3d(a, b, c).normalized();
+  };
+  const Eigen::Vector3d sides[4] = {plane(K.fx, 0.0, K.cx + 1.5),
+                                    plane(-K.fx, 0.0, K.width + 0.5 - K.cx),
+                                    plane(0.0, K.fy, K.cy + 1.5),
+                                    plane(0.0, -K.fy, K.height + 0.5 - K.cy)};
+  // true when no sample of the chunk can be seen: all behind the near limit or the camera,
+  // beyond the far limit, or outside one of the planes
+  const auto hidden = [&](size_t c) {
+    const Eigen::Vector3d center = T_camera_world * chunks.centers[c];
+    const double radius = chunks.radii[c];
+    if (center.z() + radius <= std::max(config.min_range_m, 0.0)) return true;
+    if (center.z() - radius > config.max_range_m) return true;
+    for (const Eigen::Vector3d& n : sides) {
+      if (n.dot(center) + radius < 0.0) return true;
+    }
+    return false;
+  };
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, num_chunks, 16), [&](const auto& r) {
+    for (size_t c = r.begin(); c < r.end(); ++c) {
+      if (hidden(c)) continue;
+      const size_t end = std::min(samples_world.size(), (c + 1) * SampleChunks::kSize);
+      for (size_t i = c * SampleChunks::kSize; i < end; ++i) {
+        if ((*observed)[i] != 0) continue;
+        const Eigen::Vector3d p = T_camera_world * samples_world[i];
+        const double z = p.z();
+        if (!(z > config.min_range_m) || z > config.max_range_m || z <= 0.0) continue;
+        // nearest pixel centre (pixel centres at integer coordinates); only (-1, size) can
+        // round into the image
+        const double x = K.fx * p.x() / z + K.cx;
+        const double y = K.fy * p.y() / z + K.cy;
+        if (!(x > -1.0 && x < K.width && y > -1.0 && y < K.height)) continue;
+        const long u = RoundHalfAway(x);
+        const long v = RoundHalfAway(y);
+        if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
+        const float depth = truth_depth.at(static_cast<int>(u), static_cast<int>(v));
+        if (depth > 0.0f && std::abs(depth - z) < config.max_depth_difference_m) {
+          (*observed)[i] = 1;
+        }
+      }
     }
   });
+}
+
+void MarkObservedInView(const PointCloud& samples_world,
+                        const DepthImage& truth_depth,
+                        const CameraIntrinsics& K,
+                        const Pose& T_world_camera,
+                        const ObservationConfig& config,
+                        std::vector<std::uint8_t>* observed) {
+  MarkObservedInView(
+      samples_world, ChunkSamples(samples_world), truth_depth, K, T_world_camera, config, observed);
 }
 
 void MarkObservedWhere(const PointCloud& samples_world,

@@ -75,10 +75,32 @@ struct ObservationConfig {
   }
 };
 
+/// Bounding spheres of runs of consecutive samples (a lattice row of SampleSurface() is such a
+/// run), so that a view can pass over the runs it cannot see.
+struct SampleChunks {
+  static constexpr size_t kSize = 64;    ///< Samples per chunk; the last may hold fewer.
+  std::vector<Eigen::Vector3d> centers;  ///< World frame [m].
+  std::vector<double> radii;             ///< [m]
+};
+
+/// Bounds the samples, kSize at a time, in order.
+SampleChunks ChunkSamples(const PointCloud& samples_world);
+
 /// Marks the samples that one noise-free truth frame saw: those that project into the image at a
 /// pixel (nearest pixel centre) whose depth is within `max_depth_difference_m` of the sample's z.
 /// `observed` has one entry per sample (resized with zeros if empty); entries are only set to 1.
-/// @throws std::exception for an invalid config or a depth image that does not match `K`.
+/// `chunks` are ChunkSamples(samples_world), computed once for many views.
+/// @throws std::exception for an invalid config, a depth image that does not match `K`, or
+/// chunks that do not match the samples.
+void MarkObservedInView(const PointCloud& samples_world,
+                        const SampleChunks& chunks,
+                        const DepthImage& truth_depth,
+                        const CameraIntrinsics& K,
+                        const Pose& T_world_camera,
+                        const ObservationConfig& config,
+                        std::vector<std::uint8_t>* observed);
+
+/// The same, chunking the samples for this one view.
 void MarkObservedInView(const PointCloud& samples_world,
                         const DepthImage& truth_depth,
                         const CameraIntrinsics& K,

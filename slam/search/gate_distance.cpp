@@ -75,7 +75,9 @@ double GateDistance::LowerBoundSq(const Eigen::Vector3d& q) const {
 }
 
 int GateDistance::Gap2(int a, int b, int c) {
-  const auto gap = [](int k) { return std::max(std::abs(k) - 1, 0); };
+  const auto gap = [](int k) {
+    return std::max(std::abs(k) - 1, 0);
+  };
   return gap(a) * gap(a) + gap(b) * gap(b) + gap(c) * gap(c);
 }
 

@@ -295,6 +295,52 @@ TEST(MarkObserved, ViewSeesWhatProjectsIntoItsImage) {
                std::invalid_argument);
 }
 
+TEST(MarkObserved, ChunksItCannotSeeChangeNothing) {
+  // the rule sample by sample, without chunks, against the chunked marking, for views that
+  // see much, little (a near range limit, a corner close up) and nothing (all behind)
+  const SurfaceMesh room = Room();
+  const PointCloud samples = SampleSurface(room).points_world;
+  const SampleChunks chunks = ChunkSamples(samples);
+  const CameraIntrinsics K;
+  struct View {
+    Eigen::Vector3d position;
+    double yaw;
+    ObservationConfig config;
+  };
+  const View views[] = {{{2.0, 1.5, 1.2}, 0.3, {}},
+                        {{2.0, 1.5, 1.2}, 2.2, {.min_range_m = 0.8, .max_range_m = 2.0}},
+                        {{0.3, 0.3, 0.5}, 3.9, {}},
+                        {{3.9, 2.9, 2.4}, 0.8, {.max_range_m = 0.4}}};
+  for (const View& view : views) {
+    const Pose T_world_camera = HorizontalCamera(view.position, view.yaw);
+    const DepthImage depth = RenderBoxInterior({0, 0, 0}, {4, 3, 2.5}, K, T_world_camera);
+    std::vector<std::uint8_t> chunked;
+    MarkObservedInView(samples, chunks, depth, K, T_world_camera, view.config, &chunked);
+    const Pose T_camera_world = T_world_camera.inverse();
+    std::vector<std::uint8_t> each;
+    MarkObservedWhere(
+        samples,
+        [&](const Eigen::Vector3d& p_world) {
+          const Eigen::Vector3d p = T_camera_world * p_world;
+          const double z = p.z();
+          if (!(z > view.config.min_range_m) || z > view.config.max_range_m) return false;
+          const long u = std::lround(K.fx * p.x() / z + K.cx);
+          const long v = std::lround(K.fy * p.y() / z + K.cy);
+          if (u < 0 || v < 0 || u >= K.width || v >= K.height) return false;
+          const float d = depth.at(static_cast<int>(u), static_cast<int>(v));
+          return d > 0.0f && std::abs(d - z) < view.config.max_depth_difference_m;
+        },
+        &each);
+    ASSERT_EQ(chunked, each) << "view at " << view.position.transpose();
+  }
+  // chunks of other samples are an error
+  const Pose T_world_camera = HorizontalCamera({2.0, 1.5, 1.2}, 0.0);
+  const DepthImage depth = RenderBoxInterior({0, 0, 0}, {4, 3, 2.5}, K, T_world_camera);
+  std::vector<std::uint8_t> observed;
+  EXPECT_THROW(MarkObservedInView(samples, SampleChunks{}, depth, K, T_world_camera, {}, &observed),
+               std::invalid_argument);
+}
+
 TEST(ScoreMap, ScanOfHalfTheRoomHasIntegrityOneHalf) {
   // the truth camera turns a full circle in the middle of the room; the scan kept only the
   // frames of the first half turn (plus half a field of view)

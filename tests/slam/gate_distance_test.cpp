@@ -17,8 +17,8 @@ PointCloud CorridorFeatures() {
   PointCloud cloud;
   for (double x = 0.0; x < 4.0; x += 0.06) {
     for (double s = 0.0; s < 2.2; s += 0.06) {
-      cloud.emplace_back(x, -1.1, s);   // left wall
-      cloud.emplace_back(x, 1.1, s);    // right wall
+      cloud.emplace_back(x, -1.1, s);       // left wall
+      cloud.emplace_back(x, 1.1, s);        // right wall
       cloud.emplace_back(x, s - 1.1, 0.0);  // floor
     }
   }
@@ -38,9 +38,8 @@ TEST(GateDistance, IsALowerBoundAndCapsOnlyBeyondTheGate) {
   int capped = 0;
   for (int i = 0; i < 20000; ++i) {
     // around and beyond the cloud's box, where a wrong hypothesis puts points
-    const Eigen::Vector3d q(6.0 * rng.Uniform() - 1.0,
-                            3.6 * rng.Uniform() - 1.8,
-                            3.4 * rng.Uniform() - 0.6);
+    const Eigen::Vector3d q(
+        6.0 * rng.Uniform() - 1.0, 3.6 * rng.Uniform() - 1.8, 3.4 * rng.Uniform() - 0.6);
     const double d2 = NearestSq(cloud, q);
     const double lb2 = bound.LowerBoundSq(q);
     ASSERT_LE(lb2, std::min(d2, kGate * kGate)) << "at " << q.transpose();
