@@ -88,23 +88,38 @@ int KdTree::Nearest(const Eigen::Vector3d& q, double max_dist_sq, double* dist_s
   // best_d2 starts just above the bound so that a point at exactly the bound is accepted
   double best_d2 = NextAbove(max_dist_sq);
   int best = -1;
-  // descend to the near side at once; the far sides wait on a stack with the lower bound of their
-  // squared distance (uninitialised: zeroing it cost as much as a query's descent). The depth of
-  // a median-split tree is below 32, and each level pushes at most one far side.
-  int far_id[64];
-  double far_bound[64];
+  // descend to the near side at once; the far sides wait on a stack with the squared distance
+  // from q to their boxes, kept per axis (Arya and Mount's incremental distance), a tighter
+  // bound than the largest single offset (uninitialised: zeroing it cost as much as a query's
+  // descent). The depth of a median-split tree is below 32, and each level pushes at most one
+  // far side.
+  struct Pending {
+    int id;
+    double bound_d2;
+    double offset[3];
+  };
+  Pending far[64];
   int top = 0;
   int id = 0;
   double bound_d2 = 0.0;
+  double offset[3] = {0.0, 0.0, 0.0};  // from q to the node's box, per axis
   while (true) {
     const Node& n = nodes_[id];
     if (n.left >= 0) {
       const double diff = q[n.dim] - n.split;
-      const double diff2 = diff * diff;
-      if (diff2 < best_d2) {
+      // the far side's box lies at least |diff| away along the split axis; shrunk a little so
+      // that the rounding of the sum never prunes a box that holds a closer point
+      const double far_d2 =
+          (bound_d2 - offset[n.dim] * offset[n.dim] + diff * diff) * (1.0 - 1e-12);
+      if (far_d2 < best_d2) {
         RGBDLAB_CHECK(top < 64, "KdTree: stack overflow");
-        far_id[top] = diff < 0 ? n.right : n.left;
-        far_bound[top++] = std::max(bound_d2, diff2);
+        Pending& p = far[top++];
+        p.id = diff < 0 ? n.right : n.left;
+        p.bound_d2 = far_d2;
+        p.offset[0] = offset[0];
+        p.offset[1] = offset[1];
+        p.offset[2] = offset[2];
+        p.offset[n.dim] = diff;
       }
       id = diff < 0 ? n.left : n.right;
       continue;
@@ -123,9 +138,12 @@ int KdTree::Nearest(const Eigen::Vector3d& q, double max_dist_sq, double* dist_s
         if (dist_sq != nullptr) *dist_sq = best_d2;
         return indices_[best];
       }
-      --top;
-      id = far_id[top];
-      bound_d2 = far_bound[top];
+      const Pending& p = far[--top];
+      id = p.id;
+      bound_d2 = p.bound_d2;
+      offset[0] = p.offset[0];
+      offset[1] = p.offset[1];
+      offset[2] = p.offset[2];
     } while (bound_d2 >= best_d2);
   }
 }
