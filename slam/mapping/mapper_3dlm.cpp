@@ -82,19 +82,32 @@ Pose Mapper3dlm::PriorPose(const SensorFrame& frame) {
 }
 
 IcpResult Mapper3dlm::Register(const PointCloud& cloud_map) {
+  // the target's search structures and features serve every registration until the next cloud
+  // enters the map
+  const IcpTarget* fast_target = nullptr;
+  if (config_.icp.backend == "fast") {
+    if (!target_icp_) target_icp_.emplace(last_included_map_, config_.icp.fast());
+    fast_target = &*target_icp_;
+  }
   // ICP from the prior (3DLM 4.2.3)
-  const IcpResult icp = AlignIcp(cloud_map, last_included_map_, Pose::Identity(), config_.icp);
+  const IcpResult icp =
+      fast_target != nullptr
+          ? AlignIcpFast(cloud_map, *fast_target, Pose::Identity(), config_.icp.fast())
+          : AlignIcp(cloud_map, last_included_map_, Pose::Identity(), config_.icp);
   if (config_.registration != "sac_ia_icp" || decision_rule_.IsAcceptable(icp.fitness)) return icp;
   // a second guess from SAC-IA on FPFH features, refined by ICP (3DLM 4.2.4)
   if (config_.sac_ia_backend == "pcl") {
     return AlignSacIaIcp(cloud_map, last_included_map_, Pose::Identity(), config_.sac_ia).icp;
   }
-  // the target's features serve every registration until the next cloud enters the map
   if (!target_features_) {
     target_features_ = ComputeFpfhCloud(last_included_map_, FpfhConfigOf(config_.sac_ia));
   }
-  return AlignSacIaIcpFast(
-             cloud_map, last_included_map_, *target_features_, config_.sac_ia, config_.icp)
+  return AlignSacIaIcpFast(cloud_map,
+                           last_included_map_,
+                           *target_features_,
+                           config_.sac_ia,
+                           config_.icp,
+                           fast_target)
       .icp;
 }
 
@@ -138,6 +151,7 @@ FrameStats Mapper3dlm::Process(const SensorFrame& frame) {
   // the included cloud is the next target (3DLM "Prepare next iteration")
   last_included_map_ = TransformCloud(filtered, T_map_camera);
   target_features_.reset();
+  target_icp_.reset();
   return stats;
 }
 

@@ -95,6 +95,7 @@ class Mapper3dlm {
   VoxelMap map_;
   PointCloud last_included_map_;              // target of the next registration, map frame
   std::optional<FpfhCloud> target_features_;  // its SAC-IA features, once computed
+  std::optional<IcpTarget> target_icp_;       // its search structures (fast ICP), once built
   PriorSource prior_source_ = PriorSource::kUnknown;
   Trajectory trajectory_;
 };

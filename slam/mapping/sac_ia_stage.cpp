@@ -136,7 +136,8 @@ SacIaResult AlignSacIaIcpFast(const PointCloud& source,
                               const PointCloud& target,
                               const FpfhCloud& target_features,
                               const SacIaConfig& config,
-                              const IcpStageConfig& refine) {
+                              const IcpStageConfig& refine,
+                              const IcpTarget* refine_target) {
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
   if (const auto error = refine.Validate()) throw std::invalid_argument(*error);
   SacIaResult result;
@@ -158,7 +159,10 @@ SacIaResult AlignSacIaIcpFast(const PointCloud& source,
   // refine on the full clouds, with the gates of sac_ia.icp
   IcpStageConfig icp = refine;
   icp.icp = config.icp;
-  result.icp = AlignIcp(source, target, result.T_target_source_initial, icp);
+  result.icp =
+      refine_target != nullptr && icp.backend == "fast"
+          ? AlignIcpFast(source, *refine_target, result.T_target_source_initial, icp.fast())
+          : AlignIcp(source, target, result.T_target_source_initial, icp);
   return result;
 }
 

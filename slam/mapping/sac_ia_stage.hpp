@@ -21,11 +21,14 @@ FpfhCloudConfig FpfhConfigOf(const SacIaConfig& config);
 /// that stops once it exceeds the best one (the same decision). The refinement is AlignIcp()
 /// with `refine` from the SAC-IA pose. Deterministic; safe to run concurrently.
 /// @param target_features ComputeFpfhCloud(target, FpfhConfigOf(config)), to be reused.
+/// @param refine_target IcpTarget(target, refine.fast()), to be reused by a fast refinement;
+/// null to build it inside.
 /// @throws std::exception if a config is invalid.
 SacIaResult AlignSacIaIcpFast(const PointCloud& source,
                               const PointCloud& target,
                               const FpfhCloud& target_features,
                               const SacIaConfig& config,
-                              const IcpStageConfig& refine);
+                              const IcpStageConfig& refine,
+                              const IcpTarget* refine_target = nullptr);
 
 }  // namespace rgbdlab::slam
