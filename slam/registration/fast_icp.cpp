@@ -385,6 +385,9 @@ IcpResult AlignIcpFast(const PointCloud& source,
   // point could come within the gate (its nearest one then lay at the gate plus that
   // clearance), so that it is not searched again until it has (triangle inequality).
   std::vector<int> previous(source.size(), -1);
+  // and the nearest target point its last search found beyond the gate, whose distance bounds
+  // the fitness's search
+  std::vector<int> beyond(projective ? 0 : source.size(), -1);
   std::vector<double> clearance(projective ? 0 : source.size(), 0.0);
   std::vector<Eigen::Vector3d> searched_at(projective ? 0 : source.size());
   const double gate = config.icp.max_correspondence_m;
@@ -409,6 +412,7 @@ IcpResult AlignIcpFast(const PointCloud& source,
               // the margin keeps a point at the gate's rounding from being skipped
               clearance[i] = (j < 0 ? 2.0 * gate : std::sqrt(d2)) - gate * (1.0 + 1e-9) - 1e-12;
               searched_at[i] = p;
+              beyond[i] = j;
               j = -1;
             }
           }
@@ -489,6 +493,11 @@ IcpResult AlignIcpFast(const PointCloud& source,
     }
   }
   result.T_target_source = T;
+  if (!projective) {
+    for (size_t i = 0; i < source.size(); ++i) {
+      if (previous[i] < 0) previous[i] = beyond[i];
+    }
+  }
   result.fitness =
       projective
           ? ProjectiveFitness(
