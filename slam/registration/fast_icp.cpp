@@ -407,7 +407,12 @@ IcpResult AlignIcpFast(const PointCloud& source,
           } else if (const int jp = previous[i]; jp >= 0) {
             j = target.Nearest(p, std::min(max_d2, (p - target_points[jp]).squaredNorm()), &d2);
           } else if (clearance[i] <= 0.0 || (p - searched_at[i]).norm() >= clearance[i]) {
-            j = target.Nearest(p, wide_d2, &d2);
+            // the target point found beyond the gate last time bounds the search
+            const int jb = beyond[i];
+            j = target.Nearest(
+                p,
+                jb >= 0 ? std::min(wide_d2, (p - target_points[jb]).squaredNorm()) : wide_d2,
+                &d2);
             if (j < 0 || d2 > max_d2) {
               // the margin keeps a point at the gate's rounding from being skipped
               clearance[i] = (j < 0 ? 2.0 * gate : std::sqrt(d2)) - gate * (1.0 + 1e-9) - 1e-12;
