@@ -20,6 +20,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/random.hpp"
+#include "core/vector_clones.hpp"
 #include "sim/sensors/kinect_noise.hpp"
 #include "sim/world/embree_scene.hpp"
 #include "sim/world/world_model.hpp"
@@ -51,7 +52,9 @@ long RoundToLong(double x) {
 
 // 8-bit levels of `n` floats, clamped to [0, 255] and rounded half up: eight at a time with SSE2
 // (the compiler keeps std::clamp's branches), then one at a time
-void ToBytes(const float* __restrict in, int n, std::uint8_t* __restrict out) {
+RGBDLAB_INLINE_IN_CLONES void ToBytes(const float* __restrict in,
+                                      int n,
+                                      std::uint8_t* __restrict out) {
   int j = 0;
 #if defined(__SSE2__)
   const __m128 lo = _mm_setzero_ps(), hi = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f);
@@ -154,16 +157,22 @@ void ParallelRows(tbb::task_arena& arena, int rows, int grain, const Body& body)
 class RowRng {
  public:
   explicit RowRng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t Bits() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+  std::uint64_t Bits() { return Mix(state_ += kGamma); }
+  /// Uniform in [0, 1) with 53 random bits.
+  double Uniform() { return static_cast<double>(Bits() >> 11) * 0x1.0p-53; }
+  /// The word that the k-th next call of Bits() (from 0) will return: words depend on their index
+  /// only, so that a loop over a row's pixels draws them all at once (vectorised)
+  std::uint64_t Ahead(std::uint64_t k) const { return Mix(state_ + (k + 1) * kGamma); }
+  /// Moves on by `n` words, as n calls of Bits() would.
+  void Skip(std::uint64_t n) { state_ += n * kGamma; }
+
+ private:
+  static constexpr std::uint64_t kGamma = 0x9E3779B97F4A7C15ull;
+  static std::uint64_t Mix(std::uint64_t z) {  // splitmix64's finaliser
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return z ^ (z >> 31);
   }
-  /// Uniform in [0, 1) with 53 random bits.
-  double Uniform() { return static_cast<double>(Bits() >> 11) * 0x1.0p-53; }
-
- private:
   std::uint64_t state_;
 };
 
@@ -212,7 +221,7 @@ class NormalQuantiles {
   double x_[kN + 1];
 };
 
-// two standard normal draws per 64-bit word of a RowRng
+// two standard normal draws per 64-bit word of a RowRng, its low half first
 class NormalDraws {
  public:
   explicit NormalDraws(std::uint64_t seed) : rng_(seed), table_(NormalQuantiles::Get()) {}
@@ -226,6 +235,22 @@ class NormalDraws {
     has_spare_ = true;
     return table_(static_cast<std::uint32_t>(bits));
   }
+  // the next `n` draws as floats, as n calls would give them, in passes over arrays: the words
+  // (vectorised), then their halves' lookups. `halves`: n + 1 of scratch.
+  void Floats(int n, std::uint32_t* __restrict halves, float* __restrict out) {
+    int done = 0;
+    if (has_spare_ && n > 0) out[done++] = static_cast<float>((*this)());
+    const int words = (n - done) / 2;
+    for (int j = 0; j < words; ++j) {
+      const std::uint64_t bits = rng_.Ahead(static_cast<std::uint64_t>(j));
+      halves[2 * j] = static_cast<std::uint32_t>(bits);
+      halves[2 * j + 1] = static_cast<std::uint32_t>(bits >> 32);
+    }
+    rng_.Skip(static_cast<std::uint64_t>(words));
+    for (int i = 0; i < 2 * words; ++i) out[done + i] = static_cast<float>(table_(halves[i]));
+    done += 2 * words;
+    if (done < n) out[done] = static_cast<float>((*this)());  // the last, odd one: keeps a spare
+  }
 
  private:
   RowRng rng_;
@@ -234,20 +259,32 @@ class NormalDraws {
   bool has_spare_ = false;
 };
 
-// three approximately normal draws from one 64-bit word, each the sum of three 7-bit uniforms
-// (Irwin-Hall, n = 3; ApproxGaussian scales a sum to unit variance): for the RGB sensor's noise,
-// where a Box-Muller draw per channel would cost more than the ray casting
-void ApproxGaussian3(RowRng& rng, int sums[3]) {
-  const std::uint64_t bits = rng.Bits();
-  // channel c sums the 7-bit fields at bits 21 c, 21 c + 7 and 21 c + 14: the three sums at once,
-  // in the 21-bit fields of one word (a sum is at most 381: no carry into the next field)
+// the rgb sensor's noise of one image row: `sigma` times three approximately normal draws per
+// pixel, one per channel, interleaved as the row's bytes. Pixel u draws word u of the row's
+// RowRng, and channel c sums its 7-bit fields at bits 21 c, 21 c + 7 and 21 c + 14 (Irwin-Hall,
+// n = 3, scaled to unit variance: mean 3 * 127 / 2, variance 3 * (128^2 - 1) / 12). For the rgb
+// noise, where a Box-Muller draw per channel would cost more than the ray casting. In passes over
+// arrays, the words first (vectorised), then their fields. `words`: `width` of scratch.
+RGBDLAB_INLINE_IN_CLONES void RgbRowNoise(std::uint64_t row_seed,
+                                          float sigma,
+                                          int width,
+                                          std::uint64_t* __restrict words,
+                                          float* __restrict noise) {
+  // the three sums at once, in the 21-bit fields of a word (a sum is at most 381: no carry)
   constexpr std::uint64_t kFields = 127 | 127ull << 21 | 127ull << 42;
-  const std::uint64_t all = (bits & kFields) + ((bits >> 7) & kFields) + ((bits >> 14) & kFields);
-  for (int c = 0; c < 3; ++c) sums[c] = static_cast<int>((all >> (21 * c)) & 511);
-}
-// the draw of an ApproxGaussian3 sum: mean 3 * 127 / 2, variance 3 * (128^2 - 1) / 12
-float ApproxGaussian(int sum) {
-  return (static_cast<float>(sum) - 190.5f) * (1.0f / 63.9981f);
+  const RowRng rng(row_seed);
+  for (int u = 0; u < width; ++u) {
+    const std::uint64_t bits = rng.Ahead(static_cast<std::uint64_t>(u));
+    words[u] = (bits & kFields) + ((bits >> 7) & kFields) + ((bits >> 14) & kFields);
+  }
+  const auto draw = [sigma](std::uint64_t sum) {
+    return sigma * ((static_cast<float>(static_cast<int>(sum & 511)) - 190.5f) * (1.0f / 63.9981f));
+  };
+  for (int u = 0; u < width; ++u) {
+    noise[3 * u] = draw(words[u]);
+    noise[3 * u + 1] = draw(words[u] >> 21);
+    noise[3 * u + 2] = draw(words[u] >> 42);
+  }
 }
 
 // the fields of a packet's rays that are the same for every tile of a camera (Embree writes
@@ -268,7 +305,8 @@ void InitPacket(const RayCamera& camera, RTCRayHit16* rh) {
 // fills the rest of a packet (InitPacket made) for the tile whose top-left pixel is (u0, v0), and
 // the lane validity (plain scalar code per lane on local copies, which the packet's float stores
 // cannot alias, so that the compiler vectorises it)
-void FillPacket(const RayCamera& camera, int u0, int v0, RTCRayHit16* rh, int* valid) {
+RGBDLAB_INLINE_IN_CLONES void FillPacket(
+    const RayCamera& camera, int u0, int v0, RTCRayHit16* rh, int* valid) {
   const Eigen::Matrix3f R = camera.R;
   const float cx = camera.cx, cy = camera.cy, inv_fx = camera.inv_fx, inv_fy = camera.inv_fy;
   const int width = camera.K.width, height = camera.K.height;
@@ -298,11 +336,11 @@ void FillPacket(const RayCamera& camera, int u0, int v0, RTCRayHit16* rh, int* v
 // The projector columns (a division per pixel) and the thresholds come first, in a loop that the
 // compiler vectorises; the scan then runs two rows side by side: each row's running minimum is a
 // chain of dependent operations, and two chains overlap. `scratch`: 4 * width.
-void ShadowColumns(float fb_px_m,
-                   const float* __restrict z,
-                   int width,
-                   float* __restrict column,
-                   float* __restrict threshold) {
+RGBDLAB_INLINE_IN_CLONES void ShadowColumns(float fb_px_m,
+                                            const float* __restrict z,
+                                            int width,
+                                            float* __restrict column,
+                                            float* __restrict threshold) {
   for (int u = 0; u < width; ++u) {
     // for every pixel (the scan skips those without a hit): no choice, which the compiler would
     // turn into a branch; the floor only keeps the division finite where z is 0
@@ -311,13 +349,13 @@ void ShadowColumns(float fb_px_m,
     threshold[u] = projector_col - kShadowTolerancePx;
   }
 }
-void ShadowRows(float fb_px_m,
-                const float* z_a,
-                float* inv_a,
-                const float* z_b,
-                float* inv_b,
-                int width,
-                float* scratch) {
+RGBDLAB_INLINE_IN_CLONES void ShadowRows(float fb_px_m,
+                                         const float* z_a,
+                                         float* inv_a,
+                                         const float* z_b,
+                                         float* inv_b,
+                                         int width,
+                                         float* scratch) {
   float* const column_a = scratch;
   float* const threshold_a = column_a + width;
   float* const column_b = threshold_a + width;
@@ -375,25 +413,27 @@ class LastTriangleLight {
 };
 
 // true when all lanes of a packet are valid and hit the same triangle
-bool OneTriangle(const RTCRayHit16& rh, const int* valid) {
-  bool same = true;
+RGBDLAB_INLINE_IN_CLONES bool OneTriangle(const RTCRayHit16& rh, const int* valid) {
+  // an or of differences and an and of validity over whole words: the loop vectorises
+  unsigned differ = 0, all_valid = ~0u;
   for (int k = 0; k < kPacket; ++k) {
-    same &= (valid[k] != 0) & (rh.hit.geomID[k] == rh.hit.geomID[0]) &
-            (rh.hit.instID[0][k] == rh.hit.instID[0][0]) & (rh.hit.primID[k] == rh.hit.primID[0]);
+    differ |= (rh.hit.geomID[k] ^ rh.hit.geomID[0]) | (rh.hit.instID[0][k] ^ rh.hit.instID[0][0]) |
+              (rh.hit.primID[k] ^ rh.hit.primID[0]);
+    all_valid &= static_cast<unsigned>(valid[k]);
   }
-  return same;
+  return differ == 0 && all_valid != 0;
 }
 
 // the rgb shading of CastRgbRays for a packet whose lanes all hit the triangle `t`: light
 // [8-bit levels] and texture footprint [m] of each lane, in the same operations as lane by lane
 // (Eigen's dot product of 3-vectors adds a0 + (a1 + a2)) but over arrays, so that the compiler
 // vectorises it
-void ShadeLanes(const TriangleLight& t,
-                const RTCRayHit16& rh,
-                float ambient,
-                float inv_focal,
-                float* __restrict lights,
-                float* __restrict footprints_m) {
+RGBDLAB_INLINE_IN_CLONES void ShadeLanes(const TriangleLight& t,
+                                         const RTCRayHit16& rh,
+                                         float ambient,
+                                         float inv_focal,
+                                         float* __restrict lights,
+                                         float* __restrict footprints_m) {
   const float nx = t.n.x(), ny = t.n.y(), nz = t.n.z();
   const float norm_n = t.norm_n, n_dot_l0 = t.n_dot_l;
   for (int k = 0; k < kPacket; ++k) {
@@ -412,13 +452,13 @@ void ShadeLanes(const TriangleLight& t,
 // the ir hits of CastIrRays for a packet whose lanes all hit the triangle `t`: |cos| of the
 // incidence angle, and 1/Z where the hit is a candidate for a return (else 0); the same operations
 // as lane by lane, over arrays, so that the compiler vectorises them
-void IrLanes(const TriangleLight& t,
-             const RTCRayHit16& rh,
-             float min_z,
-             float max_z,
-             float cos_max,
-             float* __restrict cos_incidence,
-             float* __restrict inv) {
+RGBDLAB_INLINE_IN_CLONES void IrLanes(const TriangleLight& t,
+                                      const RTCRayHit16& rh,
+                                      float min_z,
+                                      float max_z,
+                                      float cos_max,
+                                      float* __restrict cos_incidence,
+                                      float* __restrict inv) {
   const float nx = t.n.x(), ny = t.n.y(), nz = t.n.z(), squared_norm_n = t.squared_norm_n;
   for (int k = 0; k < kPacket; ++k) {
     const float dx = rh.ray.dir_x[k], dy = rh.ray.dir_y[k], dz = rh.ray.dir_z[k];
@@ -450,75 +490,80 @@ void CastIrRays(const KinectConfig& config,
   const RTCScene scene = world.embree_scene().get();
   const auto& objects = world.model().scene().objects;
   const Eigen::Vector3f no_light = Eigen::Vector3f::Zero();  // the ir rays need the normal only
-  ParallelRows(arena, (H + kTileH - 1) / kTileH, kRowsPerTask / kTileH, [&](int begin, int end) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    LastTriangleLight normals;
-    RTCRayHit16 rh;
-    InitPacket(ir, &rh);
-    std::vector<float> shadow_scratch(4 * static_cast<size_t>(W));
-    for (int tv = begin; tv < end; ++tv) {
-      const int v0 = tv * kTileH;
-      for (int u0 = 0; u0 < W; u0 += kTileW) {
-        alignas(64) int valid[kPacket];
-        FillPacket(ir, u0, v0, &rh, valid);
-        rtcIntersect16(valid, scene, &context, &rh);
+  ParallelRows(
+      arena,
+      (H + kTileH - 1) / kTileH,
+      kRowsPerTask / kTileH,
+      [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        LastTriangleLight normals;
+        RTCRayHit16 rh;
+        InitPacket(ir, &rh);
+        std::vector<float> shadow_scratch(4 * static_cast<size_t>(W));
+        for (int tv = begin; tv < end; ++tv) {
+          const int v0 = tv * kTileH;
+          for (int u0 = 0; u0 < W; u0 += kTileW) {
+            alignas(64) int valid[kPacket];
+            FillPacket(ir, u0, v0, &rh, valid);
+            rtcIntersect16(valid, scene, &context, &rh);
 
-        // hits: depth, incidence, id, and 1/Z of the candidates for a return; at once when the
-        // packet hit one triangle (the common case), else lane by lane
-        const int object0 =
-            OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
-        if (object0 >= 0) {
-          const TriangleLight& t = normals.Of(world, object0, rh, 0, no_light);
-          alignas(64) float cos_lanes[kPacket], inv_lanes[kPacket];
-          IrLanes(t, rh, min_z, max_z, cos_max, cos_lanes, inv_lanes);
-          const std::uint16_t id = objects[object0].id;
-          for (int k = 0; k < kPacket; ++k) {
-            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-            ws->z_ir[i] = rh.ray.tfar[k];
-            ws->cos_ir[i] = cos_lanes[k];
-            ws->ids_ir[i] = id;
-            ws->inv[i] = inv_lanes[k];
+            // hits: depth, incidence, id, and 1/Z of the candidates for a return; at once when the
+            // packet hit one triangle (the common case), else lane by lane
+            const int object0 = OneTriangle(rh, valid)
+                                    ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0])
+                                    : -2;
+            if (object0 >= 0) {
+              const TriangleLight& t = normals.Of(world, object0, rh, 0, no_light);
+              alignas(64) float cos_lanes[kPacket], inv_lanes[kPacket];
+              IrLanes(t, rh, min_z, max_z, cos_max, cos_lanes, inv_lanes);
+              const std::uint16_t id = objects[object0].id;
+              for (int k = 0; k < kPacket; ++k) {
+                const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+                ws->z_ir[i] = rh.ray.tfar[k];
+                ws->cos_ir[i] = cos_lanes[k];
+                ws->ids_ir[i] = id;
+                ws->inv[i] = inv_lanes[k];
+              }
+              continue;
+            }
+            for (int k = 0; k < kPacket; ++k) {
+              if (valid[k] == 0) continue;
+              const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+              ws->z_ir[i] = 0.0f;
+              ws->cos_ir[i] = 0.0f;
+              ws->ids_ir[i] = 0;
+              ws->inv[i] = 0.0f;
+              const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
+              if (object < 0) continue;
+              const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+              const TriangleLight& t = normals.Of(world, object, rh, k, no_light);
+              const float z = rh.ray.tfar[k];
+              const float cos_incidence =
+                  std::abs(t.n.dot(d)) / std::sqrt(t.squared_norm_n * d.squaredNorm());
+              ws->z_ir[i] = z;
+              ws->cos_ir[i] = cos_incidence;
+              ws->ids_ir[i] = objects[object].id;
+              if (z < min_z || z > max_z || cos_incidence < cos_max) continue;
+              ws->inv[i] = 1.0f / z;
+            }
           }
-          continue;
-        }
-        for (int k = 0; k < kPacket; ++k) {
-          if (valid[k] == 0) continue;
-          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-          ws->z_ir[i] = 0.0f;
-          ws->cos_ir[i] = 0.0f;
-          ws->ids_ir[i] = 0;
-          ws->inv[i] = 0.0f;
-          const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
-          if (object < 0) continue;
-          const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-          const TriangleLight& t = normals.Of(world, object, rh, k, no_light);
-          const float z = rh.ray.tfar[k];
-          const float cos_incidence =
-              std::abs(t.n.dot(d)) / std::sqrt(t.squared_norm_n * d.squaredNorm());
-          ws->z_ir[i] = z;
-          ws->cos_ir[i] = cos_incidence;
-          ws->ids_ir[i] = objects[object].id;
-          if (z < min_z || z > max_z || cos_incidence < cos_max) continue;
-          ws->inv[i] = 1.0f / z;
-        }
-      }
 
-      // the projector's shadow, once the tile row's image rows are complete
-      if (!config.projector_shadow) continue;
-      static_assert(kTileH == 2);
-      const size_t row_a = static_cast<size_t>(v0) * W;
-      const size_t row_b = v0 + 1 < H ? row_a + W : row_a;  // a last odd row: scanned twice
-      ShadowRows(fb_px_m,
-                 &ws->z_ir[row_a],
-                 &ws->inv[row_a],
-                 &ws->z_ir[row_b],
-                 &ws->inv[row_b],
-                 W,
-                 shadow_scratch.data());
-    }
-  });
+          // the projector's shadow, once the tile row's image rows are complete
+          if (!config.projector_shadow) continue;
+          static_assert(kTileH == 2);
+          const size_t row_a = static_cast<size_t>(v0) * W;
+          const size_t row_b = v0 + 1 < H ? row_a + W : row_a;  // a last odd row: scanned twice
+          ShadowRows(fb_px_m,
+                     &ws->z_ir[row_a],
+                     &ws->inv[row_a],
+                     &ws->z_ir[row_b],
+                     &ws->inv[row_b],
+                     W,
+                     shadow_scratch.data());
+        }
+      });
 }
 
 // the disparity jump that separates two surfaces, in 1/Z [1/m] (disparity d = f b / Z)
@@ -532,13 +577,13 @@ float JumpInverseDepth(const KinectConfig& config) {
 // the row), spans of 2s are the min of two spans of s, and the window of n = 2r + 1 is the union
 // of two overlapping spans of p, the largest power of two <= n (about log2(n) + 1 passes instead
 // of 2r, exact: min and max do not round). `min_span` and `max_span`: scratch of width + 2r.
-void RowWindowMinMax(const float* __restrict in,
-                     int width,
-                     int r,
-                     float* __restrict lo,
-                     float* __restrict hi,
-                     float* __restrict min_span,
-                     float* __restrict max_span) {
+RGBDLAB_INLINE_IN_CLONES void RowWindowMinMax(const float* __restrict in,
+                                              int width,
+                                              int r,
+                                              float* __restrict lo,
+                                              float* __restrict hi,
+                                              float* __restrict min_span,
+                                              float* __restrict max_span) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const int n = 2 * r + 1, padded = width + 2 * r;
   std::fill(min_span, min_span + r, kInf);
@@ -563,11 +608,11 @@ void RowWindowMinMax(const float* __restrict in,
 }
 
 // lo = min(lo, row_lo) and hi = max(hi, row_hi) over `width` pixels (no aliasing: vectorised)
-void MinMaxInto(const float* __restrict row_lo,
-                const float* __restrict row_hi,
-                int width,
-                float* __restrict lo,
-                float* __restrict hi) {
+RGBDLAB_INLINE_IN_CLONES void MinMaxInto(const float* __restrict row_lo,
+                                         const float* __restrict row_hi,
+                                         int width,
+                                         float* __restrict lo,
+                                         float* __restrict hi) {
   for (int u = 0; u < width; ++u) {
     lo[u] = std::min(lo[u], row_lo[u]);
     hi[u] = std::max(hi[u], row_hi[u]);
@@ -575,13 +620,13 @@ void MinMaxInto(const float* __restrict row_lo,
 }
 
 // out = min(a, b) and max(a, b) over `width` pixels, separately for the lo and hi rows
-void MinMaxOf(const float* __restrict a_lo,
-              const float* __restrict a_hi,
-              const float* __restrict b_lo,
-              const float* __restrict b_hi,
-              int width,
-              float* __restrict out_lo,
-              float* __restrict out_hi) {
+RGBDLAB_INLINE_IN_CLONES void MinMaxOf(const float* __restrict a_lo,
+                                       const float* __restrict a_hi,
+                                       const float* __restrict b_lo,
+                                       const float* __restrict b_hi,
+                                       int width,
+                                       float* __restrict out_lo,
+                                       float* __restrict out_hi) {
   for (int u = 0; u < width; ++u) {
     out_lo[u] = std::min(a_lo[u], b_lo[u]);
     out_hi[u] = std::max(a_hi[u], b_hi[u]);
@@ -590,12 +635,12 @@ void MinMaxOf(const float* __restrict a_lo,
 
 // edge = a return whose window spans more than `jump` in 1/Z, over `width` pixels (no aliasing,
 // and & rather than &&, whose branch would keep the compiler from vectorising the loop)
-void EdgeFlags(const float* __restrict inv,
-               const float* __restrict window_lo,
-               const float* __restrict window_hi,
-               int width,
-               float jump,
-               std::uint8_t* __restrict edge) {
+RGBDLAB_INLINE_IN_CLONES void EdgeFlags(const float* __restrict inv,
+                                        const float* __restrict window_lo,
+                                        const float* __restrict window_hi,
+                                        int width,
+                                        float jump,
+                                        std::uint8_t* __restrict edge) {
   for (int u = 0; u < width; ++u) {
     const float span = window_hi[u] - window_lo[u];
     edge[u] = static_cast<std::uint8_t>((inv[u] != 0.0f) & (span > jump));
@@ -613,7 +658,7 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
 
   // window min and max of 1/Z (0 = no return), separably: rows, then columns; the inner loops
   // run along image rows so that the compiler vectorises them
-  ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
+  ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
     std::vector<float> spans(2 * static_cast<size_t>(W + 2 * r));
     for (int v = begin; v < end; ++v) {
       const size_t row = static_cast<size_t>(v) * W;
@@ -627,7 +672,7 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
     }
   });
   // the column pass two rows at a time: rows v and v + 1 share 2r of their 2r + 1 window rows
-  ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
+  ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
     std::vector<float> buffers(4 * static_cast<size_t>(W));
     float* const shared_lo = buffers.data();
     float* const shared_hi = shared_lo + W;
@@ -678,7 +723,7 @@ void FindEdges(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws
 
 // how many returns of a window [x0, x1] x [y0, y1] of `inv` (row stride `width`) are on the
 // surface of 1/Z `c` (within `jump`): integer counts without a dependency chain
-int SameSurfaceInWindow(
+RGBDLAB_INLINE_IN_CLONES int SameSurfaceInWindow(
     const float* inv, int width, int x0, int x1, int y0, int y1, float c, float jump) {
   int same = 0;
   for (int y = y0; y <= y1; ++y) {
@@ -690,7 +735,8 @@ int SameSurfaceInWindow(
 
 // the mean 1/Z of the returns of a window (as SameSurfaceInWindow), summed in row-major order;
 // only for the few mixed pixels, since the float sum is a chain of dependent additions
-float MeanInWindow(const float* inv, int width, int x0, int x1, int y0, int y1) {
+RGBDLAB_INLINE_IN_CLONES float MeanInWindow(
+    const float* inv, int width, int x0, int x1, int y0, int y1) {
   int returns = 0;
   float sum = 0.0f;
   for (int y = y0; y <= y1; ++y) {
@@ -718,7 +764,7 @@ void ApplyEdgeEffects(const KinectConfig& config,
   const int r = e.window_px / 2;
   const float jump = JumpInverseDepth(config);
   const std::vector<float>& inv = ws->inv;
-  ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) {
+  ParallelRows(arena, H, kRowsPerTask, [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
     for (int v = begin; v < end; ++v) {
       RowRng rng(DeriveSeed(edge_seed, static_cast<std::uint64_t>(v)));
       const int y0 = std::max(0, v - r);
@@ -766,7 +812,7 @@ struct DepthFormation {
 // the depth of ir rows [begin, end), a row at a time in passes over arrays: the source pixel of
 // each pixel (lateral noise), the axial draws, the axial noise (in float, four pixels at a time),
 // the raw disparity (two at a time), the reported depth
-void FormDepthRows(const DepthFormation& formation, int begin, int end) {
+RGBDLAB_VECTOR_CLONES void FormDepthRows(const DepthFormation& formation, int begin, int end) {
   const DepthFormation f = formation;
   const int W = f.width, H = f.height;
   const float quantisation_var = static_cast<float>(f.quantisation_var);
@@ -777,6 +823,7 @@ void FormDepthRows(const DepthFormation& formation, int begin, int end) {
   float* const __restrict draws = ratio + W;     // a standard normal draw per pixel
   float* const __restrict noise = draws + W;     // axial noise of 1/Z
   std::vector<int> raws(static_cast<size_t>(W));
+  std::vector<std::uint32_t> halves(static_cast<size_t>(W) + 1);
   for (int v = begin; v < end; ++v) {
     NormalDraws gaussian(DeriveSeed(f.seed, static_cast<std::uint64_t>(v)));
     const size_t row = static_cast<size_t>(v) * W;
@@ -810,7 +857,7 @@ void FormDepthRows(const DepthFormation& formation, int begin, int end) {
     // axial noise in 1/Z: sigma_d = sigma_z / z^2, less the quantisation's own share; a draw for
     // every pixel, also those without a return (cheaper than a choice)
     if (f.noise.axial) {
-      for (int u = 0; u < W; ++u) draws[u] = static_cast<float>(gaussian());
+      gaussian.Floats(W, halves.data(), draws);
       for (int u = 0; u < W; ++u) {
         const float sigma_d = AxialInverseDepthSigma(f.noise, inv[u], ratio[u]);
         const float var = sigma_d * sigma_d - quantisation_var;
@@ -838,169 +885,7 @@ void FormDepthRows(const DepthFormation& formation, int begin, int end) {
   }
 }
 
-// step 2c: lateral noise near edges, axial noise in 1/Z, quantisation by `depth_of_raw` (the
-// reported depth of each raw disparity); depth [m] in the ir camera
-void FormDepth(const KinectConfig& config,
-               const std::vector<float>& depth_of_raw,
-               std::uint64_t depth_seed,
-               tbb::task_arena& arena,
-               Workspace* ws) {
-  const KinectNoiseConfig& noise = config.noise;
-  const KinectQuantisationConfig& q = config.quantisation;
-  const DepthFormation formation{
-      .noise = noise,
-      .q = q,
-      .width = config.ir_intrinsics.width,
-      .height = config.ir_intrinsics.height,
-      .min_depth_m = config.min_depth_m,
-      .max_depth_m = config.max_depth_m,
-      .quantisation_var = q.enabled && noise.axial_sigma_includes_quantisation
-                              ? q.step_inv_m * q.step_inv_m / 12.0
-                              : 0.0,
-      .cos_theta0 =
-          static_cast<float>(std::cos(noise.axial_angle_from_deg * std::numbers::pi / 180.0)),
-      .seed = depth_seed,
-      .inv = config.edges.enabled ? ws->inv_edges.data() : ws->inv.data(),
-      .cos_ir = ws->cos_ir.data(),
-      .near_edge = ws->near_edge.data(),
-      .depth_of_raw = depth_of_raw.data(),
-      .depth_ir = ws->depth_ir.data()};
-  ParallelRows(arena, formation.height, kRowsPerTask, [&](int begin, int end) {
-    FormDepthRows(formation, begin, end);
-  });
-}
-
-// step 3: rgb rays: texture or colour times diffuse light, plus sensor noise; and the
-// noise-free depth and object id of every rgb pixel
-void CastRgbRays(const KinectConfig& config,
-                 const WorldSnapshot& world,
-                 const Pose& T_world_rgb,
-                 std::uint64_t rgb_seed,
-                 tbb::task_arena& arena,
-                 RgbImage* rgb,
-                 float* z_out,
-                 std::uint16_t* ids_out) {
-  const RayCamera camera = MakeRayCamera(T_world_rgb, config.rgb_intrinsics);
-  const int W = camera.K.width;
-  const int H = camera.K.height;
-  rgb->width = W;
-  rgb->height = H;
-  rgb->rgb.resize(3 * static_cast<size_t>(W) * H);
-  std::uint8_t* const out = rgb->rgb.data();  // byte stores alias everything: keep it in a local
-  const float rgb_sigma = static_cast<float>(config.noise.rgb_sigma);
-  const RTCScene scene = world.embree_scene().get();
-  const scenes::Scene& scene_model = world.model().scene();
-  const Eigen::Vector3f to_light = -scene_model.light_dir_world.normalized().cast<float>();
-  const float ambient = static_cast<float>(scene_model.ambient);
-  const float inv_focal = static_cast<float>(1.0 / camera.K.fx);
-  ParallelRows(arena, (H + kTileH - 1) / kTileH, kRowsPerTask / kTileH, [&](int begin, int end) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    LastTriangleLight triangle_lights;
-    RTCRayHit16 rh;
-    InitPacket(camera, &rh);
-    for (int tv = begin; tv < end; ++tv) {
-      const int v0 = tv * kTileH;
-      // sensor noise: one generator per image row, drawn left to right
-      static_assert(kTileH == 2);
-      RowRng rngs[kTileH] = {RowRng(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0))),
-                             RowRng(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0 + 1)))};
-      for (int u0 = 0; u0 < W; u0 += kTileW) {
-        alignas(64) int valid[kPacket];
-        FillPacket(camera, u0, v0, &rh, valid);
-        rtcIntersect16(valid, scene, &context, &rh);
-        // shading, texture level and texture colour of each lane's hit: at once when the packet
-        // hit one triangle (the common case), else lane by lane
-        float lights[kPacket], footprints_m[kPacket];
-        float colours[3 * kPacket];
-        const int object0 =
-            OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
-        if (object0 >= 0) {
-          const TriangleLight& t = triangle_lights.Of(world, object0, rh, 0, to_light);
-          ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
-          const std::uint16_t id = scene_model.objects[object0].id;
-          for (int k = 0; k < kPacket; ++k) {
-            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-            z_out[i] = rh.ray.tfar[k];
-            ids_out[i] = id;
-          }
-          static_assert(WorldSnapshot::kAlbedoLanes == kPacket);
-          float albedo[3][kPacket];
-          world.AlbedoLanes(object0,
-                            rh.hit.primID[0],
-                            rh.hit.u,
-                            rh.hit.v,
-                            footprints_m,
-                            albedo[0],
-                            albedo[1],
-                            albedo[2]);
-          for (int k = 0; k < kPacket; ++k) {
-            for (int c = 0; c < 3; ++c) colours[3 * k + c] = lights[k] * albedo[c][k];
-          }
-        } else {
-          int objects[kPacket];
-          for (int k = 0; k < kPacket; ++k) {
-            objects[k] = -1;
-            if (valid[k] == 0) continue;
-            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-            z_out[i] = 0.0f;
-            ids_out[i] = 0;
-            const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
-            if (object < 0) continue;
-            objects[k] = object;
-            const float z = rh.ray.tfar[k];
-            z_out[i] = z;
-            ids_out[i] = scene_model.objects[object].id;
-            // lambertian shading with the normal turned towards the camera (n unnormalised)
-            const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-            const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
-            const float n_dot_d = t.n.dot(d);
-            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
-            lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
-            // the texture level of the pixel's footprint on the surface, z / (f cos theta), with
-            // cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
-            const float norm_d = std::sqrt(d.squaredNorm());
-            footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
-                              std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
-          }
-          // the texture lookups in a loop of their own, so that their cache misses overlap
-          for (int k = 0; k < kPacket; ++k) {
-            Eigen::Vector3f colour = Eigen::Vector3f::Zero();
-            if (objects[k] >= 0) {
-              colour = lights[k] *
-                       world.Albedo(
-                           objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
-            }
-            for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
-          }
-        }
-        // sensor noise, drawn left to right in each row
-        if (rgb_sigma > 0.0f) {
-          for (int r = 0; r < kTileH && v0 + r < H; ++r) {
-            RowRng rng = rngs[r];  // a local copy: its state stays in a register
-            const int n = std::min(kTileW, W - u0);
-            float* const lanes = &colours[3 * kTileW * r];
-            // the generator's words one after another, their floats over arrays (vectorised)
-            int sums[3 * kTileW];
-            for (int j = 0; j < n; ++j) ApproxGaussian3(rng, &sums[3 * j]);
-            for (int i = 0; i < 3 * n; ++i) lanes[i] += rgb_sigma * ApproxGaussian(sums[i]);
-            rngs[r] = rng;
-          }
-        }
-        // the bytes, a tile row at a time (its valid lanes are a prefix, contiguous in the image)
-        for (int r = 0; r < kTileH && v0 + r < H; ++r) {
-          const int n = 3 * std::min(kTileW, W - u0);
-          const float* in = &colours[3 * kTileW * r];
-          std::uint8_t* bytes = &out[3 * (static_cast<size_t>(v0 + r) * W + u0)];
-          ToBytes(in, n, bytes);
-        }
-      }
-    }
-  });
-}
-
-// the maths of ProjectToRgb for one ir row
+// the maths of the registration's projection for one ir row
 struct RowProjection {
   Eigen::Matrix3f R;     // R_rgb_ir
   Eigen::Vector3f t;     // t_rgb_ir
@@ -1011,15 +896,15 @@ struct RowProjection {
 };
 
 // ProjectRow for pixels [begin, end) of the row, one at a time
-void ProjectPixels(const RowProjection& p,
-                   float y,
-                   int begin,
-                   int end,
-                   const float* __restrict z,
-                   std::uint32_t* __restrict cell,
-                   float* __restrict z_rgb,
-                   int* lo,
-                   int* hi) {
+RGBDLAB_INLINE_IN_CLONES void ProjectPixels(const RowProjection& p,
+                                            float y,
+                                            int begin,
+                                            int end,
+                                            const float* __restrict z,
+                                            std::uint32_t* __restrict cell,
+                                            float* __restrict z_rgb,
+                                            int* lo,
+                                            int* hi) {
   const Eigen::Matrix3f& R = p.R;
   const float max_u = static_cast<float>(p.width) - 0.5f;
   const float max_v = static_cast<float>(p.height) - 0.5f;
@@ -1049,11 +934,11 @@ void ProjectPixels(const RowProjection& p,
 // cell of each pixel or kNoCell, its depth there, and the rgb rows reached [first, last] (empty:
 // first > last). Four pixels at a time with SSE2 (the x86-64 baseline; the compiler does not
 // vectorise the branch-free scalar loop), in the scalar loop's operations, so the same bits.
-std::pair<int, int> ProjectRow(const RowProjection& p,
-                               float y,
-                               const float* __restrict z,
-                               std::uint32_t* __restrict cell,
-                               float* __restrict z_rgb) {
+RGBDLAB_INLINE_IN_CLONES std::pair<int, int> ProjectRow(const RowProjection& p,
+                                                        float y,
+                                                        const float* __restrict z,
+                                                        std::uint32_t* __restrict cell,
+                                                        float* __restrict z_rgb) {
   int lo = p.height, hi = -1;
   int u = 0;
 #if defined(__SSE2__)
@@ -1132,34 +1017,216 @@ std::pair<int, int> ProjectRow(const RowProjection& p,
   return {lo, hi};
 }
 
-// step 4a: where each ir pixel's measured point lands in the rgb camera (cell index, or
-// kNoCell) and its depth there, plus the range of rgb rows each ir row reaches
-void ProjectToRgb(const KinectConfig& config, tbb::task_arena& arena, Workspace* ws) {
+// the projection of ir rows [begin, end) of the measured depth into the rgb camera (step 4a of
+// the registration, done with the depth of the rows, while it is in cache): where each ir
+// pixel's point lands (cell index, or kNoCell), its depth there, and the rgb rows each ir row
+// reaches
+RowProjection MakeRowProjection(const KinectConfig& config) {
   const CameraIntrinsics& Ki = config.ir_intrinsics;
   const CameraIntrinsics& Kr = config.rgb_intrinsics;
   const Eigen::Isometry3d T_rgb_ir = config.T_ir_rgb.inverse();
-  const RowProjection projection{
-      .R = T_rgb_ir.linear().cast<float>(),
-      .t = T_rgb_ir.translation().cast<float>(),
-      .fx = static_cast<float>(Kr.fx),
-      .fy = static_cast<float>(Kr.fy),
-      .cx = static_cast<float>(Kr.cx),
-      .cy = static_cast<float>(Kr.cy),
-      .cx_ir = static_cast<float>(Ki.cx),
-      .inv_fx_ir = static_cast<float>(1.0 / Ki.fx),
-      .width_ir = Ki.width,
-      .width = Kr.width,
-      .height = Kr.height,
-      .round_mm = config.quantisation.enabled && config.quantisation.round_to_mm};
-  ws->reg_rows.resize(static_cast<size_t>(Ki.height));
-  ParallelRows(arena, Ki.height, kRowsPerTask, [&](int begin, int end) {
-    for (int v = begin; v < end; ++v) {
-      const float y = static_cast<float>((v - Ki.cy) / Ki.fy);
-      const size_t row = static_cast<size_t>(v) * Ki.width;
-      ws->reg_rows[v] =
-          ProjectRow(projection, y, &ws->depth_ir[row], &ws->reg_cell[row], &ws->reg_z[row]);
-    }
+  return RowProjection{.R = T_rgb_ir.linear().cast<float>(),
+                       .t = T_rgb_ir.translation().cast<float>(),
+                       .fx = static_cast<float>(Kr.fx),
+                       .fy = static_cast<float>(Kr.fy),
+                       .cx = static_cast<float>(Kr.cx),
+                       .cy = static_cast<float>(Kr.cy),
+                       .cx_ir = static_cast<float>(Ki.cx),
+                       .inv_fx_ir = static_cast<float>(1.0 / Ki.fx),
+                       .width_ir = Ki.width,
+                       .width = Kr.width,
+                       .height = Kr.height,
+                       .round_mm = config.quantisation.enabled && config.quantisation.round_to_mm};
+}
+RGBDLAB_VECTOR_CLONES void ProjectToRgbRows(const RowProjection& projection,
+                                            const CameraIntrinsics& Ki,
+                                            int begin,
+                                            int end,
+                                            Workspace* ws) {
+  for (int v = begin; v < end; ++v) {
+    const float y = static_cast<float>((v - Ki.cy) / Ki.fy);
+    const size_t row = static_cast<size_t>(v) * Ki.width;
+    ws->reg_rows[v] =
+        ProjectRow(projection, y, &ws->depth_ir[row], &ws->reg_cell[row], &ws->reg_z[row]);
+  }
+}
+
+// step 2c: lateral noise near edges, axial noise in 1/Z, quantisation by `depth_of_raw` (the
+// reported depth of each raw disparity); depth [m] in the ir camera. When registering, the rows
+// are then projected into the rgb camera.
+void FormDepth(const KinectConfig& config,
+               const std::vector<float>& depth_of_raw,
+               std::uint64_t depth_seed,
+               tbb::task_arena& arena,
+               Workspace* ws) {
+  const std::optional<RowProjection> projection =
+      config.register_depth ? std::optional(MakeRowProjection(config)) : std::nullopt;
+  if (projection) ws->reg_rows.resize(static_cast<size_t>(config.ir_intrinsics.height));
+  const KinectNoiseConfig& noise = config.noise;
+  const KinectQuantisationConfig& q = config.quantisation;
+  const DepthFormation formation{
+      .noise = noise,
+      .q = q,
+      .width = config.ir_intrinsics.width,
+      .height = config.ir_intrinsics.height,
+      .min_depth_m = config.min_depth_m,
+      .max_depth_m = config.max_depth_m,
+      .quantisation_var = q.enabled && noise.axial_sigma_includes_quantisation
+                              ? q.step_inv_m * q.step_inv_m / 12.0
+                              : 0.0,
+      .cos_theta0 =
+          static_cast<float>(std::cos(noise.axial_angle_from_deg * std::numbers::pi / 180.0)),
+      .seed = depth_seed,
+      .inv = config.edges.enabled ? ws->inv_edges.data() : ws->inv.data(),
+      .cos_ir = ws->cos_ir.data(),
+      .near_edge = ws->near_edge.data(),
+      .depth_of_raw = depth_of_raw.data(),
+      .depth_ir = ws->depth_ir.data()};
+  ParallelRows(arena, formation.height, kRowsPerTask, [&](int begin, int end) {
+    FormDepthRows(formation, begin, end);
+    if (projection) ProjectToRgbRows(*projection, config.ir_intrinsics, begin, end, ws);
   });
+}
+
+// step 3: rgb rays: texture or colour times diffuse light, plus sensor noise; and the
+// noise-free depth and object id of every rgb pixel
+void CastRgbRays(const KinectConfig& config,
+                 const WorldSnapshot& world,
+                 const Pose& T_world_rgb,
+                 std::uint64_t rgb_seed,
+                 tbb::task_arena& arena,
+                 RgbImage* rgb,
+                 float* z_out,
+                 std::uint16_t* ids_out) {
+  const RayCamera camera = MakeRayCamera(T_world_rgb, config.rgb_intrinsics);
+  const int W = camera.K.width;
+  const int H = camera.K.height;
+  rgb->width = W;
+  rgb->height = H;
+  rgb->rgb.resize(3 * static_cast<size_t>(W) * H);
+  std::uint8_t* const out = rgb->rgb.data();  // byte stores alias everything: keep it in a local
+  const float rgb_sigma = static_cast<float>(config.noise.rgb_sigma);
+  const RTCScene scene = world.embree_scene().get();
+  const scenes::Scene& scene_model = world.model().scene();
+  const Eigen::Vector3f to_light = -scene_model.light_dir_world.normalized().cast<float>();
+  const float ambient = static_cast<float>(scene_model.ambient);
+  const float inv_focal = static_cast<float>(1.0 / camera.K.fx);
+  ParallelRows(
+      arena,
+      (H + kTileH - 1) / kTileH,
+      kRowsPerTask / kTileH,
+      [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        LastTriangleLight triangle_lights;
+        RTCRayHit16 rh;
+        InitPacket(camera, &rh);
+        std::vector<std::uint64_t> noise_words(static_cast<size_t>(W));
+        std::vector<float> noise(3 * static_cast<size_t>(kTileH) * W);
+        for (int tv = begin; tv < end; ++tv) {
+          const int v0 = tv * kTileH;
+          // sensor noise: one generator per image row, drawn left to right
+          if (rgb_sigma > 0.0f) {
+            for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+              RgbRowNoise(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0 + r)),
+                          rgb_sigma,
+                          W,
+                          noise_words.data(),
+                          &noise[3 * static_cast<size_t>(r) * W]);
+            }
+          }
+          for (int u0 = 0; u0 < W; u0 += kTileW) {
+            alignas(64) int valid[kPacket];
+            FillPacket(camera, u0, v0, &rh, valid);
+            rtcIntersect16(valid, scene, &context, &rh);
+            // shading, texture level and texture colour of each lane's hit: at once when the packet
+            // hit one triangle (the common case), else lane by lane
+            float lights[kPacket], footprints_m[kPacket];
+            float colours[3 * kPacket];
+            const int object0 = OneTriangle(rh, valid)
+                                    ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0])
+                                    : -2;
+            if (object0 >= 0) {
+              const TriangleLight& t = triangle_lights.Of(world, object0, rh, 0, to_light);
+              ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
+              const std::uint16_t id = scene_model.objects[object0].id;
+              for (int k = 0; k < kPacket; ++k) {
+                const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+                z_out[i] = rh.ray.tfar[k];
+                ids_out[i] = id;
+              }
+              static_assert(WorldSnapshot::kAlbedoLanes == kPacket);
+              float albedo[3][kPacket];
+              world.AlbedoLanes(object0,
+                                rh.hit.primID[0],
+                                rh.hit.u,
+                                rh.hit.v,
+                                footprints_m,
+                                albedo[0],
+                                albedo[1],
+                                albedo[2]);
+              for (int k = 0; k < kPacket; ++k) {
+                for (int c = 0; c < 3; ++c) colours[3 * k + c] = lights[k] * albedo[c][k];
+              }
+            } else {
+              int objects[kPacket];
+              for (int k = 0; k < kPacket; ++k) {
+                objects[k] = -1;
+                if (valid[k] == 0) continue;
+                const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+                z_out[i] = 0.0f;
+                ids_out[i] = 0;
+                const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
+                if (object < 0) continue;
+                objects[k] = object;
+                const float z = rh.ray.tfar[k];
+                z_out[i] = z;
+                ids_out[i] = scene_model.objects[object].id;
+                // lambertian shading with the normal turned towards the camera (n unnormalised)
+                const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+                const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
+                const float n_dot_d = t.n.dot(d);
+                const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
+                lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
+                // the texture level of the pixel's footprint on the surface, z / (f cos theta),
+                // with cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
+                const float norm_d = std::sqrt(d.squaredNorm());
+                footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
+                                  std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
+              }
+              // the texture lookups in a loop of their own, so that their cache misses overlap
+              for (int k = 0; k < kPacket; ++k) {
+                Eigen::Vector3f colour = Eigen::Vector3f::Zero();
+                if (objects[k] >= 0) {
+                  colour =
+                      lights[k] *
+                      world.Albedo(
+                          objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
+                }
+                for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
+              }
+            }
+            // sensor noise
+            if (rgb_sigma > 0.0f) {
+              for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+                const int n = 3 * std::min(kTileW, W - u0);
+                float* const lanes = &colours[3 * kTileW * r];
+                const float* const row_noise = &noise[3 * (static_cast<size_t>(r) * W + u0)];
+                for (int i = 0; i < n; ++i) lanes[i] += row_noise[i];
+              }
+            }
+            // the bytes, a tile row at a time (its valid lanes are a prefix, contiguous in the
+            // image)
+            for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+              const int n = 3 * std::min(kTileW, W - u0);
+              const float* in = &colours[3 * kTileW * r];
+              std::uint8_t* bytes = &out[3 * (static_cast<size_t>(v0 + r) * W + u0)];
+              ToBytes(in, n, bytes);
+            }
+          }
+        }
+      });
 }
 
 // step 4b: the z-buffer, in parallel over bands of rgb rows: each band takes the points that land
@@ -1176,7 +1243,7 @@ void RegisterToRgb(const KinectConfig& config,
   out->height = Kr.height;
   out->depth_m.resize(static_cast<size_t>(Kr.width) * Kr.height);
   float* const zbuffer = out->depth_m.data();
-  ParallelRows(arena, Kr.height, kRowsPerTask, [&](int begin, int end) {
+  ParallelRows(arena, Kr.height, kRowsPerTask, [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
     const std::uint32_t first = static_cast<std::uint32_t>(begin * Kr.width);
     const std::uint32_t last = static_cast<std::uint32_t>(end * Kr.width);
     // each band starts its own cells at +inf, in parallel and just before it uses them
@@ -1288,7 +1355,6 @@ void KinectSensor::Capture(const Pose& T_world_ir,
 
   const int Wi = c.ir_intrinsics.width, Hi = c.ir_intrinsics.height;
   if (c.register_depth) {
-    ProjectToRgb(c, arena, ws.get());
     RegisterToRgb(c, arena, *ws, &out->depth);
   } else {
     AssignImage(Wi, Hi, ws->depth_ir, &out->depth, &DepthImage::depth_m);

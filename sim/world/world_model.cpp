@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/vector_clones.hpp"
 #include "sim/world/embree_scene.hpp"
 
 namespace rgbdlab::sim {
@@ -262,14 +263,14 @@ std::optional<RayHit> WorldSnapshot::CastRay(const Eigen::Vector3d& origin_world
   return hit;
 }
 
-void WorldSnapshot::AlbedoLanes(int object_index,
-                                unsigned prim_id,
-                                const float* __restrict u,
-                                const float* __restrict v,
-                                const float* __restrict footprint_m,
-                                float* __restrict r,
-                                float* __restrict g,
-                                float* __restrict b) const {
+RGBDLAB_VECTOR_CLONES void WorldSnapshot::AlbedoLanes(int object_index,
+                                                      unsigned prim_id,
+                                                      const float* __restrict u,
+                                                      const float* __restrict v,
+                                                      const float* __restrict footprint_m,
+                                                      float* __restrict r,
+                                                      float* __restrict g,
+                                                      float* __restrict b) const {
   constexpr int kN = kAlbedoLanes;
   const WorldModel::Appearance& look = model_->appearance_[object_index];
   if (look.mipmap == nullptr) {
