@@ -519,12 +519,13 @@ void CastIrRays(const KinectConfig& config,
               alignas(64) float cos_lanes[kPacket], inv_lanes[kPacket];
               IrLanes(t, rh, min_z, max_z, cos_max, cos_lanes, inv_lanes);
               const std::uint16_t id = objects[object0].id;
-              for (int k = 0; k < kPacket; ++k) {
-                const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-                ws->z_ir[i] = rh.ray.tfar[k];
-                ws->cos_ir[i] = cos_lanes[k];
-                ws->ids_ir[i] = id;
-                ws->inv[i] = inv_lanes[k];
+              // a tile row at a time: whole-vector copies
+              for (int r = 0; r < kTileH; ++r) {
+                const size_t i = static_cast<size_t>(v0 + r) * W + u0;
+                std::copy_n(&rh.ray.tfar[kTileW * r], kTileW, &ws->z_ir[i]);
+                std::copy_n(&cos_lanes[kTileW * r], kTileW, &ws->cos_ir[i]);
+                std::fill_n(&ws->ids_ir[i], kTileW, id);
+                std::copy_n(&inv_lanes[kTileW * r], kTileW, &ws->inv[i]);
               }
               continue;
             }
@@ -932,8 +933,9 @@ RGBDLAB_INLINE_IN_CLONES void ProjectPixels(const RowProjection& p,
 
 // projects the measured depth `z` of one ir row (at y = (v - cy) / fy) into the rgb camera: the
 // cell of each pixel or kNoCell, its depth there, and the rgb rows reached [first, last] (empty:
-// first > last). Four pixels at a time with SSE2 (the x86-64 baseline; the compiler does not
-// vectorise the branch-free scalar loop), in the scalar loop's operations, so the same bits.
+// first > last). Eight pixels at a time in GCC's vector types (one AVX register, or two SSE2 ones:
+// the compiler does not vectorise the branch-free scalar loop), in the scalar loop's operations,
+// so the same bits.
 RGBDLAB_INLINE_IN_CLONES std::pair<int, int> ProjectRow(const RowProjection& p,
                                                         float y,
                                                         const float* __restrict z,
@@ -941,69 +943,49 @@ RGBDLAB_INLINE_IN_CLONES std::pair<int, int> ProjectRow(const RowProjection& p,
                                                         float* __restrict z_rgb) {
   int lo = p.height, hi = -1;
   int u = 0;
-#if defined(__SSE2__)
+#if defined(__GNUC__)
+  constexpr int kLanes = 8;
+  using Floats = float __attribute__((vector_size(4 * kLanes)));
+  using Ints = std::int32_t __attribute__((vector_size(4 * kLanes)));
+  using Doubles = double __attribute__((vector_size(8 * kLanes)));
   const Eigen::Matrix3f& R = p.R;
-  const auto splat = [](float x) {
-    return _mm_set1_ps(x);
-  };
-  const __m128 zero = _mm_setzero_ps(), one = splat(1.0f), half = splat(0.5f);
-  const __m128 minus_half = splat(-0.5f);
-  const __m128 max_u = splat(static_cast<float>(p.width) - 0.5f);
-  const __m128 max_v = splat(static_cast<float>(p.height) - 0.5f);
-  const __m128 width = splat(static_cast<float>(p.width));
-  __m128 lo4 = splat(static_cast<float>(p.height)), hi4 = splat(-1.0f);
-  __m128 u4 = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
-  const __m128 four = splat(4.0f), y4 = splat(y);
-  const __m128d thousand = _mm_set1_pd(1000.0), half_d = _mm_set1_pd(0.5),
-                milli = _mm_set1_pd(1e-3);
-  for (; u + 4 <= p.width_ir; u += 4, u4 = _mm_add_ps(u4, four)) {
-    const __m128 zu = _mm_loadu_ps(z + u);
-    const __m128 x = _mm_mul_ps(_mm_sub_ps(u4, splat(p.cx_ir)), splat(p.inv_fx_ir));
-    const __m128 xz = _mm_mul_ps(x, zu), yz = _mm_mul_ps(y4, zu);
-    const auto row_of_R = [&](int i, float t) {
-      return _mm_add_ps(
-          _mm_add_ps(_mm_add_ps(_mm_mul_ps(splat(R(i, 0)), xz), _mm_mul_ps(splat(R(i, 1)), yz)),
-                     _mm_mul_ps(splat(R(i, 2)), zu)),
-          splat(t));
-    };
-    const __m128 px = row_of_R(0, p.t.x()), py = row_of_R(1, p.t.y()), pz = row_of_R(2, p.t.z());
-    const __m128 in_front = _mm_and_ps(_mm_cmpneq_ps(zu, zero), _mm_cmpgt_ps(pz, zero));
-    const __m128 safe_z = _mm_or_ps(_mm_and_ps(in_front, pz), _mm_andnot_ps(in_front, one));
-    const __m128 inv_z = _mm_div_ps(one, safe_z);
-    const __m128 ur = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(splat(p.fx), px), inv_z), splat(p.cx));
-    const __m128 vr = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(splat(p.fy), py), inv_z), splat(p.cy));
-    const __m128 in_image = _mm_and_ps(
-        _mm_and_ps(in_front,
-                   _mm_and_ps(_mm_cmpgt_ps(ur, minus_half), _mm_cmpgt_ps(vr, minus_half))),
-        _mm_and_ps(_mm_cmplt_ps(ur, max_u), _mm_cmplt_ps(vr, max_v)));
-    // rows and columns as whole floats; row * width + col < 2^24 is exact in float
-    const __m128 row =
-        _mm_cvtepi32_ps(_mm_cvttps_epi32(_mm_add_ps(_mm_and_ps(in_image, vr), half)));
-    const __m128 col =
-        _mm_cvtepi32_ps(_mm_cvttps_epi32(_mm_add_ps(_mm_and_ps(in_image, ur), half)));
-    lo4 = _mm_min_ps(lo4, _mm_or_ps(_mm_and_ps(in_image, row), _mm_andnot_ps(in_image, lo4)));
-    hi4 = _mm_max_ps(hi4, _mm_or_ps(_mm_and_ps(in_image, row), _mm_andnot_ps(in_image, hi4)));
-    const __m128i index = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(row, width), col));
-    const __m128i image_mask = _mm_castps_si128(in_image);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(cell + u),
-                     _mm_or_si128(_mm_and_si128(image_mask, index),
-                                  _mm_andnot_si128(image_mask, _mm_set1_epi32(-1))));
-    __m128 z_out = _mm_and_ps(in_front, pz);
-    if (p.round_mm) {  // whole millimetres as below, two doubles at a time
-      const auto mm = [&](__m128d zd) {
-        const __m128i whole = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(zd, thousand), half_d));
-        return _mm_cvtpd_ps(_mm_mul_pd(_mm_cvtepi32_pd(whole), milli));
-      };
-      z_out = _mm_movelh_ps(mm(_mm_cvtps_pd(z_out)), mm(_mm_cvtps_pd(_mm_movehl_ps(z_out, z_out))));
+  const Floats zero = Floats{}, one = zero + 1.0f;
+  const Floats max_u = zero + (static_cast<float>(p.width) - 0.5f);
+  const Floats max_v = zero + (static_cast<float>(p.height) - 0.5f);
+  Ints lo8 = Ints{} + p.height, hi8 = Ints{} - 1;
+  Floats u8;
+  for (int k = 0; k < kLanes; ++k) u8[k] = static_cast<float>(k);
+  for (; u + kLanes <= p.width_ir; u += kLanes, u8 += static_cast<float>(kLanes)) {
+    Floats zu;
+    std::memcpy(&zu, z + u, sizeof zu);
+    const Floats x = (u8 - p.cx_ir) * p.inv_fx_ir;
+    const Floats xz = x * zu, yz = y * zu;
+    const Floats px = R(0, 0) * xz + R(0, 1) * yz + R(0, 2) * zu + p.t.x();
+    const Floats py = R(1, 0) * xz + R(1, 1) * yz + R(1, 2) * zu + p.t.y();
+    const Floats pz = R(2, 0) * xz + R(2, 1) * yz + R(2, 2) * zu + p.t.z();
+    const Ints in_front = (zu != zero) & (pz > zero);
+    const Floats inv_z = one / (in_front ? pz : one);
+    const Floats ur = p.fx * px * inv_z + p.cx;
+    const Floats vr = p.fy * py * inv_z + p.cy;
+    const Ints in_image = in_front & (ur > -0.5f) & (vr > -0.5f) & (ur < max_u) & (vr < max_v);
+    // off-image coordinates are replaced before the conversions, which would overflow
+    const Ints row = __builtin_convertvector((in_image ? vr : zero) + 0.5f, Ints);
+    const Ints col = __builtin_convertvector((in_image ? ur : zero) + 0.5f, Ints);
+    lo8 = in_image & (row < lo8) ? row : lo8;
+    hi8 = in_image & (row > hi8) ? row : hi8;
+    const Ints cells = in_image ? row * p.width + col : Ints{} - 1;  // kNoCell
+    std::memcpy(cell + u, &cells, sizeof cells);
+    Floats z_out = in_front ? pz : zero;
+    if (p.round_mm) {  // whole millimetres as below
+      const Ints whole =
+          __builtin_convertvector(__builtin_convertvector(z_out, Doubles) * 1000.0 + 0.5, Ints);
+      z_out = __builtin_convertvector(__builtin_convertvector(whole, Doubles) * 1e-3, Floats);
     }
-    _mm_storeu_ps(z_rgb + u, z_out);
+    std::memcpy(z_rgb + u, &z_out, sizeof z_out);
   }
-  alignas(16) float lanes_lo[4], lanes_hi[4];
-  _mm_store_ps(lanes_lo, lo4);
-  _mm_store_ps(lanes_hi, hi4);
-  for (int k = 0; k < 4; ++k) {
-    lo = std::min(lo, static_cast<int>(lanes_lo[k]));
-    hi = std::max(hi, static_cast<int>(lanes_hi[k]));
+  for (int k = 0; k < kLanes; ++k) {
+    lo = std::min(lo, lo8[k]);
+    hi = std::max(hi, hi8[k]);
   }
 #endif
   const int first_scalar = u;
@@ -1151,10 +1133,10 @@ void CastRgbRays(const KinectConfig& config,
               const TriangleLight& t = triangle_lights.Of(world, object0, rh, 0, to_light);
               ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
               const std::uint16_t id = scene_model.objects[object0].id;
-              for (int k = 0; k < kPacket; ++k) {
-                const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-                z_out[i] = rh.ray.tfar[k];
-                ids_out[i] = id;
+              for (int r = 0; r < kTileH; ++r) {
+                const size_t i = static_cast<size_t>(v0 + r) * W + u0;
+                std::copy_n(&rh.ray.tfar[kTileW * r], kTileW, &z_out[i]);
+                std::fill_n(&ids_out[i], kTileW, id);
               }
               static_assert(WorldSnapshot::kAlbedoLanes == kPacket);
               float albedo[3][kPacket];

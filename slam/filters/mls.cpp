@@ -15,6 +15,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/vector_clones.hpp"
 #include "slam/filters/finite_points.hpp"
 #include "slam/filters/voxel_grid.hpp"
 #include "slam/search/cell_grid.hpp"
@@ -177,31 +178,32 @@ PointCloud SmoothMlsFast(const PointCloud& finite,
   const double r2 = config.search_radius_m * config.search_radius_m;
   std::vector<Projection> projected(finite.size());
   std::vector<char> kept(finite.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, grid.num_cells()), [&](const auto& range) {
-    std::vector<CellGrid::Range> block;
-    std::vector<Eigen::Vector3d> candidates;
-    std::vector<Eigen::Vector3d> nb;
-    for (size_t cell = range.begin(); cell != range.end(); ++cell) {
-      grid.BlockRanges(grid.CellCoord(cell), 1, &block);
-      candidates.clear();
-      for (const auto& [b, e] : block) {
-        for (int j = b; j < e; ++j) candidates.push_back(grid.point(j));
-      }
-      const auto [begin, end] = grid.CellRange(cell);
-      for (int i = begin; i < end; ++i) {
-        // neighbours strictly inside the radius, as PCL's (FLANN's) radius search
-        const Eigen::Vector3d& q = grid.point(i);
-        nb.clear();
-        for (const Eigen::Vector3d& p : candidates) {
-          if ((p - q).squaredNorm() < r2) nb.push_back(p);
-        }
-        if (nb.size() < 3) continue;  // PCL drops these points
-        const auto at = static_cast<size_t>(grid.index(i));
-        projected[at] = FitAndProject(q, nb, config);
-        kept[at] = 1;
-      }
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, grid.num_cells()),
+                    [&](const auto& range) RGBDLAB_VECTOR_CLONES {
+                      std::vector<CellGrid::Range> block;
+                      std::vector<Eigen::Vector3d> candidates;
+                      std::vector<Eigen::Vector3d> nb;
+                      for (size_t cell = range.begin(); cell != range.end(); ++cell) {
+                        grid.BlockRanges(grid.CellCoord(cell), 1, &block);
+                        candidates.clear();
+                        for (const auto& [b, e] : block) {
+                          for (int j = b; j < e; ++j) candidates.push_back(grid.point(j));
+                        }
+                        const auto [begin, end] = grid.CellRange(cell);
+                        for (int i = begin; i < end; ++i) {
+                          // neighbours strictly inside the radius, as PCL's (FLANN's) radius search
+                          const Eigen::Vector3d& q = grid.point(i);
+                          nb.clear();
+                          for (const Eigen::Vector3d& p : candidates) {
+                            if ((p - q).squaredNorm() < r2) nb.push_back(p);
+                          }
+                          if (nb.size() < 3) continue;  // PCL drops these points
+                          const auto at = static_cast<size_t>(grid.index(i));
+                          projected[at] = FitAndProject(q, nb, config);
+                          kept[at] = 1;
+                        }
+                      }
+                    });
 
   PointCloud out;
   out.reserve(finite.size());

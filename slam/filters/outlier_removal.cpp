@@ -12,6 +12,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/vector_clones.hpp"
 #include "slam/filters/finite_points.hpp"
 #include "slam/search/cell_grid.hpp"
 
@@ -89,7 +90,9 @@ struct Smallest {
   double sum_sqrt = 0.0;
   double largest = 0.0;
 };
-Smallest SmallestOf(const std::vector<double>& values, size_t m, std::vector<double>* in_bin) {
+RGBDLAB_VECTOR_CLONES Smallest SmallestOf(const std::vector<double>& values,
+                                          size_t m,
+                                          std::vector<double>* in_bin) {
   Smallest out;
   if (m == 0) return out;
   double hi = 0.0;
@@ -127,59 +130,61 @@ std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
   const CellGrid grid = MakeGrid(cloud, std::max(2.0, (k + 1) / 3.0));
   const auto wanted = static_cast<size_t>(k) + 1;
   std::vector<double> mean_dist(cloud.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, grid.num_cells()), [&](const auto& range) {
-    std::vector<CellGrid::Range> ranges;
-    Candidates near_block;
-    Candidates far_block;
-    std::vector<double> d2;
-    std::vector<double> in_bin;
-    bool have_previous = false;
-    Eigen::Vector3d previous_q = Eigen::Vector3d::Zero();
-    double previous_kth = 0.0;  // distance of the previous point's farthest selected neighbour
-    for (size_t cell = range.begin(); cell != range.end(); ++cell) {
-      const auto c = grid.CellCoord(cell);
-      grid.BlockRanges(c, 1, &ranges);
-      near_block.Fill(grid, ranges);
-      // the bound comes from the previous point of the same cell only, so that every cell's
-      // results (and the order of their sums) do not depend on how TBB splits the cells
-      have_previous = false;
-      const auto [begin, end] = grid.CellRange(cell);
-      for (int i = begin; i < end; ++i) {
-        const Eigen::Vector3d& q = grid.point(i);
-        double bound_d2 = std::numeric_limits<double>::infinity();
-        if (have_previous) {
-          const double bound = previous_kth + (q - previous_q).norm();
-          bound_d2 = bound * bound * (1.0 + 1e-9) + 1e-18;
-        }
-        Smallest nearest;  // of the k + 1 nearest, the point itself (0) among them
-        for (std::int64_t radius = 1;; ++radius) {
-          d2.clear();
-          if (radius == 1) {
-            near_block.Within(q, bound_d2, &d2);
-          } else {
-            grid.BlockRanges(c, radius, &ranges);
-            far_block.Fill(grid, ranges);
-            far_block.Within(q, bound_d2, &d2);
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, grid.num_cells()),
+      [&](const auto& range) RGBDLAB_VECTOR_CLONES {
+        std::vector<CellGrid::Range> ranges;
+        Candidates near_block;
+        Candidates far_block;
+        std::vector<double> d2;
+        std::vector<double> in_bin;
+        bool have_previous = false;
+        Eigen::Vector3d previous_q = Eigen::Vector3d::Zero();
+        double previous_kth = 0.0;  // distance of the previous point's farthest selected neighbour
+        for (size_t cell = range.begin(); cell != range.end(); ++cell) {
+          const auto c = grid.CellCoord(cell);
+          grid.BlockRanges(c, 1, &ranges);
+          near_block.Fill(grid, ranges);
+          // the bound comes from the previous point of the same cell only, so that every cell's
+          // results (and the order of their sums) do not depend on how TBB splits the cells
+          have_previous = false;
+          const auto [begin, end] = grid.CellRange(cell);
+          for (int i = begin; i < end; ++i) {
+            const Eigen::Vector3d& q = grid.point(i);
+            double bound_d2 = std::numeric_limits<double>::infinity();
+            if (have_previous) {
+              const double bound = previous_kth + (q - previous_q).norm();
+              bound_d2 = bound * bound * (1.0 + 1e-9) + 1e-18;
+            }
+            Smallest nearest;  // of the k + 1 nearest, the point itself (0) among them
+            for (std::int64_t radius = 1;; ++radius) {
+              d2.clear();
+              if (radius == 1) {
+                near_block.Within(q, bound_d2, &d2);
+              } else {
+                grid.BlockRanges(c, radius, &ranges);
+                far_block.Fill(grid, ranges);
+                far_block.Within(q, bound_d2, &d2);
+              }
+              const bool covers = grid.BlockCoversGrid(c, radius);
+              if (d2.size() >= wanted) {
+                nearest = SmallestOf(d2, wanted, &in_bin);
+                const double clearance = grid.BlockClearance(q, c, radius);
+                if (covers || (clearance > 0.0 && nearest.largest <= clearance * clearance)) break;
+              } else if (covers) {
+                nearest = SmallestOf(d2, d2.size(), &in_bin);
+                break;
+              }
+            }
+            const size_t m = std::min(wanted, d2.size());
+            mean_dist[static_cast<size_t>(grid.index(i))] =
+                m > 1 ? nearest.sum_sqrt / static_cast<double>(m - 1) : 0.0;
+            have_previous = true;
+            previous_q = q;
+            previous_kth = std::sqrt(nearest.largest);
           }
-          const bool covers = grid.BlockCoversGrid(c, radius);
-          if (d2.size() >= wanted) {
-            nearest = SmallestOf(d2, wanted, &in_bin);
-            const double clearance = grid.BlockClearance(q, c, radius);
-            if (covers || (clearance > 0.0 && nearest.largest <= clearance * clearance)) break;
-          } else if (covers) {
-            nearest = SmallestOf(d2, d2.size(), &in_bin);
-            break;
-          }
         }
-        const size_t m = std::min(wanted, d2.size());
-        mean_dist[static_cast<size_t>(grid.index(i))] =
-            m > 1 ? nearest.sum_sqrt / static_cast<double>(m - 1) : 0.0;
-        have_previous = true;
-        previous_q = q;
-        previous_kth = std::sqrt(nearest.largest);
-      }
-    }
-  });
+      });
   return mean_dist;
 }
 

@@ -11,6 +11,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/vector_clones.hpp"
 #include "slam/registration/rigid_fit.hpp"
 
 namespace rgbdlab::slam {
@@ -37,12 +38,13 @@ template <typename Body>
 std::vector<Accumulator> ForEachChunk(size_t n, const Body& body) {
   const size_t num_chunks = (n + kChunk - 1) / kChunk;
   std::vector<Accumulator> partial(num_chunks);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, num_chunks), [&](const auto& range) {
-    for (size_t c = range.begin(); c != range.end(); ++c) {
-      const size_t end = std::min(n, (c + 1) * kChunk);
-      for (size_t i = c * kChunk; i < end; ++i) body(i, &partial[c]);
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, num_chunks),
+                    [&](const auto& range) RGBDLAB_VECTOR_CLONES {
+                      for (size_t c = range.begin(); c != range.end(); ++c) {
+                        const size_t end = std::min(n, (c + 1) * kChunk);
+                        for (size_t i = c * kChunk; i < end; ++i) body(i, &partial[c]);
+                      }
+                    });
   return partial;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "core/vector_clones.hpp"
 #include "slam/search/next_above.hpp"
 
 namespace rgbdlab::slam {
@@ -97,7 +98,9 @@ const CellHash::Slot* CellHash::Find(std::uint64_t key) const {
   }
 }
 
-int CellHash::Nearest(const Eigen::Vector3d& q, double max_dist_sq, double* dist_sq) const {
+RGBDLAB_VECTOR_CLONES int CellHash::Nearest(const Eigen::Vector3d& q,
+                                            double max_dist_sq,
+                                            double* dist_sq) const {
   if (points_.empty() || !(max_dist_sq >= 0.0) || !q.allFinite()) return -1;
   // the cells of the box around the search ball; the margin covers the rounding of the bound
   const double r = std::sqrt(max_dist_sq) * (1.0 + 1e-12) + 1e-12;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/check.hpp"
+#include "core/vector_clones.hpp"
 #include "slam/search/next_above.hpp"
 
 namespace rgbdlab::slam {
@@ -83,7 +84,9 @@ int KdTree::Build(int begin, int end, int max_leaf_size) {
   return id;
 }
 
-int KdTree::Nearest(const Eigen::Vector3d& q, double max_dist_sq, double* dist_sq) const {
+RGBDLAB_VECTOR_CLONES int KdTree::Nearest(const Eigen::Vector3d& q,
+                                          double max_dist_sq,
+                                          double* dist_sq) const {
   if (nodes_.empty()) return -1;
   // best_d2 starts just above the bound so that a point at exactly the bound is accepted
   double best_d2 = NextAbove(max_dist_sq);
