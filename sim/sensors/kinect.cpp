@@ -774,7 +774,16 @@ void ApplyEdgeEffects(const KinectConfig& config,
       std::copy_n(&inv[row], W, &ws->inv_edges[row]);
       for (int u = 0; u < W; ++u) {
         const size_t i = row + u;
-        if (ws->near_edge[i] == 0) continue;  // one smooth surface (the common case): as it was
+        // one smooth surface (the common case): as it was; the flags read eight at a time
+        if (u % 8 == 0 && u + 8 <= W) {
+          std::uint64_t flags = 0;
+          std::memcpy(&flags, &ws->near_edge[i], 8);
+          if (flags == 0) {
+            u += 7;
+            continue;
+          }
+        }
+        if (ws->near_edge[i] == 0) continue;
         // the support of this pixel's surface in its window
         const int x0 = std::max(0, u - r);
         const int x1 = std::min(W - 1, u + r);
