@@ -9,6 +9,7 @@ endif()
 option(RGBDLAB_WERROR "Treat warnings as errors" OFF)
 option(RGBDLAB_BUILD_TESTS "Build the GoogleTest tests" ON)
 option(RGBDLAB_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(RGBDLAB_VECTOR_CLONES "Compile the hot per-pixel and search loops for AVX2 too (core/vector_clones.hpp)" ON)
 set(RGBDLAB_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)

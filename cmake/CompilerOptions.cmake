@@ -3,6 +3,9 @@ function(rgbdlab_target_defaults target)
   target_compile_options(${target} PRIVATE
     -Wall -Wextra -Wpedantic -Wno-sign-conversion
     $<$<BOOL:${RGBDLAB_WERROR}>:-Werror>)
+  if(NOT RGBDLAB_VECTOR_CLONES)
+    target_compile_definitions(${target} PRIVATE RGBDLAB_NO_VECTOR_CLONES)
+  endif()
   if(RGBDLAB_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=${RGBDLAB_SANITIZE} -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=${RGBDLAB_SANITIZE})

@@ -11,9 +11,11 @@
 /// AVX2 without FMA: no multiply-add is fused, every operation rounds as the baseline's does, so
 /// both give the same bits and results do not depend on the machine. The functions a clone calls
 /// run in their own compilation unless inlined: clone those too where they are hot.
-/// Elsewhere (another compiler or architecture) it expands to nothing.
+/// Elsewhere (another compiler or architecture), or built with -DRGBDLAB_VECTOR_CLONES=OFF, it
+/// expands to nothing.
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(RGBDLAB_NO_VECTOR_CLONES)
 #define RGBDLAB_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define RGBDLAB_VECTOR_CLONES
