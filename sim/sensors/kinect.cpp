@@ -302,6 +302,14 @@ void InitPacket(const RayCamera& camera, RTCRayHit16* rh) {
   }
 }
 
+// an intersection context for the coherent primary rays of a camera's tiles
+RTCIntersectContext CoherentContext() {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  return context;
+}
+
 // fills the rest of a packet (InitPacket made) for the tile whose top-left pixel is (u0, v0), and
 // the lane validity (plain scalar code per lane on local copies, which the packet's float stores
 // cannot alias, so that the compiler vectorises it)
@@ -495,9 +503,7 @@ void CastIrRays(const KinectConfig& config,
       (H + kTileH - 1) / kTileH,
       kRowsPerTask / kTileH,
       [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        RTCIntersectContext context = CoherentContext();
         LastTriangleLight normals;
         RTCRayHit16 rh;
         InitPacket(ir, &rh);
@@ -1107,9 +1113,7 @@ void CastRgbRays(const KinectConfig& config,
       (H + kTileH - 1) / kTileH,
       kRowsPerTask / kTileH,
       [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        RTCIntersectContext context = CoherentContext();
         LastTriangleLight triangle_lights;
         RTCRayHit16 rh;
         InitPacket(camera, &rh);
