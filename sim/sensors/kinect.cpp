@@ -152,6 +152,13 @@ void ParallelRows(tbb::task_arena& arena, int rows, int grain, const Body& body)
   });
 }
 
+// runs body(tile_row_begin, tile_row_end) over the rows of kTileH-high tiles of an image of
+// `height` rows
+template <typename Body>
+void ParallelTileRows(tbb::task_arena& arena, int height, const Body& body) {
+  ParallelRows(arena, (height + kTileH - 1) / kTileH, kRowsPerTask / kTileH, body);
+}
+
 // the random numbers of one image row: splitmix64 from DeriveSeed(stream seed, row), so rows draw
 // the same numbers whichever thread runs them; seeding is free, unlike mt19937_64's 312 words
 class RowRng {
@@ -498,79 +505,74 @@ void CastIrRays(const KinectConfig& config,
   const RTCScene scene = world.embree_scene().get();
   const auto& objects = world.model().scene().objects;
   const Eigen::Vector3f no_light = Eigen::Vector3f::Zero();  // the ir rays need the normal only
-  ParallelRows(
-      arena,
-      (H + kTileH - 1) / kTileH,
-      kRowsPerTask / kTileH,
-      [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
-        RTCIntersectContext context = CoherentContext();
-        LastTriangleLight normals;
-        RTCRayHit16 rh;
-        InitPacket(ir, &rh);
-        std::vector<float> shadow_scratch(4 * static_cast<size_t>(W));
-        for (int tv = begin; tv < end; ++tv) {
-          const int v0 = tv * kTileH;
-          for (int u0 = 0; u0 < W; u0 += kTileW) {
-            alignas(64) int valid[kPacket];
-            FillPacket(ir, u0, v0, &rh, valid);
-            rtcIntersect16(valid, scene, &context, &rh);
+  ParallelTileRows(arena, H, [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
+    RTCIntersectContext context = CoherentContext();
+    LastTriangleLight normals;
+    RTCRayHit16 rh;
+    InitPacket(ir, &rh);
+    std::vector<float> shadow_scratch(4 * static_cast<size_t>(W));
+    for (int tv = begin; tv < end; ++tv) {
+      const int v0 = tv * kTileH;
+      for (int u0 = 0; u0 < W; u0 += kTileW) {
+        alignas(64) int valid[kPacket];
+        FillPacket(ir, u0, v0, &rh, valid);
+        rtcIntersect16(valid, scene, &context, &rh);
 
-            // hits: depth, incidence, id, and 1/Z of the candidates for a return; at once when the
-            // packet hit one triangle (the common case), else lane by lane
-            const int object0 = OneTriangle(rh, valid)
-                                    ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0])
-                                    : -2;
-            if (object0 >= 0) {
-              const TriangleLight& t = normals.Of(world, object0, rh, 0, no_light);
-              alignas(64) float cos_lanes[kPacket], inv_lanes[kPacket];
-              IrLanes(t, rh, min_z, max_z, cos_max, cos_lanes, inv_lanes);
-              const std::uint16_t id = objects[object0].id;
-              // a tile row at a time: whole-vector copies
-              for (int r = 0; r < kTileH; ++r) {
-                const size_t i = static_cast<size_t>(v0 + r) * W + u0;
-                std::copy_n(&rh.ray.tfar[kTileW * r], kTileW, &ws->z_ir[i]);
-                std::copy_n(&cos_lanes[kTileW * r], kTileW, &ws->cos_ir[i]);
-                std::fill_n(&ws->ids_ir[i], kTileW, id);
-                std::copy_n(&inv_lanes[kTileW * r], kTileW, &ws->inv[i]);
-              }
-              continue;
-            }
-            for (int k = 0; k < kPacket; ++k) {
-              if (valid[k] == 0) continue;
-              const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-              ws->z_ir[i] = 0.0f;
-              ws->cos_ir[i] = 0.0f;
-              ws->ids_ir[i] = 0;
-              ws->inv[i] = 0.0f;
-              const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
-              if (object < 0) continue;
-              const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-              const TriangleLight& t = normals.Of(world, object, rh, k, no_light);
-              const float z = rh.ray.tfar[k];
-              const float cos_incidence =
-                  std::abs(t.n.dot(d)) / std::sqrt(t.squared_norm_n * d.squaredNorm());
-              ws->z_ir[i] = z;
-              ws->cos_ir[i] = cos_incidence;
-              ws->ids_ir[i] = objects[object].id;
-              if (z < min_z || z > max_z || cos_incidence < cos_max) continue;
-              ws->inv[i] = 1.0f / z;
-            }
+        // hits: depth, incidence, id, and 1/Z of the candidates for a return; at once when the
+        // packet hit one triangle (the common case), else lane by lane
+        const int object0 =
+            OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
+        if (object0 >= 0) {
+          const TriangleLight& t = normals.Of(world, object0, rh, 0, no_light);
+          alignas(64) float cos_lanes[kPacket], inv_lanes[kPacket];
+          IrLanes(t, rh, min_z, max_z, cos_max, cos_lanes, inv_lanes);
+          const std::uint16_t id = objects[object0].id;
+          // a tile row at a time: whole-vector copies
+          for (int r = 0; r < kTileH; ++r) {
+            const size_t i = static_cast<size_t>(v0 + r) * W + u0;
+            std::copy_n(&rh.ray.tfar[kTileW * r], kTileW, &ws->z_ir[i]);
+            std::copy_n(&cos_lanes[kTileW * r], kTileW, &ws->cos_ir[i]);
+            std::fill_n(&ws->ids_ir[i], kTileW, id);
+            std::copy_n(&inv_lanes[kTileW * r], kTileW, &ws->inv[i]);
           }
-
-          // the projector's shadow, once the tile row's image rows are complete
-          if (!config.projector_shadow) continue;
-          static_assert(kTileH == 2);
-          const size_t row_a = static_cast<size_t>(v0) * W;
-          const size_t row_b = v0 + 1 < H ? row_a + W : row_a;  // a last odd row: scanned twice
-          ShadowRows(fb_px_m,
-                     &ws->z_ir[row_a],
-                     &ws->inv[row_a],
-                     &ws->z_ir[row_b],
-                     &ws->inv[row_b],
-                     W,
-                     shadow_scratch.data());
+          continue;
         }
-      });
+        for (int k = 0; k < kPacket; ++k) {
+          if (valid[k] == 0) continue;
+          const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+          ws->z_ir[i] = 0.0f;
+          ws->cos_ir[i] = 0.0f;
+          ws->ids_ir[i] = 0;
+          ws->inv[i] = 0.0f;
+          const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
+          if (object < 0) continue;
+          const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+          const TriangleLight& t = normals.Of(world, object, rh, k, no_light);
+          const float z = rh.ray.tfar[k];
+          const float cos_incidence =
+              std::abs(t.n.dot(d)) / std::sqrt(t.squared_norm_n * d.squaredNorm());
+          ws->z_ir[i] = z;
+          ws->cos_ir[i] = cos_incidence;
+          ws->ids_ir[i] = objects[object].id;
+          if (z < min_z || z > max_z || cos_incidence < cos_max) continue;
+          ws->inv[i] = 1.0f / z;
+        }
+      }
+
+      // the projector's shadow, once the tile row's image rows are complete
+      if (!config.projector_shadow) continue;
+      static_assert(kTileH == 2);
+      const size_t row_a = static_cast<size_t>(v0) * W;
+      const size_t row_b = v0 + 1 < H ? row_a + W : row_a;  // a last odd row: scanned twice
+      ShadowRows(fb_px_m,
+                 &ws->z_ir[row_a],
+                 &ws->inv[row_a],
+                 &ws->z_ir[row_b],
+                 &ws->inv[row_b],
+                 W,
+                 shadow_scratch.data());
+    }
+  });
 }
 
 // the disparity jump that separates two surfaces, in 1/Z [1/m] (disparity d = f b / Z)
@@ -1108,120 +1110,114 @@ void CastRgbRays(const KinectConfig& config,
   const Eigen::Vector3f to_light = -scene_model.light_dir_world.normalized().cast<float>();
   const float ambient = static_cast<float>(scene_model.ambient);
   const float inv_focal = static_cast<float>(1.0 / camera.K.fx);
-  ParallelRows(
-      arena,
-      (H + kTileH - 1) / kTileH,
-      kRowsPerTask / kTileH,
-      [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
-        RTCIntersectContext context = CoherentContext();
-        LastTriangleLight triangle_lights;
-        RTCRayHit16 rh;
-        InitPacket(camera, &rh);
-        std::vector<std::uint64_t> noise_words(static_cast<size_t>(W));
-        std::vector<float> noise(3 * static_cast<size_t>(kTileH) * W);
-        for (int tv = begin; tv < end; ++tv) {
-          const int v0 = tv * kTileH;
-          // sensor noise: one generator per image row, drawn left to right
-          if (rgb_sigma > 0.0f) {
-            for (int r = 0; r < kTileH && v0 + r < H; ++r) {
-              RgbRowNoise(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0 + r)),
-                          rgb_sigma,
-                          W,
-                          noise_words.data(),
-                          &noise[3 * static_cast<size_t>(r) * W]);
-            }
+  ParallelTileRows(arena, H, [&](int begin, int end) RGBDLAB_VECTOR_CLONES {
+    RTCIntersectContext context = CoherentContext();
+    LastTriangleLight triangle_lights;
+    RTCRayHit16 rh;
+    InitPacket(camera, &rh);
+    std::vector<std::uint64_t> noise_words(static_cast<size_t>(W));
+    std::vector<float> noise(3 * static_cast<size_t>(kTileH) * W);
+    for (int tv = begin; tv < end; ++tv) {
+      const int v0 = tv * kTileH;
+      // sensor noise: one generator per image row, drawn left to right
+      if (rgb_sigma > 0.0f) {
+        for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+          RgbRowNoise(DeriveSeed(rgb_seed, static_cast<std::uint64_t>(v0 + r)),
+                      rgb_sigma,
+                      W,
+                      noise_words.data(),
+                      &noise[3 * static_cast<size_t>(r) * W]);
+        }
+      }
+      for (int u0 = 0; u0 < W; u0 += kTileW) {
+        alignas(64) int valid[kPacket];
+        FillPacket(camera, u0, v0, &rh, valid);
+        rtcIntersect16(valid, scene, &context, &rh);
+        // shading, texture level and texture colour of each lane's hit: at once when the packet
+        // hit one triangle (the common case), else lane by lane
+        float lights[kPacket], footprints_m[kPacket];
+        float colours[3 * kPacket];
+        const int object0 =
+            OneTriangle(rh, valid) ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0]) : -2;
+        if (object0 >= 0) {
+          const TriangleLight& t = triangle_lights.Of(world, object0, rh, 0, to_light);
+          ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
+          const std::uint16_t id = scene_model.objects[object0].id;
+          for (int r = 0; r < kTileH; ++r) {
+            const size_t i = static_cast<size_t>(v0 + r) * W + u0;
+            std::copy_n(&rh.ray.tfar[kTileW * r], kTileW, &z_out[i]);
+            std::fill_n(&ids_out[i], kTileW, id);
           }
-          for (int u0 = 0; u0 < W; u0 += kTileW) {
-            alignas(64) int valid[kPacket];
-            FillPacket(camera, u0, v0, &rh, valid);
-            rtcIntersect16(valid, scene, &context, &rh);
-            // shading, texture level and texture colour of each lane's hit: at once when the packet
-            // hit one triangle (the common case), else lane by lane
-            float lights[kPacket], footprints_m[kPacket];
-            float colours[3 * kPacket];
-            const int object0 = OneTriangle(rh, valid)
-                                    ? world.ObjectIndex(rh.hit.instID[0][0], rh.hit.geomID[0])
-                                    : -2;
-            if (object0 >= 0) {
-              const TriangleLight& t = triangle_lights.Of(world, object0, rh, 0, to_light);
-              ShadeLanes(t, rh, ambient, inv_focal, lights, footprints_m);
-              const std::uint16_t id = scene_model.objects[object0].id;
-              for (int r = 0; r < kTileH; ++r) {
-                const size_t i = static_cast<size_t>(v0 + r) * W + u0;
-                std::copy_n(&rh.ray.tfar[kTileW * r], kTileW, &z_out[i]);
-                std::fill_n(&ids_out[i], kTileW, id);
-              }
-              static_assert(WorldSnapshot::kAlbedoLanes == kPacket);
-              float albedo[3][kPacket];
-              world.AlbedoLanes(object0,
-                                rh.hit.primID[0],
-                                rh.hit.u,
-                                rh.hit.v,
-                                footprints_m,
-                                albedo[0],
-                                albedo[1],
-                                albedo[2]);
-              for (int k = 0; k < kPacket; ++k) {
-                for (int c = 0; c < 3; ++c) colours[3 * k + c] = lights[k] * albedo[c][k];
-              }
-            } else {
-              int objects[kPacket];
-              for (int k = 0; k < kPacket; ++k) {
-                objects[k] = -1;
-                if (valid[k] == 0) continue;
-                const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
-                z_out[i] = 0.0f;
-                ids_out[i] = 0;
-                const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
-                if (object < 0) continue;
-                objects[k] = object;
-                const float z = rh.ray.tfar[k];
-                z_out[i] = z;
-                ids_out[i] = scene_model.objects[object].id;
-                // lambertian shading with the normal turned towards the camera (n unnormalised)
-                const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
-                const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
-                const float n_dot_d = t.n.dot(d);
-                const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
-                lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
-                // the texture level of the pixel's footprint on the surface, z / (f cos theta),
-                // with cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
-                const float norm_d = std::sqrt(d.squaredNorm());
-                footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
-                                  std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
-              }
-              // the texture lookups in a loop of their own, so that their cache misses overlap
-              for (int k = 0; k < kPacket; ++k) {
-                Eigen::Vector3f colour = Eigen::Vector3f::Zero();
-                if (objects[k] >= 0) {
-                  colour =
-                      lights[k] *
-                      world.Albedo(
-                          objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
-                }
-                for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
-              }
+          static_assert(WorldSnapshot::kAlbedoLanes == kPacket);
+          float albedo[3][kPacket];
+          world.AlbedoLanes(object0,
+                            rh.hit.primID[0],
+                            rh.hit.u,
+                            rh.hit.v,
+                            footprints_m,
+                            albedo[0],
+                            albedo[1],
+                            albedo[2]);
+          for (int k = 0; k < kPacket; ++k) {
+            for (int c = 0; c < 3; ++c) colours[3 * k + c] = lights[k] * albedo[c][k];
+          }
+        } else {
+          int objects[kPacket];
+          for (int k = 0; k < kPacket; ++k) {
+            objects[k] = -1;
+            if (valid[k] == 0) continue;
+            const size_t i = static_cast<size_t>(v0 + k / kTileW) * W + (u0 + k % kTileW);
+            z_out[i] = 0.0f;
+            ids_out[i] = 0;
+            const int object = world.ObjectIndex(rh.hit.instID[0][k], rh.hit.geomID[k]);
+            if (object < 0) continue;
+            objects[k] = object;
+            const float z = rh.ray.tfar[k];
+            z_out[i] = z;
+            ids_out[i] = scene_model.objects[object].id;
+            // lambertian shading with the normal turned towards the camera (n unnormalised)
+            const Eigen::Vector3f d(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]);
+            const TriangleLight& t = triangle_lights.Of(world, object, rh, k, to_light);
+            const float n_dot_d = t.n.dot(d);
+            const float n_dot_l = (n_dot_d > 0.0f ? -1.0f : 1.0f) * t.n_dot_l;
+            lights[k] = 255.0f * (ambient + (1.0f - ambient) * std::max(0.0f, n_dot_l));
+            // the texture level of the pixel's footprint on the surface, z / (f cos theta),
+            // with cos theta = |n.d| / (|n| |d|) and |d| = 1 / cos of the pixel's ray, about 1
+            const float norm_d = std::sqrt(d.squaredNorm());
+            footprints_m[k] = z * inv_focal * t.norm_n * norm_d /
+                              std::max(std::abs(n_dot_d), 1e-3f * t.norm_n * norm_d);
+          }
+          // the texture lookups in a loop of their own, so that their cache misses overlap
+          for (int k = 0; k < kPacket; ++k) {
+            Eigen::Vector3f colour = Eigen::Vector3f::Zero();
+            if (objects[k] >= 0) {
+              colour = lights[k] *
+                       world.Albedo(
+                           objects[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], footprints_m[k]);
             }
-            // sensor noise
-            if (rgb_sigma > 0.0f) {
-              for (int r = 0; r < kTileH && v0 + r < H; ++r) {
-                const int n = 3 * std::min(kTileW, W - u0);
-                float* const lanes = &colours[3 * kTileW * r];
-                const float* const row_noise = &noise[3 * (static_cast<size_t>(r) * W + u0)];
-                for (int i = 0; i < n; ++i) lanes[i] += row_noise[i];
-              }
-            }
-            // the bytes, a tile row at a time (its valid lanes are a prefix, contiguous in the
-            // image)
-            for (int r = 0; r < kTileH && v0 + r < H; ++r) {
-              const int n = 3 * std::min(kTileW, W - u0);
-              const float* in = &colours[3 * kTileW * r];
-              std::uint8_t* bytes = &out[3 * (static_cast<size_t>(v0 + r) * W + u0)];
-              ToBytes(in, n, bytes);
-            }
+            for (int c = 0; c < 3; ++c) colours[3 * k + c] = colour[c];
           }
         }
-      });
+        // sensor noise
+        if (rgb_sigma > 0.0f) {
+          for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+            const int n = 3 * std::min(kTileW, W - u0);
+            float* const lanes = &colours[3 * kTileW * r];
+            const float* const row_noise = &noise[3 * (static_cast<size_t>(r) * W + u0)];
+            for (int i = 0; i < n; ++i) lanes[i] += row_noise[i];
+          }
+        }
+        // the bytes, a tile row at a time (its valid lanes are a prefix, contiguous in the
+        // image)
+        for (int r = 0; r < kTileH && v0 + r < H; ++r) {
+          const int n = 3 * std::min(kTileW, W - u0);
+          const float* in = &colours[3 * kTileW * r];
+          std::uint8_t* bytes = &out[3 * (static_cast<size_t>(v0 + r) * W + u0)];
+          ToBytes(in, n, bytes);
+        }
+      }
+    }
+  });
 }
 
 // step 4b: the z-buffer, in parallel over bands of rgb rows: each band takes the points that land
