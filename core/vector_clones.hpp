@@ -10,7 +10,8 @@
 /// What GCC vectorises then runs eight floats (four doubles) at a time instead of four (two).
 /// AVX2 without FMA: no multiply-add is fused, every operation rounds as the baseline's does, so
 /// both give the same bits and results do not depend on the machine. The functions a clone calls
-/// run in their own compilation unless inlined: clone those too where they are hot.
+/// run in their own compilation unless inlined: clone those too where they are hot. Clones are
+/// named by instruction set: an "arch=" clone is chosen by CPU model, not by what the CPU runs.
 /// Elsewhere (another compiler or architecture), or built with -DRGBDLAB_VECTOR_CLONES=OFF, it
 /// expands to nothing.
 

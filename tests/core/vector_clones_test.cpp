@@ -1,6 +1,6 @@
 // RGBDLAB_VECTOR_CLONES must not change a single bit: the same loops compiled with and without it
 // (AVX2 on a machine that has it, the x86-64 baseline otherwise) give the same floats and doubles.
-// A clone that fused multiply-adds (an "arch=haswell" clone, say) rounds once instead of twice
+// A clone that fused multiply-adds (an "fma" clone, say) rounds once instead of twice
 // and fails here.
 
 #include "core/vector_clones.hpp"
