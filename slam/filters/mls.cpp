@@ -135,12 +135,22 @@ Projection FitAndProject(const Eigen::Vector3d& q,
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : nb) centroid += p;
   centroid /= static_cast<double>(nb.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  // the upper triangle of sum d d^T, element by element as Eigen's rankUpdate computes it (the
+  // same bits), without its call per neighbour
+  double c00 = 0.0, c01 = 0.0, c11 = 0.0, c02 = 0.0, c12 = 0.0, c22 = 0.0;
   for (const Eigen::Vector3d& p : nb) {
-    const Eigen::Vector3d d = p - centroid;
-    covariance.selfadjointView<Eigen::Upper>().rankUpdate(d);
+    const double dx = p.x() - centroid.x();
+    const double dy = p.y() - centroid.y();
+    const double dz = p.z() - centroid.z();
+    c00 += dx * dx;
+    c01 += dy * dx;
+    c11 += dy * dy;
+    c02 += dz * dx;
+    c12 += dz * dy;
+    c22 += dz * dz;
   }
-  covariance = covariance.selfadjointView<Eigen::Upper>();
+  Eigen::Matrix3d covariance;
+  covariance << c00, c01, c02, c01, c11, c12, c02, c12, c22;
   const Eigen::Vector3d n = SmallestEigenvector(covariance);
   if (!n.allFinite()) return {q, Eigen::Vector3d::Zero()};  // PCL keeps the point
   const Eigen::Vector3d mean = q - (q.dot(n) - n.dot(centroid)) * n;
