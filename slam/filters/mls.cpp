@@ -93,9 +93,10 @@ Projection FitPolynomial(const std::vector<Eigen::Vector3d>& nb,
   const double inverse_r2 = 1.0 / (search_radius_m * search_radius_m);
   using Matrix = Eigen::Matrix<double, kCoeff, kCoeff>;
   using Vector = Eigen::Matrix<double, kCoeff, 1>;
-  Matrix A = Matrix::Zero();
-  Vector b = Vector::Zero();
-  Vector terms;
+  // the normal equations' upper triangle, column by column, and right-hand side, in plain arrays
+  // that stay in registers (Eigen's vectors went through memory at every neighbour)
+  double a[kCoeff * (kCoeff + 1) / 2] = {};
+  double rhs[kCoeff] = {};
   for (const Eigen::Vector3d& p : nb) {
     const Eigen::Vector3d d = p - mean;
     const double weight = std::exp(-d.squaredNorm() * inverse_r2);
@@ -103,21 +104,31 @@ Projection FitPolynomial(const std::vector<Eigen::Vector3d>& nb,
     const double v = d.dot(v_axis);
     const double f = d.dot(n);
     // terms u^i v^j in PCL's order: i outer, j inner
+    double terms[kCoeff];
     int k = 0;
     double u_pow = 1.0;
     for (int i = 0; i <= Order; ++i) {
       double v_pow = 1.0;
       for (int j = 0; j <= Order - i; ++j) {
-        terms(k++) = u_pow * v_pow;
+        terms[k++] = u_pow * v_pow;
         v_pow *= v;
       }
       u_pow *= u;
     }
-    const Vector weighted = weight * terms;
+    double weighted[kCoeff];
+    for (int row = 0; row < kCoeff; ++row) weighted[row] = weight * terms[row];
+    int at = 0;
     for (int col = 0; col < kCoeff; ++col) {
-      for (int row = 0; row <= col; ++row) A(row, col) += weighted(row) * terms(col);
+      for (int row = 0; row <= col; ++row) a[at++] += weighted[row] * terms[col];
     }
-    b += f * weighted;
+    for (int row = 0; row < kCoeff; ++row) rhs[row] += f * weighted[row];
+  }
+  Matrix A = Matrix::Zero();
+  Vector b;
+  int at = 0;
+  for (int col = 0; col < kCoeff; ++col) {
+    for (int row = 0; row <= col; ++row) A(row, col) = a[at++];
+    b(col) = rhs[col];
   }
   const Vector c = A.template selfadjointView<Eigen::Upper>().llt().solve(b);
   if (!std::isfinite(c(0))) return {mean, n};
