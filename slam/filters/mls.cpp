@@ -82,7 +82,7 @@ struct Projection {
 // the polynomial part of FitAndProject() (pcl::MLSResult::computeMLSSurface): a weighted
 // least-squares height field over the plane through `mean` with normal n
 template <int Order>
-Projection FitPolynomial(const std::vector<Eigen::Vector3d>& nb,
+RGBDLAB_INLINE_IN_CLONES Projection FitPolynomial(const std::vector<Eigen::Vector3d>& nb,
                          double search_radius_m,
                          const Eigen::Vector3d& mean,
                          const Eigen::Vector3d& n) {
@@ -139,7 +139,7 @@ Projection FitPolynomial(const std::vector<Eigen::Vector3d>& nb,
 // the MLS fit of pcl::MLSResult::computeMLSSurface and its SIMPLE projection
 // (projectQueryPoint), for query q with neighbours nb (q among them); Order is the polynomial's
 template <int Order>
-Projection FitAndProject(const Eigen::Vector3d& q,
+RGBDLAB_INLINE_IN_CLONES Projection FitAndProject(const Eigen::Vector3d& q,
                          const std::vector<Eigen::Vector3d>& nb,
                          double search_radius_m) {
   // the local plane: centroid and smallest principal direction
@@ -174,7 +174,7 @@ Projection FitAndProject(const Eigen::Vector3d& q,
   }
 }
 
-Projection FitAndProject(const Eigen::Vector3d& q,
+RGBDLAB_INLINE_IN_CLONES Projection FitAndProject(const Eigen::Vector3d& q,
                          const std::vector<Eigen::Vector3d>& nb,
                          const MlsConfig& config) {
   switch (config.polynomial_order) {
