@@ -202,7 +202,10 @@ PointCloud SmoothMlsFast(const PointCloud& finite,
   tbb::parallel_for(tbb::blocked_range<size_t>(0, grid.num_cells()),
                     [&](const auto& range) RGBDLAB_VECTOR_CLONES {
                       std::vector<CellGrid::Range> block;
+                      // the block's points, and their coordinates apart (the distances vectorise)
                       std::vector<Eigen::Vector3d> candidates;
+                      std::vector<double> xs, ys, zs;
+                      std::vector<int> inside;
                       std::vector<Eigen::Vector3d> nb;
                       for (size_t cell = range.begin(); cell != range.end(); ++cell) {
                         grid.BlockRanges(grid.CellCoord(cell), 1, &block);
@@ -210,13 +213,35 @@ PointCloud SmoothMlsFast(const PointCloud& finite,
                         for (const auto& [b, e] : block) {
                           for (int j = b; j < e; ++j) candidates.push_back(grid.point(j));
                         }
+                        const size_t n = candidates.size();
+                        xs.resize(n);
+                        ys.resize(n);
+                        zs.resize(n);
+                        inside.resize(n);
+                        for (size_t j = 0; j < n; ++j) {
+                          xs[j] = candidates[j].x();
+                          ys[j] = candidates[j].y();
+                          zs[j] = candidates[j].z();
+                        }
                         const auto [begin, end] = grid.CellRange(cell);
                         for (int i = begin; i < end; ++i) {
-                          // neighbours strictly inside the radius, as PCL's (FLANN's) radius search
+                          // neighbours strictly inside the radius, as PCL's (FLANN's) radius
+                          // search, in block order; branch-free: every index is stored, and the
+                          // slot advances only for those inside (the sum of squares in the order
+                          // of squaredNorm())
                           const Eigen::Vector3d& q = grid.point(i);
+                          const double qx = q.x(), qy = q.y(), qz = q.z();
+                          int count = 0;
+                          for (size_t j = 0; j < n; ++j) {
+                            const double dx = xs[j] - qx;
+                            const double dy = ys[j] - qy;
+                            const double dz = zs[j] - qz;
+                            inside[static_cast<size_t>(count)] = static_cast<int>(j);
+                            count += dx * dx + dy * dy + dz * dz < r2 ? 1 : 0;
+                          }
                           nb.clear();
-                          for (const Eigen::Vector3d& p : candidates) {
-                            if ((p - q).squaredNorm() < r2) nb.push_back(p);
+                          for (int k = 0; k < count; ++k) {
+                            nb.push_back(candidates[static_cast<size_t>(inside[static_cast<size_t>(k)])]);
                           }
                           if (nb.size() < 3) continue;  // PCL drops these points
                           const auto at = static_cast<size_t>(grid.index(i));
