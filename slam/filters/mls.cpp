@@ -83,9 +83,9 @@ struct Projection {
 // least-squares height field over the plane through `mean` with normal n
 template <int Order>
 RGBDLAB_INLINE_IN_CLONES Projection FitPolynomial(const std::vector<Eigen::Vector3d>& nb,
-                         double search_radius_m,
-                         const Eigen::Vector3d& mean,
-                         const Eigen::Vector3d& n) {
+                                                  double search_radius_m,
+                                                  const Eigen::Vector3d& mean,
+                                                  const Eigen::Vector3d& n) {
   constexpr int kCoeff = (Order + 1) * (Order + 2) / 2;
   if (static_cast<int>(nb.size()) < kCoeff) return {mean, n};
   const Eigen::Vector3d v_axis = n.unitOrthogonal();
@@ -95,40 +95,69 @@ RGBDLAB_INLINE_IN_CLONES Projection FitPolynomial(const std::vector<Eigen::Vecto
   using Vector = Eigen::Matrix<double, kCoeff, 1>;
   // the normal equations' upper triangle, column by column, and right-hand side, in plain arrays
   // that stay in registers (Eigen's vectors went through memory at every neighbour)
-  double a[kCoeff * (kCoeff + 1) / 2] = {};
-  double rhs[kCoeff] = {};
-  for (const Eigen::Vector3d& p : nb) {
-    const Eigen::Vector3d d = p - mean;
-    const double weight = std::exp(-d.squaredNorm() * inverse_r2);
-    const double u = d.dot(u_axis);
-    const double v = d.dot(v_axis);
-    const double f = d.dot(n);
-    // terms u^i v^j in PCL's order: i outer, j inner
-    double terms[kCoeff];
-    int k = 0;
-    double u_pow = 1.0;
-    for (int i = 0; i <= Order; ++i) {
-      double v_pow = 1.0;
-      for (int j = 0; j <= Order - i; ++j) {
-        terms[k++] = u_pow * v_pow;
-        v_pow *= v;
-      }
-      u_pow *= u;
-    }
-    double weighted[kCoeff];
-    for (int row = 0; row < kCoeff; ++row) weighted[row] = weight * terms[row];
-    int at = 0;
-    for (int col = 0; col < kCoeff; ++col) {
-      for (int row = 0; row <= col; ++row) a[at++] += weighted[row] * terms[col];
-    }
-    for (int row = 0; row < kCoeff; ++row) rhs[row] += f * weighted[row];
-  }
   Matrix A = Matrix::Zero();
   Vector b;
-  int at = 0;
-  for (int col = 0; col < kCoeff; ++col) {
-    for (int row = 0; row <= col; ++row) A(row, col) = a[at++];
-    b(col) = rhs[col];
+  if constexpr (Order == 2) {
+    // the configured order, four lanes at a time: column col of A gains weighted * terms(col)
+    // in every lane (the rows below col unused), the products of the scalar code
+    using V4 = double __attribute__((vector_size(32)));
+    V4 a_lo[kCoeff] = {}, a_hi[kCoeff] = {};  // rows 0-3 and 4-5 of each column
+    V4 rhs_lo = {}, rhs_hi = {};
+    for (const Eigen::Vector3d& p : nb) {
+      const Eigen::Vector3d d = p - mean;
+      const double weight = std::exp(-d.squaredNorm() * inverse_r2);
+      const double u = d.dot(u_axis);
+      const double v = d.dot(v_axis);
+      const double f = d.dot(n);
+      const double terms[kCoeff] = {1.0, v, v * v, u, u * v, u * u};
+      const V4 w_lo = weight * V4{terms[0], terms[1], terms[2], terms[3]};
+      const V4 w_hi = weight * V4{terms[4], terms[5], 0.0, 0.0};
+      for (int col = 0; col < kCoeff; ++col) {
+        a_lo[col] += w_lo * terms[col];
+        a_hi[col] += w_hi * terms[col];
+      }
+      rhs_lo += f * w_lo;
+      rhs_hi += f * w_hi;
+    }
+    for (int col = 0; col < kCoeff; ++col) {
+      for (int row = 0; row <= col; ++row)
+        A(row, col) = row < 4 ? a_lo[col][row] : a_hi[col][row - 4];
+      b(col) = col < 4 ? rhs_lo[col] : rhs_hi[col - 4];
+    }
+  } else {
+    double a[kCoeff * (kCoeff + 1) / 2] = {};
+    double rhs[kCoeff] = {};
+    for (const Eigen::Vector3d& p : nb) {
+      const Eigen::Vector3d d = p - mean;
+      const double weight = std::exp(-d.squaredNorm() * inverse_r2);
+      const double u = d.dot(u_axis);
+      const double v = d.dot(v_axis);
+      const double f = d.dot(n);
+      // terms u^i v^j in PCL's order: i outer, j inner
+      double terms[kCoeff];
+      int k = 0;
+      double u_pow = 1.0;
+      for (int i = 0; i <= Order; ++i) {
+        double v_pow = 1.0;
+        for (int j = 0; j <= Order - i; ++j) {
+          terms[k++] = u_pow * v_pow;
+          v_pow *= v;
+        }
+        u_pow *= u;
+      }
+      double weighted[kCoeff];
+      for (int row = 0; row < kCoeff; ++row) weighted[row] = weight * terms[row];
+      int at = 0;
+      for (int col = 0; col < kCoeff; ++col) {
+        for (int row = 0; row <= col; ++row) a[at++] += weighted[row] * terms[col];
+      }
+      for (int row = 0; row < kCoeff; ++row) rhs[row] += f * weighted[row];
+    }
+    int at = 0;
+    for (int col = 0; col < kCoeff; ++col) {
+      for (int row = 0; row <= col; ++row) A(row, col) = a[at++];
+      b(col) = rhs[col];
+    }
   }
   const Vector c = A.template selfadjointView<Eigen::Upper>().llt().solve(b);
   if (!std::isfinite(c(0))) return {mean, n};
@@ -140,8 +169,8 @@ RGBDLAB_INLINE_IN_CLONES Projection FitPolynomial(const std::vector<Eigen::Vecto
 // (projectQueryPoint), for query q with neighbours nb (q among them); Order is the polynomial's
 template <int Order>
 RGBDLAB_INLINE_IN_CLONES Projection FitAndProject(const Eigen::Vector3d& q,
-                         const std::vector<Eigen::Vector3d>& nb,
-                         double search_radius_m) {
+                                                  const std::vector<Eigen::Vector3d>& nb,
+                                                  double search_radius_m) {
   // the local plane: centroid and smallest principal direction
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : nb) centroid += p;
@@ -175,8 +204,8 @@ RGBDLAB_INLINE_IN_CLONES Projection FitAndProject(const Eigen::Vector3d& q,
 }
 
 RGBDLAB_INLINE_IN_CLONES Projection FitAndProject(const Eigen::Vector3d& q,
-                         const std::vector<Eigen::Vector3d>& nb,
-                         const MlsConfig& config) {
+                                                  const std::vector<Eigen::Vector3d>& nb,
+                                                  const MlsConfig& config) {
   switch (config.polynomial_order) {
     case 0:
       return FitAndProject<0>(q, nb, config.search_radius_m);
@@ -199,57 +228,58 @@ PointCloud SmoothMlsFast(const PointCloud& finite,
   const double r2 = config.search_radius_m * config.search_radius_m;
   std::vector<Projection> projected(finite.size());
   std::vector<char> kept(finite.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, grid.num_cells()),
-                    [&](const auto& range) RGBDLAB_VECTOR_CLONES {
-                      std::vector<CellGrid::Range> block;
-                      // the block's points, and their coordinates apart (the distances vectorise)
-                      std::vector<Eigen::Vector3d> candidates;
-                      std::vector<double> xs, ys, zs;
-                      std::vector<int> inside;
-                      std::vector<Eigen::Vector3d> nb;
-                      for (size_t cell = range.begin(); cell != range.end(); ++cell) {
-                        grid.BlockRanges(grid.CellCoord(cell), 1, &block);
-                        candidates.clear();
-                        for (const auto& [b, e] : block) {
-                          for (int j = b; j < e; ++j) candidates.push_back(grid.point(j));
-                        }
-                        const size_t n = candidates.size();
-                        xs.resize(n);
-                        ys.resize(n);
-                        zs.resize(n);
-                        inside.resize(n);
-                        for (size_t j = 0; j < n; ++j) {
-                          xs[j] = candidates[j].x();
-                          ys[j] = candidates[j].y();
-                          zs[j] = candidates[j].z();
-                        }
-                        const auto [begin, end] = grid.CellRange(cell);
-                        for (int i = begin; i < end; ++i) {
-                          // neighbours strictly inside the radius, as PCL's (FLANN's) radius
-                          // search, in block order; branch-free: every index is stored, and the
-                          // slot advances only for those inside (the sum of squares in the order
-                          // of squaredNorm())
-                          const Eigen::Vector3d& q = grid.point(i);
-                          const double qx = q.x(), qy = q.y(), qz = q.z();
-                          int count = 0;
-                          for (size_t j = 0; j < n; ++j) {
-                            const double dx = xs[j] - qx;
-                            const double dy = ys[j] - qy;
-                            const double dz = zs[j] - qz;
-                            inside[static_cast<size_t>(count)] = static_cast<int>(j);
-                            count += dx * dx + dy * dy + dz * dz < r2 ? 1 : 0;
-                          }
-                          nb.clear();
-                          for (int k = 0; k < count; ++k) {
-                            nb.push_back(candidates[static_cast<size_t>(inside[static_cast<size_t>(k)])]);
-                          }
-                          if (nb.size() < 3) continue;  // PCL drops these points
-                          const auto at = static_cast<size_t>(grid.index(i));
-                          projected[at] = FitAndProject(q, nb, config);
-                          kept[at] = 1;
-                        }
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, grid.num_cells()),
+      [&](const auto& range) RGBDLAB_VECTOR_CLONES {
+        std::vector<CellGrid::Range> block;
+        // the block's points, and their coordinates apart (the distances vectorise)
+        std::vector<Eigen::Vector3d> candidates;
+        std::vector<double> xs, ys, zs;
+        std::vector<int> inside;
+        std::vector<Eigen::Vector3d> nb;
+        for (size_t cell = range.begin(); cell != range.end(); ++cell) {
+          grid.BlockRanges(grid.CellCoord(cell), 1, &block);
+          candidates.clear();
+          for (const auto& [b, e] : block) {
+            for (int j = b; j < e; ++j) candidates.push_back(grid.point(j));
+          }
+          const size_t n = candidates.size();
+          xs.resize(n);
+          ys.resize(n);
+          zs.resize(n);
+          inside.resize(n);
+          for (size_t j = 0; j < n; ++j) {
+            xs[j] = candidates[j].x();
+            ys[j] = candidates[j].y();
+            zs[j] = candidates[j].z();
+          }
+          const auto [begin, end] = grid.CellRange(cell);
+          for (int i = begin; i < end; ++i) {
+            // neighbours strictly inside the radius, as PCL's (FLANN's) radius
+            // search, in block order; branch-free: every index is stored, and the
+            // slot advances only for those inside (the sum of squares in the order
+            // of squaredNorm())
+            const Eigen::Vector3d& q = grid.point(i);
+            const double qx = q.x(), qy = q.y(), qz = q.z();
+            int count = 0;
+            for (size_t j = 0; j < n; ++j) {
+              const double dx = xs[j] - qx;
+              const double dy = ys[j] - qy;
+              const double dz = zs[j] - qz;
+              inside[static_cast<size_t>(count)] = static_cast<int>(j);
+              count += dx * dx + dy * dy + dz * dz < r2 ? 1 : 0;
+            }
+            nb.clear();
+            for (int k = 0; k < count; ++k) {
+              nb.push_back(candidates[static_cast<size_t>(inside[static_cast<size_t>(k)])]);
+            }
+            if (nb.size() < 3) continue;  // PCL drops these points
+            const auto at = static_cast<size_t>(grid.index(i));
+            projected[at] = FitAndProject(q, nb, config);
+            kept[at] = 1;
+          }
+        }
+      });
 
   PointCloud out;
   out.reserve(finite.size());
