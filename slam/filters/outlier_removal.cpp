@@ -85,39 +85,56 @@ struct Candidates {
 // the m smallest of `values` (m <= size): the sum of their square roots and the largest of them.
 // A histogram over [0, max] finds the bin of the m-th smallest; the values of the bins below are
 // all in, and only that bin's few values are sorted. (nth_element's unpredictable branches cost
-// more than the distances did.)
+// more than the distances did.) The values below the bin and those in it are gathered branch-free
+// first, so that the sum, in the values' order, runs over them alone.
 struct Smallest {
   double sum_sqrt = 0.0;
   double largest = 0.0;
 };
+struct SmallestScratch {
+  std::vector<int> bins;
+  std::vector<double> below, in_bin;
+};
 RGBDLAB_VECTOR_CLONES Smallest SmallestOf(const std::vector<double>& values,
                                           size_t m,
-                                          std::vector<double>* in_bin) {
+                                          SmallestScratch* scratch) {
   Smallest out;
   if (m == 0) return out;
-  double hi = 0.0;
-  for (const double v : values) hi = std::max(hi, v);
+  const size_t n = values.size();
+  // the maximum in four lanes (the values are not NaN: the same maximum in any order)
+  double lanes[4] = {0.0, 0.0, 0.0, 0.0};
+  size_t j = 0;
+  for (; j + 4 <= n; j += 4) {
+    for (int l = 0; l < 4; ++l) lanes[l] = std::max(lanes[l], values[j + l]);
+  }
+  for (; j < n; ++j) lanes[0] = std::max(lanes[0], values[j]);
+  const double hi = std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
   constexpr int kBins = 64;
   const double scale = hi > 0.0 ? kBins / hi : 0.0;
-  const auto bin_of = [&](double v) {
-    return std::min(kBins - 1, static_cast<int>(v * scale));
-  };
+  std::vector<int>& bins = scratch->bins;
+  bins.resize(n);
+  for (size_t i = 0; i < n; ++i) bins[i] = std::min(kBins - 1, static_cast<int>(values[i] * scale));
   size_t count[kBins] = {};
-  for (const double v : values) ++count[bin_of(v)];
+  for (size_t i = 0; i < n; ++i) ++count[bins[i]];
   size_t below = 0;
   int bin = 0;
   while (below + count[bin] < m) below += count[bin++];
-  in_bin->clear();
-  for (const double v : values) {
-    const int b = bin_of(v);
-    const double root = std::sqrt(v);
-    out.sum_sqrt += b < bin ? root : 0.0;
-    if (b == bin) in_bin->push_back(v);
+  std::vector<double>& lower = scratch->below;
+  std::vector<double>& in_bin = scratch->in_bin;
+  lower.resize(n);
+  in_bin.resize(n);
+  size_t num_lower = 0, num_in = 0;
+  for (size_t i = 0; i < n; ++i) {
+    lower[num_lower] = values[i];
+    num_lower += bins[i] < bin ? 1 : 0;
+    in_bin[num_in] = values[i];
+    num_in += bins[i] == bin ? 1 : 0;
   }
-  std::sort(in_bin->begin(), in_bin->end());
+  for (size_t i = 0; i < num_lower; ++i) out.sum_sqrt += std::sqrt(lower[i]);
+  std::sort(in_bin.begin(), in_bin.begin() + static_cast<std::ptrdiff_t>(num_in));
   const size_t take = m - below;
-  for (size_t j = 0; j < take; ++j) out.sum_sqrt += std::sqrt((*in_bin)[j]);
-  out.largest = (*in_bin)[take - 1];
+  for (size_t i = 0; i < take; ++i) out.sum_sqrt += std::sqrt(in_bin[i]);
+  out.largest = in_bin[take - 1];
   return out;
 }
 
@@ -137,7 +154,7 @@ std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
         Candidates near_block;
         Candidates far_block;
         std::vector<double> d2;
-        std::vector<double> in_bin;
+        SmallestScratch scratch;
         bool have_previous = false;
         Eigen::Vector3d previous_q = Eigen::Vector3d::Zero();
         double previous_kth = 0.0;  // distance of the previous point's farthest selected neighbour
@@ -168,11 +185,11 @@ std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
               }
               const bool covers = grid.BlockCoversGrid(c, radius);
               if (d2.size() >= wanted) {
-                nearest = SmallestOf(d2, wanted, &in_bin);
+                nearest = SmallestOf(d2, wanted, &scratch);
                 const double clearance = grid.BlockClearance(q, c, radius);
                 if (covers || (clearance > 0.0 && nearest.largest <= clearance * clearance)) break;
               } else if (covers) {
-                nearest = SmallestOf(d2, d2.size(), &in_bin);
+                nearest = SmallestOf(d2, d2.size(), &scratch);
                 break;
               }
             }
