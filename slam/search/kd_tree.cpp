@@ -56,15 +56,19 @@ KdTree::KdTree(const PointCloud& points, int max_leaf_size) {
 int KdTree::Build(int begin, int end, int max_leaf_size) {
   const int id = static_cast<int>(nodes_.size());
   nodes_.push_back(Node{begin, end});
-  if (end - begin <= max_leaf_size) return id;
-
-  // split the widest axis of the bounding box at the median
   Eigen::Vector3d lo = points_[indices_[begin]];
   Eigen::Vector3d hi = lo;
   for (int i = begin + 1; i < end; ++i) {
     lo = lo.cwiseMin(points_[indices_[i]]);
     hi = hi.cwiseMax(points_[indices_[i]]);
   }
+  for (int d = 0; d < 3; ++d) {
+    nodes_[id].lo[d] = lo[d];
+    nodes_[id].hi[d] = hi[d];
+  }
+  if (end - begin <= max_leaf_size) return id;
+
+  // split the widest axis of the bounding box at the median
   int dim = 0;
   (hi - lo).maxCoeff(&dim);
   const int mid = begin + (end - begin) / 2;
@@ -84,6 +88,18 @@ int KdTree::Build(int begin, int end, int max_leaf_size) {
   return id;
 }
 
+double KdTree::BoxDistanceSq(int id, const Eigen::Vector3d& q) const {
+  const Node& n = nodes_[id];
+  double d2 = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    const double below = n.lo[d] - q[d];
+    const double above = q[d] - n.hi[d];
+    const double out = std::max(std::max(below, above), 0.0);
+    d2 += out * out;
+  }
+  return d2 * (1.0 - 1e-12);
+}
+
 RGBDLAB_VECTOR_CLONES int KdTree::Nearest(const Eigen::Vector3d& q,
                                           double max_dist_sq,
                                           double* dist_sq) const {
@@ -91,50 +107,45 @@ RGBDLAB_VECTOR_CLONES int KdTree::Nearest(const Eigen::Vector3d& q,
   // best_d2 starts just above the bound so that a point at exactly the bound is accepted
   double best_d2 = NextAbove(max_dist_sq);
   int best = -1;
-  // descend to the near side at once; the far sides wait on a stack with the squared distance
-  // from q to their boxes, kept per axis (Arya and Mount's incremental distance), a tighter
-  // bound than the largest single offset (uninitialised: zeroing it cost as much as a query's
-  // descent). The depth of a median-split tree is below 32, and each level pushes at most one
-  // far side.
+  // descend to the near side first; the far sides wait on a stack with the squared distance
+  // from q to their points' bounding boxes, and a side whose box lies beyond the best so far is
+  // not entered (tight boxes, not the split planes' cells: a query outside the cloud, whose
+  // nearest point lies far away, would otherwise visit most of the tree). The depth of a
+  // median-split tree is below 32, and each level pushes at most one far side.
   struct Pending {
     int id;
     double bound_d2;
-    double offset[3];
   };
   Pending far[64];
   int top = 0;
   int id = 0;
-  double bound_d2 = 0.0;
-  double offset[3] = {0.0, 0.0, 0.0};  // from q to the node's box, per axis
+  if (BoxDistanceSq(0, q) >= best_d2) return -1;
   while (true) {
     const Node& n = nodes_[id];
     if (n.left >= 0) {
-      const double diff = q[n.dim] - n.split;
-      // the far side's box lies at least |diff| away along the split axis; shrunk a little so
-      // that the rounding of the sum never prunes a box that holds a closer point
-      const double far_d2 =
-          (bound_d2 - offset[n.dim] * offset[n.dim] + diff * diff) * (1.0 - 1e-12);
+      const bool left_first = q[n.dim] < n.split;
+      const int near_id = left_first ? n.left : n.right;
+      const int far_id = left_first ? n.right : n.left;
+      const double far_d2 = BoxDistanceSq(far_id, q);
       if (far_d2 < best_d2) {
         RGBDLAB_CHECK(top < 64, "KdTree: stack overflow");
-        Pending& p = far[top++];
-        p.id = diff < 0 ? n.right : n.left;
-        p.bound_d2 = far_d2;
-        p.offset[0] = offset[0];
-        p.offset[1] = offset[1];
-        p.offset[2] = offset[2];
-        p.offset[n.dim] = diff;
+        far[top++] = {far_id, far_d2};
       }
-      id = diff < 0 ? n.left : n.right;
-      continue;
-    }
-    for (int i = n.begin; i < n.end; ++i) {
-      const double d2 = (points_[i] - q).squaredNorm();
-      if (d2 < best_d2) {
-        best_d2 = d2;
-        best = i;
+      if (BoxDistanceSq(near_id, q) < best_d2) {
+        id = near_id;
+        continue;
+      }
+    } else {
+      for (int i = n.begin; i < n.end; ++i) {
+        const double d2 = (points_[i] - q).squaredNorm();
+        if (d2 < best_d2) {
+          best_d2 = d2;
+          best = i;
+        }
       }
     }
     // the nearest waiting far side that could still hold a closer point
+    double bound_d2 = 0.0;
     do {
       if (top == 0) {
         if (best < 0) return -1;
@@ -144,9 +155,6 @@ RGBDLAB_VECTOR_CLONES int KdTree::Nearest(const Eigen::Vector3d& q,
       const Pending& p = far[--top];
       id = p.id;
       bound_d2 = p.bound_d2;
-      offset[0] = p.offset[0];
-      offset[1] = p.offset[1];
-      offset[2] = p.offset[2];
     } while (bound_d2 >= best_d2);
   }
 }

@@ -47,7 +47,11 @@ class KdTree {
     int right = -1;  // child with coordinates >= split
     int dim = 0;     // split axis
     double split = 0.0;
+    double lo[3] = {}, hi[3] = {};  // bounding box of the node's points
   };
+  // squared distance from q to node id's bounding box, shrunk a little so that rounding never
+  // prunes a box that holds a closer point
+  double BoxDistanceSq(int id, const Eigen::Vector3d& q) const;
 
   int Build(int begin, int end, int max_leaf_size);
 
