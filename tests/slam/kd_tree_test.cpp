@@ -1,6 +1,7 @@
 #include "slam/search/kd_tree.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -48,6 +49,30 @@ TEST(KdTree, NearestKnnAndRadiusMatchBruteForce) {
     while (expected < truth.size() && truth[expected].first <= 0.05 * 0.05) ++expected;
     ASSERT_EQ(idx.size(), expected);
     for (size_t k = 0; k < expected; ++k) EXPECT_EQ(idx[k], truth[k].second);
+  }
+}
+
+// queries far outside the cloud, as PCL's fitness asks for every source point: the nodes'
+// bounding boxes prune the search, and the answer must stay the exact nearest, a point at exactly
+// the bound accepted
+TEST(KdTree, NearestFarOutsideTheCloudMatchesBruteForce) {
+  // two walls of a corridor, 2 m apart, and queries in front of them, beyond their ends and
+  // above them
+  Rng rng(5);
+  PointCloud walls;
+  for (int i = 0; i < 4000; ++i) {
+    walls.emplace_back(6.0 * rng.Uniform(), i % 2 == 0 ? -1.0 : 1.0, 2.5 * rng.Uniform());
+  }
+  const KdTree tree(walls, 10);
+  for (int k = 0; k < 300; ++k) {
+    const Eigen::Vector3d q(-4.0 + 14.0 * rng.Uniform(), -0.9 + 1.8 * rng.Uniform(),
+                            -2.0 + 7.0 * rng.Uniform());
+    const auto truth = BruteForce(walls, q);
+    double d2 = 0.0;
+    ASSERT_EQ(tree.Nearest(q, std::numeric_limits<double>::max(), &d2), truth[0].second);
+    EXPECT_EQ(d2, truth[0].first);
+    EXPECT_EQ(tree.Nearest(q, truth[0].first, &d2), truth[0].second);
+    EXPECT_EQ(tree.Nearest(q, std::nextafter(truth[0].first, 0.0), nullptr), -1);
   }
 }
 
