@@ -79,6 +79,20 @@ struct Projection {
   Eigen::Vector3d normal;
 };
 
+// the frame of the fitted height field: a neighbour's Gaussian weight, its coordinates (u, v)
+// on the plane through `mean` and its height f above it
+struct PlaneFrame {
+  Eigen::Vector3d mean, u_axis, v_axis, n;
+  double inverse_r2;
+  struct Local {
+    double weight, u, v, f;
+  };
+  RGBDLAB_INLINE_IN_CLONES Local Of(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d d = p - mean;
+    return {std::exp(-d.squaredNorm() * inverse_r2), d.dot(u_axis), d.dot(v_axis), d.dot(n)};
+  }
+};
+
 // the polynomial part of FitAndProject() (pcl::MLSResult::computeMLSSurface): a weighted
 // least-squares height field over the plane through `mean` with normal n
 template <int Order>
@@ -90,7 +104,7 @@ RGBDLAB_INLINE_IN_CLONES Projection FitPolynomial(const std::vector<Eigen::Vecto
   if (static_cast<int>(nb.size()) < kCoeff) return {mean, n};
   const Eigen::Vector3d v_axis = n.unitOrthogonal();
   const Eigen::Vector3d u_axis = n.cross(v_axis);
-  const double inverse_r2 = 1.0 / (search_radius_m * search_radius_m);
+  const PlaneFrame frame{mean, u_axis, v_axis, n, 1.0 / (search_radius_m * search_radius_m)};
   using Matrix = Eigen::Matrix<double, kCoeff, kCoeff>;
   using Vector = Eigen::Matrix<double, kCoeff, 1>;
   // the normal equations' upper triangle, column by column, and right-hand side, in plain arrays
@@ -104,11 +118,7 @@ RGBDLAB_INLINE_IN_CLONES Projection FitPolynomial(const std::vector<Eigen::Vecto
     V4 a_lo[kCoeff] = {}, a_hi[kCoeff] = {};  // rows 0-3 and 4-5 of each column
     V4 rhs_lo = {}, rhs_hi = {};
     for (const Eigen::Vector3d& p : nb) {
-      const Eigen::Vector3d d = p - mean;
-      const double weight = std::exp(-d.squaredNorm() * inverse_r2);
-      const double u = d.dot(u_axis);
-      const double v = d.dot(v_axis);
-      const double f = d.dot(n);
+      const auto [weight, u, v, f] = frame.Of(p);
       const double terms[kCoeff] = {1.0, v, v * v, u, u * v, u * u};
       const V4 w_lo = weight * V4{terms[0], terms[1], terms[2], terms[3]};
       const V4 w_hi = weight * V4{terms[4], terms[5], 0.0, 0.0};
@@ -128,11 +138,7 @@ RGBDLAB_INLINE_IN_CLONES Projection FitPolynomial(const std::vector<Eigen::Vecto
     double a[kCoeff * (kCoeff + 1) / 2] = {};
     double rhs[kCoeff] = {};
     for (const Eigen::Vector3d& p : nb) {
-      const Eigen::Vector3d d = p - mean;
-      const double weight = std::exp(-d.squaredNorm() * inverse_r2);
-      const double u = d.dot(u_axis);
-      const double v = d.dot(v_axis);
-      const double f = d.dot(n);
+      const auto [weight, u, v, f] = frame.Of(p);
       // terms u^i v^j in PCL's order: i outer, j inner
       double terms[kCoeff];
       int k = 0;
@@ -232,43 +238,18 @@ PointCloud SmoothMlsFast(const PointCloud& finite,
       tbb::blocked_range<size_t>(0, grid.num_cells()),
       [&](const auto& range) RGBDLAB_VECTOR_CLONES {
         std::vector<CellGrid::Range> block;
-        // the block's points, and their coordinates apart (the distances vectorise)
-        std::vector<Eigen::Vector3d> candidates;
-        std::vector<double> xs, ys, zs;
+        BlockPoints candidates;
         std::vector<int> inside;
         std::vector<Eigen::Vector3d> nb;
         for (size_t cell = range.begin(); cell != range.end(); ++cell) {
           grid.BlockRanges(grid.CellCoord(cell), 1, &block);
-          candidates.clear();
-          for (const auto& [b, e] : block) {
-            for (int j = b; j < e; ++j) candidates.push_back(grid.point(j));
-          }
-          const size_t n = candidates.size();
-          xs.resize(n);
-          ys.resize(n);
-          zs.resize(n);
-          inside.resize(n);
-          for (size_t j = 0; j < n; ++j) {
-            xs[j] = candidates[j].x();
-            ys[j] = candidates[j].y();
-            zs[j] = candidates[j].z();
-          }
+          candidates.Fill(grid, block);
           const auto [begin, end] = grid.CellRange(cell);
           for (int i = begin; i < end; ++i) {
-            // neighbours strictly inside the radius, as PCL's (FLANN's) radius
-            // search, in block order; branch-free: every index is stored, and the
-            // slot advances only for those inside (the sum of squares in the order
-            // of squaredNorm())
+            // neighbours strictly inside the radius, as PCL's (FLANN's) radius search, in block
+            // order
             const Eigen::Vector3d& q = grid.point(i);
-            const double qx = q.x(), qy = q.y(), qz = q.z();
-            int count = 0;
-            for (size_t j = 0; j < n; ++j) {
-              const double dx = xs[j] - qx;
-              const double dy = ys[j] - qy;
-              const double dz = zs[j] - qz;
-              inside[static_cast<size_t>(count)] = static_cast<int>(j);
-              count += dx * dx + dy * dy + dz * dz < r2 ? 1 : 0;
-            }
+            const int count = candidates.Inside(q, r2, &inside);
             nb.clear();
             for (int k = 0; k < count; ++k) {
               nb.push_back(candidates[static_cast<size_t>(inside[static_cast<size_t>(k)])]);

@@ -45,43 +45,6 @@ CellGrid MakeGrid(const PointCloud& cloud, double target) {
   }
 }
 
-// the candidates of a block of cells, coordinate by coordinate (the distance loop vectorizes)
-struct Candidates {
-  std::vector<double> x, y, z;
-  void Fill(const CellGrid& grid, const std::vector<CellGrid::Range>& ranges) {
-    x.clear();
-    y.clear();
-    z.clear();
-    for (const auto& [b, e] : ranges) {
-      for (int j = b; j < e; ++j) {
-        const Eigen::Vector3d& p = grid.point(j);
-        x.push_back(p.x());
-        y.push_back(p.y());
-        z.push_back(p.z());
-      }
-    }
-  }
-  // squared distances to q that are <= bound_d2, appended to *d2 in candidate order (branch-free:
-  // every distance is stored, and the slot advances only for those within the bound)
-  void Within(const Eigen::Vector3d& q, double bound_d2, std::vector<double>* d2) const {
-    const size_t n = x.size();
-    const size_t base = d2->size();
-    d2->resize(base + n);
-    double* out = d2->data() + base;
-    const double qx = q.x(), qy = q.y(), qz = q.z();
-    size_t kept = 0;
-    for (size_t j = 0; j < n; ++j) {
-      const double dx = x[j] - qx;
-      const double dy = y[j] - qy;
-      const double dz = z[j] - qz;
-      const double d = dx * dx + dy * dy + dz * dz;
-      out[kept] = d;
-      kept += d <= bound_d2 ? 1 : 0;
-    }
-    d2->resize(base + kept);
-  }
-};
-
 // the m smallest of `values` (m <= size): the sum of their square roots and the largest of them.
 // A histogram over [0, max] finds the bin of the m-th smallest; the values of the bins below are
 // all in, and only that bin's few values are sorted. (nth_element's unpredictable branches cost
@@ -151,8 +114,8 @@ std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
       tbb::blocked_range<size_t>(0, grid.num_cells()),
       [&](const auto& range) RGBDLAB_VECTOR_CLONES {
         std::vector<CellGrid::Range> ranges;
-        Candidates near_block;
-        Candidates far_block;
+        BlockPoints near_block;
+        BlockPoints far_block;
         std::vector<double> d2;
         SmallestScratch scratch;
         bool have_previous = false;

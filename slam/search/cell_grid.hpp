@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "core/types.hpp"
+#include "core/vector_clones.hpp"
 
 namespace rgbdlab::slam {
 
@@ -167,6 +168,75 @@ class CellGrid {
   std::vector<int> indices_;                      // sorted position -> input index
   std::vector<std::uint64_t> cell_keys_;          // occupied cells, ascending linear key
   std::vector<int> cell_begin_;                   // first sorted point of each cell, + size()
+};
+
+/// The points of a block of cells (CellGrid::BlockRanges), coordinate by coordinate, so that the
+/// distance loops over them vectorise; the sums of squares run in squaredNorm()'s order, so the
+/// distances are the bits of (p - q).squaredNorm(). Inlined into the caller's clones.
+struct BlockPoints {
+  std::vector<double> x, y, z;
+
+  RGBDLAB_INLINE_IN_CLONES void Fill(const CellGrid& grid,
+                                     const std::vector<CellGrid::Range>& ranges) {
+    x.clear();
+    y.clear();
+    z.clear();
+    for (const auto& [b, e] : ranges) {
+      for (int j = b; j < e; ++j) {
+        const Eigen::Vector3d& p = grid.point(j);
+        x.push_back(p.x());
+        y.push_back(p.y());
+        z.push_back(p.z());
+      }
+    }
+  }
+  size_t size() const { return x.size(); }
+  Eigen::Vector3d operator[](size_t j) const { return {x[j], y[j], z[j]}; }
+
+  /// The squared distances to q that are <= bound_d2, appended to *d2 in block order.
+  /// Branch-free: every distance is stored, and the slot advances only for those kept.
+  RGBDLAB_INLINE_IN_CLONES void Within(const Eigen::Vector3d& q,
+                                       double bound_d2,
+                                       std::vector<double>* d2) const {
+    const size_t n = x.size();
+    const size_t base = d2->size();
+    d2->resize(base + n);
+    double* const out = d2->data() + base;
+    size_t kept = 0;
+    ForEachDistance(q, [&](size_t j, double d) {
+      out[kept] = d;
+      kept += d <= bound_d2 ? 1 : 0;
+      (void)j;
+    });
+    d2->resize(base + kept);
+  }
+
+  /// The indices of the points strictly closer to q than sqrt(r2), in block order, into
+  /// *indices (resized to the block); returns their count. Branch-free as Within().
+  RGBDLAB_INLINE_IN_CLONES int Inside(const Eigen::Vector3d& q,
+                                      double r2,
+                                      std::vector<int>* indices) const {
+    indices->resize(x.size());
+    int* const out = indices->data();
+    int count = 0;
+    ForEachDistance(q, [&](size_t j, double d) {
+      out[count] = static_cast<int>(j);
+      count += d < r2 ? 1 : 0;
+    });
+    return count;
+  }
+
+ private:
+  template <typename Body>
+  RGBDLAB_INLINE_IN_CLONES void ForEachDistance(const Eigen::Vector3d& q, const Body& body) const {
+    const double qx = q.x(), qy = q.y(), qz = q.z();
+    for (size_t j = 0; j < x.size(); ++j) {
+      const double dx = x[j] - qx;
+      const double dy = y[j] - qy;
+      const double dz = z[j] - qz;
+      body(j, dx * dx + dy * dy + dz * dz);
+    }
+  }
 };
 
 }  // namespace rgbdlab::slam

@@ -65,8 +65,8 @@ TEST(KdTree, NearestFarOutsideTheCloudMatchesBruteForce) {
   }
   const KdTree tree(walls, 10);
   for (int k = 0; k < 300; ++k) {
-    const Eigen::Vector3d q(-4.0 + 14.0 * rng.Uniform(), -0.9 + 1.8 * rng.Uniform(),
-                            -2.0 + 7.0 * rng.Uniform());
+    const Eigen::Vector3d q(
+        -4.0 + 14.0 * rng.Uniform(), -0.9 + 1.8 * rng.Uniform(), -2.0 + 7.0 * rng.Uniform());
     const auto truth = BruteForce(walls, q);
     double d2 = 0.0;
     ASSERT_EQ(tree.Nearest(q, std::numeric_limits<double>::max(), &d2), truth[0].second);
