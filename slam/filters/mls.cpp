@@ -107,8 +107,8 @@ RGBDLAB_INLINE_IN_CLONES Projection FitPolynomial(const std::vector<Eigen::Vecto
   const PlaneFrame frame{mean, u_axis, v_axis, n, 1.0 / (search_radius_m * search_radius_m)};
   using Matrix = Eigen::Matrix<double, kCoeff, kCoeff>;
   using Vector = Eigen::Matrix<double, kCoeff, 1>;
-  // the normal equations' upper triangle, column by column, and right-hand side, in plain arrays
-  // that stay in registers (Eigen's vectors went through memory at every neighbour)
+  // the normal equations' upper triangle and right-hand side, summed in local arrays and copied
+  // into A and b at the end (Eigen's vectors went through memory at every neighbour)
   Matrix A = Matrix::Zero();
   Vector b;
   if constexpr (Order == 2) {

@@ -203,10 +203,9 @@ struct BlockPoints {
     d2->resize(base + n);
     double* const out = d2->data() + base;
     size_t kept = 0;
-    ForEachDistance(q, [&](size_t j, double d) {
+    ForEachDistance(q, [&](size_t, double d) {
       out[kept] = d;
       kept += d <= bound_d2 ? 1 : 0;
-      (void)j;
     });
     d2->resize(base + kept);
   }

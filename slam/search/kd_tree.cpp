@@ -88,7 +88,7 @@ int KdTree::Build(int begin, int end, int max_leaf_size) {
   return id;
 }
 
-double KdTree::BoxDistanceSq(int id, const Eigen::Vector3d& q) const {
+RGBDLAB_INLINE_IN_CLONES double KdTree::BoxDistanceSq(int id, const Eigen::Vector3d& q) const {
   const Node& n = nodes_[id];
   double d2 = 0.0;
   for (int d = 0; d < 3; ++d) {
