@@ -137,7 +137,10 @@ IcpTarget::IcpTarget(const PointCloud& points, const FastIcpConfig& config) {
   for (const Eigen::Vector3d& p : points) {
     if (p.allFinite()) points_.push_back(p);
   }
-  tree_ = std::make_shared<const KdTree>(points_);
+  // the tree answers the searches of 4-15 cm (and the fitness's longer ones): leaves of 16 points
+  // took about 5 % less time there than 10 (6 was slower, 24 no faster); same answers
+  constexpr int kLeafSize = 16;
+  tree_ = std::make_shared<const KdTree>(points_, kLeafSize);
   near_ = std::make_shared<const CellHash>(points_, kShortSearchM);
   if (config.metric == "point_to_plane") {
     normals_ = EstimateNormals(points_, *tree_, config.normal_neighbors);
