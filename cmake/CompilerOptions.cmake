@@ -3,6 +3,11 @@ function(rgbdlab_target_defaults target)
   target_compile_options(${target} PRIVATE
     -Wall -Wextra -Wpedantic -Wno-sign-conversion
     $<$<BOOL:${RGBDLAB_WERROR}>:-Werror>)
+  # no fused multiply-adds where a clone's instruction set has them (core/vector_clones.hpp):
+  # every clone rounds every operation as the x86-64 baseline does, so all give the same bits
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -ffp-contract=off)
+  endif()
   if(NOT RGBDLAB_VECTOR_CLONES)
     target_compile_definitions(${target} PRIVATE RGBDLAB_NO_VECTOR_CLONES)
   endif()

@@ -194,7 +194,7 @@ class NormalQuantiles {
     return table;
   }
   // the standard normal of a uniform 32-bit value
-  double operator()(std::uint32_t bits) const {
+  RGBDLAB_INLINE_IN_CLONES double operator()(std::uint32_t bits) const {
     const std::uint32_t i = bits >> (32 - kBits);
     const double frac = static_cast<double>(bits & ((1u << (32 - kBits)) - 1)) * kFracScale;
     return x_[i] + frac * (x_[i + 1] - x_[i]);
@@ -232,7 +232,7 @@ class NormalQuantiles {
 class NormalDraws {
  public:
   explicit NormalDraws(std::uint64_t seed) : rng_(seed), table_(NormalQuantiles::Get()) {}
-  double operator()() {
+  RGBDLAB_INLINE_IN_CLONES double operator()() {
     if (has_spare_) {
       has_spare_ = false;
       return table_(static_cast<std::uint32_t>(spare_bits_));
@@ -244,7 +244,9 @@ class NormalDraws {
   }
   // the next `n` draws as floats, as n calls would give them, in passes over arrays: the words
   // (vectorised), then their halves' lookups. `halves`: n + 1 of scratch.
-  void Floats(int n, std::uint32_t* __restrict halves, float* __restrict out) {
+  RGBDLAB_INLINE_IN_CLONES void Floats(int n,
+                                       std::uint32_t* __restrict halves,
+                                       float* __restrict out) {
     int done = 0;
     if (has_spare_ && n > 0) out[done++] = static_cast<float>((*this)());
     const int words = (n - done) / 2;
