@@ -3,8 +3,11 @@
 // BM_EmbreeBareRays is the limit: one primary ray per pixel in 8x2 packets (16 rays), rows in
 // parallel, no other work. BM_KinectFrame is the whole default frame (projector shadow, noise,
 // edges, RGB rays, registration, truth). Both report items/s = frames/s; the MeasureProcessCPUTime
-// variants divide by process CPU time instead of wall time. Goal: >= 60 frames/s on 2 cores and >=
-// 0.3 x BM_EmbreeBareRays.
+// variants divide by process CPU time instead of wall time. Both time the steady state: one
+// untimed frame first starts the threads and allocates the images, whose first-touch page faults
+// cost this VM about 60 ms, as much as 7 frames (a short run's mean was 10-20 % slow with them).
+// Use --benchmark_min_time=1.5 or more: the VM's speed drifts. Goal: >= 60 frames/s on 2 cores and
+// >= 0.3 x BM_EmbreeBareRays.
 //
 // Run from the repository root (scenes/corridor.yaml); without it a C++ corridor stands in.
 
@@ -56,7 +59,7 @@ void BM_EmbreeBareRays(benchmark::State& state) {
   const Eigen::Matrix3f R = T_world_ir.linear().cast<float>();
   std::vector<float> depth(static_cast<size_t>(K.width) * K.height);
   tbb::task_arena arena(Threads(state) == 0 ? tbb::task_arena::automatic : Threads(state));
-  for (auto _ : state) {
+  const auto cast = [&] {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<int>(0, K.height / 2, 4), [&](const auto& r) {
         RTCIntersectContext context;
@@ -95,6 +98,10 @@ void BM_EmbreeBareRays(benchmark::State& state) {
         }
       });
     });
+  };
+  cast();  // once before the timing, as BM_KinectFrame's first frame: the arena starts its threads
+  for (auto _ : state) {
+    cast();
     benchmark::DoNotOptimize(depth.data());
     benchmark::ClobberMemory();
   }
@@ -110,6 +117,10 @@ void BM_KinectFrame(benchmark::State& state) {
   const Pose T_world_ir = Camera();
   std::uint64_t frame = 0;
   KinectCapture capture;  // reused: its images keep their capacity, as a simulator's would
+  // one frame before the timing: the sensor's threads start and its workspace and images are
+  // allocated (their pages faulted in) once, at a simulation's first frame; both benchmarks time
+  // the frames after it
+  kinect.Capture(T_world_ir, 0, 1, frame++, &capture);
   for (auto _ : state) {
     kinect.Capture(T_world_ir, 0, 1, frame++, &capture);
     benchmark::DoNotOptimize(capture.depth.depth_m.data());
