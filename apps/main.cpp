@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
+
 #include "apps/commands.hpp"
 
 namespace {
@@ -38,6 +40,17 @@ void PrintUsage(std::FILE* out) {
   for (const Command& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
 }
 
+// Every frame allocates and frees images and clouds of a megabyte or more. glibc gives such blocks
+// back to the kernel (mmap above 128 kB, heap trimming above twice that), and the next frame's
+// block faults its pages in again, which this VM makes slow: 14 % of `rgbdlab evaluate`'s CPU
+// time. Freed memory is kept for reuse instead; the process never holds more than its peak.
+void KeepFreedMemory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // blocks below 256 MB from the heap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);    // its free top kept up to 1 GB
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,6 +63,7 @@ int main(int argc, char** argv) {
     PrintUsage(stdout);
     return 0;
   }
+  KeepFreedMemory();
   for (const Command& c : kCommands) {
     if (name != c.name) continue;
     try {
