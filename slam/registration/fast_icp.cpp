@@ -140,7 +140,7 @@ IcpTarget::IcpTarget(const PointCloud& points, const FastIcpConfig& config) {
   // the tree answers the searches of 4-15 cm (and the fitness's longer ones): leaves of 16 points
   // took about 5 % less time there than 10 (6 was slower, 24 no faster). The same distances, but
   // of two points at exactly the same distance (the depth's grid makes such ties) another may win:
-  // 8 of the 16 runs of the 3DLM study changed in the last digits, one SAC-IA run by more
+  // 8 of the 16 runs of the 3DLM study changed, 7 in their last digits and one SAC-IA run by more
   constexpr int kLeafSize = 16;
   tree_ = std::make_shared<const KdTree>(points_, kLeafSize);
   near_ = std::make_shared<const CellHash>(points_, kShortSearchM);
