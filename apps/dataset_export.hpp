@@ -5,6 +5,7 @@
 /// Shared by `rgbdlab simulate` and `rgbdlab run`.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/io/dataset.hpp"
@@ -25,6 +26,9 @@ class SimulatedDatasetWriter {
 
   /// Writes the frame's images and poses; keeps a copy when it is a preview frame.
   void Write(const Frame& frame);
+
+  /// The frame as a reader of this dataset will get it (io::DatasetWriter::Recorded).
+  SensorFrame Recorded(SensorFrame frame) const { return writer_.Recorded(std::move(frame)); }
 
   /// Writes the files that describe the run and moves the folder into place.
   /// @throws std::exception if no frame was written or a file cannot be written.

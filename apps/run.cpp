@@ -17,6 +17,7 @@
 #include "apps/progress.hpp"
 #include "apps/result_folder.hpp"
 #include "core/config_io.hpp"
+#include "core/io/dataset.hpp"
 #include "core/io/file_io.hpp"
 #include "evaluation/evaluate/evaluate.hpp"
 #include "sim/simulator.hpp"
@@ -48,6 +49,13 @@ const std::vector<OptionSpec> kOptions = {
      true,
      true,
      "override a pipeline key, e.g. --pipeline-set rgbd_icp.icp.max_iterations=50"},
+    {"--reuse-dataset",
+     "",
+     true,
+     false,
+     "DATASET that this scenario made before (e.g. another run's RUN/dataset): hard-linked as\n"
+     "RUN/dataset instead of simulating again when its scenario.yaml and rgbdlab version\n"
+     "match; otherwise the run simulates, as without the option"},
     {"--threads", "", true, false, "ray-casting threads (default: all cores; output is identical)"},
     {"--tau", "", true, false, "map score threshold tau [m] (default 0.05)"},
 };
@@ -61,6 +69,9 @@ constexpr const char* kDescription =
     "             place a run's metrics live, and map_error.ply (map points, world frame, with\n"
     "             their distance to the true surface)\n"
     "  run.json   how the run was made: scenario, pipeline, overrides, realtime, slowdown\n"
+    "The pipeline sees each frame as the dataset holds it (depth on the PNG's 1/5000 m grid,\n"
+    "poses as the TUM files print them), so its result is byte for byte what `rgbdlab slam`\n"
+    "gives on RUN/dataset, and --reuse-dataset changes nothing but the time taken.\n"
     "Without --realtime every frame is processed and the run is deterministic: the same\n"
     "trajectory.txt, map.ply and frames.csv bytes, except the time_ms column. With --realtime\n"
     "the sensor clock is replayed in virtual time (nothing sleeps): frame i arrives at its\n"
@@ -98,6 +109,48 @@ nlohmann::ordered_json RunJson(const std::string& scenario_path,
   return j;
 }
 
+// why `dataset` is not the dataset that `scenario` makes, or std::nullopt when it is: its
+// scenario.yaml holds the same scenario, every default filled in, and its meta.json this version
+// of rgbdlab (scene files are trusted to be unchanged in between, as within one sweep)
+std::optional<std::string> WhyNotSameDataset(const std::string& dataset,
+                                             const sim::ScenarioConfig& scenario) {
+  const fs::path root(dataset);
+  if (!fs::exists(root / "scenario.yaml") || !fs::exists(root / "meta.json")) {
+    return dataset + " is not a simulated dataset (no scenario.yaml or meta.json)";
+  }
+  const std::string text = io::ReadTextFile((root / "scenario.yaml").string());
+  const size_t body = text.find('\n');  // after the comment line, which names the scenario file
+  if (body == std::string::npos || text.compare(body + 1, std::string::npos, SaveYaml(scenario))) {
+    return dataset + " was made by another scenario or other overrides";
+  }
+  try {
+    const auto meta = nlohmann::json::parse(io::ReadTextFile((root / "meta.json").string()));
+    if (meta.value("rgbdlab_version", "") != RGBDLAB_VERSION) {
+      return dataset + " was made by another version of rgbdlab";
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return dataset + "/meta.json: " + e.what();
+  }
+  return std::nullopt;
+}
+
+// `from` as `to`: its files hard-linked (copied where links cannot be made), then swapped in
+void LinkDataset(const std::string& from, const std::string& to) {
+  StagedFolder staged(to);
+  std::error_code ec;
+  fs::copy(from,
+           staged.staging_path(),
+           fs::copy_options::recursive | fs::copy_options::create_hard_links,
+           ec);
+  if (ec) {
+    fs::remove_all(staged.staging_path(), ec);
+    fs::copy(from, staged.staging_path(), fs::copy_options::recursive, ec);
+    if (ec)
+      throw std::runtime_error(from + ": cannot copy the dataset to " + to + ": " + ec.message());
+  }
+  staged.Commit();
+}
+
 }  // namespace
 
 int RunMain(const CommandArgs& argv) {
@@ -130,28 +183,53 @@ int RunMain(const CommandArgs& argv) {
   const sim::ScenarioConfig scenario = sim::LoadScenario(scenario_path, overrides);
   const auto config = LoadYaml<slam::PipelineConfig>(*config_path, args->GetAll("--pipeline-set"));
   slam::Pipeline pipeline(config);
-  sim::Simulator simulator(scenario, static_cast<int>(args->GetInt("--threads", 0)));
+
+  // the dataset: another run's, when --reuse-dataset names the one this scenario makes, or
+  // simulated while the pipeline runs
+  std::optional<std::string> reuse_from = args->Get("--reuse-dataset");
+  if (reuse_from) {
+    if (const auto why_not = WhyNotSameDataset(*reuse_from, scenario)) {
+      std::printf("run: simulating, as %s\n", why_not->c_str());
+      reuse_from.reset();
+    }
+  }
+  std::optional<sim::Simulator> simulator;
+  if (!reuse_from) simulator.emplace(scenario, static_cast<int>(args->GetInt("--threads", 0)));
 
   // the run folder: dataset/ and result/ are staged beside their final place
   std::error_code ec;
   fs::create_directories(*output, ec);
   if (ec) throw std::runtime_error(*output + ": cannot create folder: " + ec.message());
   const std::string dataset_dir = (fs::path(*output) / "dataset").string();
-  SimulatedDatasetWriter dataset(dataset_dir, simulator, 4);
+  std::optional<io::DatasetReader> reused;
+  std::optional<SimulatedDatasetWriter> dataset;
+  if (reuse_from) {
+    LinkDataset(*reuse_from, dataset_dir);
+    reused.emplace(dataset_dir);
+  } else {
+    dataset.emplace(dataset_dir, *simulator, 4);
+  }
   StagedFolder result((fs::path(*output) / "result").string());
 
-  // run: each frame goes to the dataset and, unless it arrives while the pipeline is busy, to
-  // the pipeline
-  Progress progress("run: frames", simulator.expected_frames());
+  // run: each frame is simulated and written to the dataset, or read from the reused one, and
+  // unless it arrives while the pipeline is busy, goes to the pipeline as the dataset holds it
+  auto next_frame = [&]() -> std::optional<SensorFrame> {
+    if (reused) return reused->Next();
+    auto frame = simulator->Next();
+    if (!frame) return std::nullopt;
+    dataset->Write(*frame);
+    return dataset->Recorded(std::move(frame->sensors));
+  };
+  Progress progress("run: frames",
+                    reused ? static_cast<long>(reused->size_hint()) : simulator->expected_frames());
   std::vector<slam::FrameStats> frames;
   std::optional<TimestampNs> busy_until_ns;
-  while (auto frame = simulator.Next()) {
-    dataset.Write(*frame);
-    const TimestampNs arrival_ns = frame->sensors.stamp_ns;
+  while (auto frame = next_frame()) {
+    const TimestampNs arrival_ns = frame->stamp_ns;
     if (realtime && busy_until_ns && arrival_ns < *busy_until_ns) {
-      frames.push_back(DroppedFrame(frame->sensors));
+      frames.push_back(DroppedFrame(*frame));
     } else {
-      slam::FrameStats stats = pipeline.Process(frame->sensors);
+      slam::FrameStats stats = pipeline.Process(*frame);
       stats.time_ms *= slowdown;
       busy_until_ns = arrival_ns + static_cast<TimestampNs>(stats.time_ms * 1e6);
       frames.push_back(stats);
@@ -159,7 +237,7 @@ int RunMain(const CommandArgs& argv) {
     progress.Update(static_cast<long>(frames.size()));
   }
   progress.Finish();
-  dataset.Finish(scenario_path, progress.elapsed_s());
+  if (dataset) dataset->Finish(scenario_path, progress.elapsed_s());
 
   // the result folder, then its metrics, then both move into place
   const slam::Estimate estimate = pipeline.Finish();
@@ -175,7 +253,7 @@ int RunMain(const CommandArgs& argv) {
                               *args,
                               realtime,
                               slowdown,
-                              dataset.frames(),
+                              static_cast<long>(frames.size()),
                               progress.elapsed_s())
                               .dump(2) +
                           "\n");

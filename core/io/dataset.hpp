@@ -57,6 +57,11 @@ class DatasetWriter {
   /// Writes a file at `relative_path` inside the dataset (scene.ply, objects.yaml, ...).
   void WriteFile(const std::string& relative_path, const std::string& bytes);
   void WriteFile(const std::string& relative_path, const std::vector<unsigned char>& bytes);
+  /// The frame as DatasetReader reads it back from this folder once written: depth on the PNG's
+  /// grid, odometry and localizer poses as the TUM files hold them, intrinsics and T_body_camera
+  /// as calibration.yaml holds them. `rgbdlab run` gives its pipeline these, so that it sees
+  /// exactly what `rgbdlab slam` on the dataset sees.
+  SensorFrame Recorded(SensorFrame frame) const;
   /// Writes the text files (rgb.txt, depth.txt, trajectories, calibration.yaml) and moves the
   /// folder into place.
   void Finish();
@@ -69,6 +74,7 @@ class DatasetWriter {
   std::string path_;
   std::string staging_;
   DatasetCalibration calibration_;
+  DatasetCalibration recorded_calibration_;  ///< As calibration.yaml gives it back.
   bool finished_ = false;
   std::vector<std::string> rgb_lines_;
   std::vector<std::string> depth_lines_;

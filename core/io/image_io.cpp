@@ -78,6 +78,18 @@ std::vector<unsigned char> EncodePng(
   return bytes;
 }
 
+// a depth PNG's value for depth_m: on the 1/depth_scale grid, 0 where a PNG cannot hold it (no
+// measurement, negative, NaN or beyond 65535)
+std::uint16_t DepthPngValue(float depth_m, double depth_scale) {
+  const double value = std::round(static_cast<double>(depth_m) * depth_scale);
+  return value > 0.0 && value <= 65535.0 ? static_cast<std::uint16_t>(value) : 0;
+}
+
+// the depth that a depth PNG's value stands for
+float DepthFromPngValue(std::uint16_t value, double inv_scale) {
+  return static_cast<float>(value * inv_scale);
+}
+
 cv::Mat Read(const std::string& path, int flags) {
   cv::Mat mat;
   try {
@@ -97,11 +109,14 @@ std::vector<unsigned char> EncodeRgbPng(const RgbImage& image) {
 
 std::vector<unsigned char> EncodeDepthPng(const DepthImage& image, double depth_scale) {
   std::vector<std::uint16_t> raw(image.depth_m.size());
-  for (size_t i = 0; i < raw.size(); ++i) {
-    const double value = std::round(static_cast<double>(image.depth_m[i]) * depth_scale);
-    raw[i] = value > 0.0 && value <= 65535.0 ? static_cast<std::uint16_t>(value) : 0;
-  }
+  for (size_t i = 0; i < raw.size(); ++i) raw[i] = DepthPngValue(image.depth_m[i], depth_scale);
   return EncodePng(raw.data(), raw.size(), image.width, image.height, kGrey16Format);
+}
+
+DepthImage QuantizeDepth(DepthImage image, double depth_scale) {
+  const double inv_scale = 1.0 / depth_scale;
+  for (float& d : image.depth_m) d = DepthFromPngValue(DepthPngValue(d, depth_scale), inv_scale);
+  return image;
 }
 
 std::vector<unsigned char> EncodeLabelPng(const LabelImage& image) {
@@ -132,7 +147,7 @@ DepthImage ReadDepthPng(const std::string& path, double depth_scale) {
   for (int v = 0; v < raw.rows; ++v) {
     const auto* row = raw.ptr<std::uint16_t>(v);
     for (int u = 0; u < raw.cols; ++u) {
-      image.depth_m[static_cast<size_t>(v) * raw.cols + u] = static_cast<float>(row[u] * inv_scale);
+      image.depth_m[static_cast<size_t>(v) * raw.cols + u] = DepthFromPngValue(row[u], inv_scale);
     }
   }
   return image;

@@ -19,6 +19,10 @@ std::vector<unsigned char> EncodeDepthPng(const DepthImage& image,
                                           double depth_scale = kTumDepthScale);
 std::vector<unsigned char> EncodeLabelPng(const LabelImage& image);
 
+/// The depth as a depth PNG holds it: what ReadDepthPng returns for EncodeDepthPng's bytes (each
+/// value on the 1/depth_scale grid; 0 where a PNG cannot hold it: none, negative, NaN, too far).
+DepthImage QuantizeDepth(DepthImage image, double depth_scale = kTumDepthScale);
+
 /// Reads PNGs. @throws std::exception naming the path if the file is missing, truncated or of the
 /// wrong kind (an 8-bit image where 16-bit depth was expected, wrong channel count).
 RgbImage ReadRgbPng(const std::string& path);

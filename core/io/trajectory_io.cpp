@@ -84,6 +84,33 @@ double ParseFinite(const std::string& text, const std::string& path, int line) {
   return value;
 }
 
+// " tx ty tz qx qy qz qw" of a TUM line: 9 decimals, qw >= 0
+std::string TumPoseText(const Pose& T) {
+  Eigen::Quaterniond q(T.linear());
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  const Eigen::Vector3d t = T.translation();
+  char buffer[256];
+  std::snprintf(buffer,
+                sizeof(buffer),
+                " %.9f %.9f %.9f %.9f %.9f %.9f %.9f",
+                t.x(),
+                t.y(),
+                t.z(),
+                q.x(),
+                q.y(),
+                q.z(),
+                q.w());
+  return buffer;
+}
+
+// the pose of a TUM line's numbers tx ty tz qx qy qz qw (the quaternion normalised)
+Pose TumPose(const double v[7]) {
+  Pose pose = Pose::Identity();
+  pose.linear() = Eigen::Quaterniond(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  return pose;
+}
+
 template <typename OnLine>
 void ForEachDataLine(const std::string& path, OnLine on_line) {
   const std::string text = ReadTextFile(path);
@@ -114,18 +141,16 @@ Trajectory ReadTumTrajectory(const std::string& path) {
     }
     double v[7];
     for (int i = 0; i < 7; ++i) v[i] = ParseFinite(f[i + 1], path, line);
-    const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
-    if (q.norm() < 1e-6) FailAt(path, line, "quaternion has zero length");
+    if (Eigen::Vector4d(v[3], v[4], v[5], v[6]).norm() < 1e-6) {
+      FailAt(path, line, "quaternion has zero length");
+    }
     if (!trajectory.empty() && stamp_ns < trajectory.stamps_ns.back()) {
       FailAt(path,
              line,
              "timestamps must not decrease (" + f[0] + " after " +
                  FormatNsAsSeconds(trajectory.stamps_ns.back()) + ")");
     }
-    Pose pose = Pose::Identity();
-    pose.linear() = q.normalized().toRotationMatrix();
-    pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-    trajectory.Append(stamp_ns, pose);
+    trajectory.Append(stamp_ns, TumPose(v));
   });
   if (trajectory.empty()) throw std::invalid_argument(path + ": no poses in trajectory file");
   return trajectory;
@@ -155,25 +180,23 @@ std::string FormatTumTrajectory(const Trajectory& trajectory, const std::string&
   std::string out;
   if (!header.empty()) out += "# " + header + "\n";
   out += "# timestamp tx ty tz qx qy qz qw\n";
-  char buffer[256];
   for (size_t i = 0; i < trajectory.size(); ++i) {
-    const Pose& T = trajectory.T_parent_body[i];
-    Eigen::Quaterniond q(T.linear());
-    if (q.w() < 0) q.coeffs() *= -1.0;
-    const Eigen::Vector3d t = T.translation();
-    std::snprintf(buffer,
-                  sizeof(buffer),
-                  " %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n",
-                  t.x(),
-                  t.y(),
-                  t.z(),
-                  q.x(),
-                  q.y(),
-                  q.z(),
-                  q.w());
-    out += FormatNsAsSeconds(trajectory.stamps_ns[i]) + buffer;
+    out += FormatNsAsSeconds(trajectory.stamps_ns[i]) + TumPoseText(trajectory.T_parent_body[i]) +
+           "\n";
   }
   return out;
+}
+
+Pose RecordedTumPose(const Pose& T) {
+  const std::string text = TumPoseText(T);
+  double v[7];
+  const char* at = text.c_str();
+  for (double& value : v) {
+    char* end = nullptr;
+    value = std::strtod(at, &end);
+    at = end;
+  }
+  return TumPose(v);
 }
 
 void WriteTumTrajectory(const std::string& path,

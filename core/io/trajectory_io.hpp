@@ -21,6 +21,10 @@ Trajectory ReadKittiTrajectory(const std::string& path);
 /// trimmed to 6 where exact; quaternions with qw >= 0).
 std::string FormatTumTrajectory(const Trajectory& trajectory, const std::string& header = "");
 
+/// The pose as a TUM trajectory file holds it: what ReadTumTrajectory returns for the line that
+/// FormatTumTrajectory writes (9 decimals, the quaternion normalised again).
+Pose RecordedTumPose(const Pose& T);
+
 /// Writes a TUM trajectory atomically (temporary file, then rename).
 void WriteTumTrajectory(const std::string& path,
                         const Trajectory& trajectory,

@@ -1,10 +1,12 @@
 #include "evaluation/sweep/local_backend.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <numeric>
 #include <stdexcept>
 #include <thread>
 
@@ -97,10 +99,19 @@ bool RunLocal(const std::vector<ProcessJob>& jobs,
       std::chrono::duration<double>(config.kill_grace_s));
   const auto poll = std::chrono::duration<double>(config.poll_interval_s);
 
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    if (jobs[j].after && *jobs[j].after >= j) {
+      throw std::invalid_argument("job " + std::to_string(j) + " waits for job " +
+                                  std::to_string(*jobs[j].after) + ", which is not before it");
+    }
+  }
+
   std::vector<Running> running;
-  size_t next = 0;
+  std::vector<size_t> waiting(jobs.size());  // not started yet, in order
+  std::iota(waiting.begin(), waiting.end(), size_t{0});
+  std::vector<bool> ended(jobs.size(), false);
   bool stopping = false;
-  while (next < jobs.size() || !running.empty()) {
+  while (!waiting.empty() || !running.empty()) {
     // stop: terminate everything that runs, start nothing new
     if (!stopping && config.stop_requested != nullptr && *config.stop_requested != 0) {
       stopping = true;
@@ -112,14 +123,18 @@ bool RunLocal(const std::vector<ProcessJob>& jobs,
     }
     if (stopping && running.empty()) return false;
 
-    // start jobs up to the limit
-    while (!stopping && next < jobs.size() && static_cast<int>(running.size()) < config.jobs) {
+    // start jobs up to the limit: the first that waits for nothing unfinished
+    while (!stopping && static_cast<int>(running.size()) < config.jobs) {
+      const auto startable = std::find_if(waiting.begin(), waiting.end(), [&](size_t j) {
+        return !jobs[j].after || ended[*jobs[j].after];
+      });
+      if (startable == waiting.end()) break;
       Running r;
-      r.index = next;
+      r.index = *startable;
       r.start = Clock::now();
-      r.pid = Start(jobs[next]);
+      r.pid = Start(jobs[r.index]);
       running.push_back(r);
-      ++next;
+      waiting.erase(startable);
     }
 
     // reap the ones that ended, enforce the limits on the others
@@ -142,6 +157,7 @@ bool RunLocal(const std::vector<ProcessJob>& jobs,
           outcome.exit_code = WEXITSTATUS(wstatus);
         }
         const size_t index = r.index;
+        ended[index] = true;
         running.erase(running.begin() + static_cast<long>(i));
         if (!stopping) on_done(index, outcome);
         continue;

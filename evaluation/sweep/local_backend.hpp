@@ -18,6 +18,9 @@ struct ProcessJob {
   std::string log_path;    ///< stdout and stderr go here (truncated first; its folder is created).
   std::string log_header;  ///< Written to the log before the process starts ("" = none).
   double timeout_s = 0.0;  ///< Wall-clock limit [s]; <= 0 = none.
+  /// Index of an earlier job that must have ended before this one starts (its output is this
+  /// one's input); later jobs may start first meanwhile. @pre < this job's own index.
+  std::optional<size_t> after;
 };
 
 /// How a process ended.
@@ -48,11 +51,12 @@ struct LocalBackendConfig {
   std::optional<std::string> Validate() const;
 };
 
-/// Runs `jobs` in order, at most config.jobs at a time, and calls `on_done(index, outcome)` in the
+/// Runs `jobs` in order (a job with `after` once that job has ended), at most config.jobs at a
+/// time, and calls `on_done(index, outcome)` in the
 /// calling thread as each one ends (in completion order). Children get SIGKILL if this process
 /// dies (PR_SET_PDEATHSIG), so a killed sweep leaves no orphans behind. Call from the main thread.
 /// @returns false if stopped through config.stop_requested before every job ended.
-/// @throws std::exception if the config is invalid or fork() fails.
+/// @throws std::exception if the config or a job's `after` is invalid, or fork() fails.
 bool RunLocal(const std::vector<ProcessJob>& jobs,
               const LocalBackendConfig& config,
               const std::function<void(size_t index, const ProcessOutcome& outcome)>& on_done);

@@ -93,8 +93,14 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   const std::string program = options.program.empty() ? DefaultProgram() : options.program;
   auto command = options.command;
   if (!command) {
-    command = [&program](const SweepPoint& p, const std::string& out) {
-      return RunCommandLine(p, program, out);
+    // a point whose dataset an earlier point simulates reuses that one
+    command = [&](const SweepPoint& p, const std::string& out) {
+      const std::string reuse =
+          p.same_dataset_as
+              ? (fs::path(RunDir(options.sweep_dir, points[*p.same_dataset_as].run_id)) / "dataset")
+                    .string()
+              : "";
+      return RunCommandLine(p, program, out, reuse);
     };
   }
   std::vector<std::vector<std::string>> argvs;
@@ -175,6 +181,11 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     job.log_path = (run_dir / "log.txt").string();
     job.log_header = "# " + JoinCommand(argvs[i]) + "\n";
     job.timeout_s = points[i].timeout_s;
+    // the run that makes this one's dataset goes first, when it runs in this invocation
+    if (const auto source = points[i].same_dataset_as) {
+      const auto it = std::find(todo.begin(), todo.end(), static_cast<size_t>(*source));
+      if (it != todo.end()) job.after = static_cast<size_t>(it - todo.begin());
+    }
     jobs.push_back(std::move(job));
     todo.push_back(i);
   }

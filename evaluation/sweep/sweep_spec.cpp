@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -294,12 +295,20 @@ std::vector<SweepPoint> ExpandSweep(const SweepSpec& spec) {
       }
     }
   }
+  // the first point of each dataset; the others reuse it
+  std::map<std::pair<std::string, std::vector<std::string>>, int> first_of_dataset;
+  for (SweepPoint& p : points) {
+    const auto [it, first] =
+        first_of_dataset.try_emplace({p.scenario, p.scenario_overrides}, p.index);
+    if (!first) p.same_dataset_as = it->second;
+  }
   return points;
 }
 
 std::vector<std::string> RunCommandLine(const SweepPoint& point,
                                         const std::string& program,
-                                        const std::string& output_dir) {
+                                        const std::string& output_dir,
+                                        const std::string& reuse_dataset) {
   std::vector<std::string> argv = {
       program, "run", point.scenario, "-c", point.pipeline, "-o", output_dir};
   if (point.realtime) argv.push_back("--realtime");
@@ -310,6 +319,10 @@ std::vector<std::string> RunCommandLine(const SweepPoint& point,
   for (const auto& o : point.pipeline_overrides) {
     argv.push_back("--pipeline-set");
     argv.push_back(o);
+  }
+  if (!reuse_dataset.empty()) {
+    argv.push_back("--reuse-dataset");
+    argv.push_back(reuse_dataset);
   }
   return argv;
 }

@@ -67,6 +67,9 @@ struct SweepPoint {
   std::vector<std::string> pipeline_overrides;  ///< `key=value` for the run's --pipeline-set.
   bool realtime = false;                        ///< The run's --realtime flag.
   double timeout_s = 0.0;                       ///< Wall-clock limit [s].
+  /// The earlier point with the same scenario and scenario overrides, which simulates the very
+  /// dataset that this point needs (its index; std::nullopt for the first such point).
+  std::optional<int> same_dataset_as;
 };
 
 /// Reads a sweep file; relative scenario and pipeline paths are resolved against its folder.
@@ -84,13 +87,16 @@ long long CountPoints(const SweepSpec& spec);
 
 /// Expands the spec: scenarios (outermost), pipelines, matrix axes in file order, seeds
 /// (innermost). Fixed overrides come first in each point's lists, then the matrix values, then
-/// the seed, so a swept value wins over a fixed one. @throws std::exception if spec is invalid.
+/// the seed, so a swept value wins over a fixed one. Points that differ only in the pipeline
+/// side name the first of them in same_dataset_as. @throws std::exception if spec is invalid.
 std::vector<SweepPoint> ExpandSweep(const SweepSpec& spec);
 
 /// The argument list of `PROGRAM run SCENARIO -c PIPELINE -o OUTPUT_DIR [--realtime]
-/// [--set k=v]... [--pipeline-set k=v]...` for one point; argv[0] is `program`.
+/// [--set k=v]... [--pipeline-set k=v]... [--reuse-dataset DATASET]` for one point; argv[0] is
+/// `program`, and --reuse-dataset comes when `reuse_dataset` is not empty.
 std::vector<std::string> RunCommandLine(const SweepPoint& point,
                                         const std::string& program,
-                                        const std::string& output_dir);
+                                        const std::string& output_dir,
+                                        const std::string& reuse_dataset = "");
 
 }  // namespace rgbdlab::eval

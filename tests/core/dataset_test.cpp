@@ -1,6 +1,8 @@
 #include "core/io/dataset.hpp"
 
+#include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -80,6 +82,63 @@ TEST(Dataset, WriteThenReadGivesTheSameSensorFrames) {
   EXPECT_FALSE(reader.Next().has_value());
   const LabelImage labels = ReadLabelPng((dir / "truth/labels/1.033333333.png").string());
   EXPECT_EQ(labels.ids[0], 4);
+}
+
+// a frame whose every number falls between the files' grids: odd depths (and some that a PNG
+// cannot hold), rotations, a camera pose with digits beyond calibration.yaml's
+Frame OffGridFrame(int i) {
+  Frame f = MakeFrame(i);
+  for (int k = 0; k < 12; ++k) f.sensors.depth.depth_m[k] = 0.4f + 0.000137f * (k + 3 * i);
+  f.sensors.depth.depth_m[2] = -1.0f;
+  f.sensors.depth.depth_m[3] = std::nanf("");
+  f.sensors.depth.depth_m[4] = 14.0f;  // beyond 65535 / 5000 m
+  f.sensors.T_odom_body =
+      Pose(Eigen::AngleAxisd(0.3 + 0.1 * i, Eigen::Vector3d(0.2, 0.3, 1.0).normalized())) *
+      Eigen::Translation3d(0.1234567891234 * i, -0.98765432123, 0.1);
+  f.sensors.T_map_body_localizer = Pose(Eigen::AngleAxisd(-1.1 * i, Eigen::Vector3d::UnitZ())) *
+                                   Eigen::Translation3d(1.0 / 3.0, 2.0 / 7.0, 0.0);
+  return f;
+}
+
+TEST(Dataset, RecordedIsExactlyWhatTheReaderReadsBack) {
+  const fs::path dir = TempDir("recorded");
+  DatasetCalibration calibration = SmallCalibration();
+  calibration.rgb_intrinsics.fx = 2.0 / 3.0;
+  calibration.T_base_camera =
+      Pose(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY())) * Eigen::Translation3d(0.1, 0.2, 0.3);
+  std::vector<SensorFrame> recorded;
+  {
+    DatasetWriter writer(dir.string(), calibration);
+    for (int i = 0; i < 3; ++i) {
+      const Frame frame = OffGridFrame(i);
+      writer.Write(frame);
+      recorded.push_back(writer.Recorded(frame.sensors));
+    }
+    writer.Finish();
+  }
+  DatasetReader reader(dir.string());
+  for (int i = 0; i < 3; ++i) {
+    const auto frame = reader.Next();
+    ASSERT_TRUE(frame.has_value());
+    const SensorFrame& r = recorded[static_cast<size_t>(i)];
+    EXPECT_EQ(frame->index, r.index);
+    EXPECT_EQ(frame->stamp_ns, r.stamp_ns);
+    EXPECT_EQ(frame->intrinsics.fx, r.intrinsics.fx);
+    EXPECT_EQ(frame->T_body_camera.matrix(), r.T_body_camera.matrix());
+    EXPECT_EQ(frame->depth.depth_m, r.depth.depth_m);
+    EXPECT_EQ(frame->rgb.rgb, r.rgb.rgb);
+    ASSERT_TRUE(frame->T_odom_body && r.T_odom_body);
+    EXPECT_EQ(frame->T_odom_body->matrix(), r.T_odom_body->matrix());
+    ASSERT_TRUE(frame->T_map_body_localizer && r.T_map_body_localizer);
+    EXPECT_EQ(frame->T_map_body_localizer->matrix(), r.T_map_body_localizer->matrix());
+    // and the frame as simulated is not already on those grids: the test can tell
+    const Frame simulated = OffGridFrame(i);
+    EXPECT_NE(simulated.sensors.depth.depth_m, r.depth.depth_m);
+    EXPECT_NE(simulated.sensors.T_odom_body->matrix(), r.T_odom_body->matrix());
+  }
+  EXPECT_EQ(recorded[0].depth.depth_m[2], 0.0f);
+  EXPECT_EQ(recorded[0].depth.depth_m[3], 0.0f);
+  EXPECT_EQ(recorded[0].depth.depth_m[4], 0.0f);
 }
 
 TEST(Dataset, AFailedRunLeavesTheOldDatasetUntouched) {

@@ -1,5 +1,6 @@
 #include "core/io/image_io.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -42,6 +43,24 @@ TEST(ImagePng, RgbDepthAndLabelsRoundTripExactlyThroughOpenCv) {
   EXPECT_EQ(ReadLabelPng(Write("labels.png", EncodeLabelPng(labels)).string()).ids, labels.ids);
   // the same pixels give the same bytes
   EXPECT_EQ(EncodeRgbPng(rgb), EncodeRgbPng(rgb));
+}
+
+TEST(ImagePng, QuantizeDepthIsExactlyWhatADepthPngGivesBack) {
+  const int w = 29, h = 7;
+  DepthImage depth{w, h, std::vector<float>(w * h)};
+  for (int i = 0; i < w * h; ++i) depth.depth_m[i] = 0.3f + 0.000611f * static_cast<float>(i * 17);
+  depth.depth_m[1] = -0.5f;  // none of these fits a PNG: 0
+  depth.depth_m[2] = std::nanf("");
+  depth.depth_m[3] = 13.2f;                 // beyond 65535 / 5000 m
+  depth.depth_m[4] = 0.5f * 0.5f / 5000.f;  // rounds to the 0 of no measurement
+  const DepthImage quantized = QuantizeDepth(depth);
+  const DepthImage back = ReadDepthPng(Write("quantized.png", EncodeDepthPng(depth)).string());
+  EXPECT_EQ(quantized.depth_m, back.depth_m);
+  EXPECT_NE(quantized.depth_m, depth.depth_m);
+  EXPECT_EQ(quantized.depth_m[2], 0.0f);
+  EXPECT_EQ(quantized.depth_m[3], 0.0f);
+  // a depth already on the grid stays
+  EXPECT_EQ(QuantizeDepth(quantized).depth_m, quantized.depth_m);
 }
 
 TEST(ImagePng, AnImageWhosePixelsDoNotMatchItsSizeIsAnError) {

@@ -47,6 +47,21 @@ TEST(TumTrajectory, RoundTripKeepsStampsAndPoses) {
   }
 }
 
+TEST(TumTrajectory, RecordedTumPoseIsExactlyWhatTheFileGivesBack) {
+  Trajectory t;
+  for (int i = 0; i < 20; ++i) {
+    const Pose pose =
+        Eigen::Translation3d(0.123456789123 * i, -2.0 / 3.0, 1e-10 * i) *
+        Eigen::AngleAxisd(0.37 * i - 3.0, Eigen::Vector3d(1.0, -0.5, 2.0 + i).normalized());
+    t.Append(1'000'000'000LL * i, pose);
+  }
+  const Trajectory read = ReadTumTrajectory(TempFile("recorded.txt", FormatTumTrajectory(t)));
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(RecordedTumPose(t.T_parent_body[i]).matrix(), read.T_parent_body[i].matrix()) << i;
+    EXPECT_NE(t.T_parent_body[i].matrix(), read.T_parent_body[i].matrix()) << i;
+  }
+}
+
 TEST(TumTrajectory, MalformedLinesNameFileAndLine) {
   const std::string seven = TempFile("seven.txt", "# header\n1.0 0 0 0 0 0 1\n");
   EXPECT_THAT([&] { ReadTumTrajectory(seven); },

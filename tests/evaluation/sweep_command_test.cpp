@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -79,6 +80,18 @@ TEST_F(SweepCommandTest, SweepRunsEveryPointAndReportWritesTheReport) {
     EXPECT_TRUE(fs::exists(out + "/runs/" + id + "/result/metrics.json"));
     EXPECT_TRUE(fs::exists(out + "/runs/" + id + "/dataset/groundtruth.txt"));
   }
+
+  // the two points differ only in the pipeline: the second reuses the first's dataset
+  const auto ids = [&] {
+    std::vector<std::string> v;
+    for (const auto& [id, status] : runs) v.push_back(id);
+    std::sort(v.begin(), v.end());
+    return v;
+  }();
+  EXPECT_TRUE(fs::equivalent(out + "/runs/" + ids[0] + "/dataset/depth.txt",
+                             out + "/runs/" + ids[1] + "/dataset/depth.txt"));
+  EXPECT_THAT(io::ReadTextFile(out + "/runs/" + ids[1] + "/log.txt"),
+              HasSubstr("--reuse-dataset " + out + "/runs/" + ids[0] + "/dataset"));
 
   // resuming a finished sweep runs nothing
   EXPECT_EQ(Shell(std::string(kBinary) + " sweep " + sweep + " -o " + out + " --resume > " +

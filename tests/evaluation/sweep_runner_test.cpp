@@ -3,6 +3,7 @@
 
 #include "evaluation/sweep/sweep_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -157,6 +158,41 @@ TEST_F(SweepRunnerTest, CrashAndTimeoutBecomeFailedRowsWhileOthersComplete) {
   int lines = 0;
   for (std::string line; std::getline(csv, line);) ++lines;
   EXPECT_EQ(lines, 10);
+}
+
+TEST_F(SweepRunnerTest, ARunStartsOnlyOnceTheRunThatMakesItsDatasetHasEnded) {
+  // two pipelines x two seeds: points 2 and 3 (p2) need the datasets of points 0 and 1 (p1).
+  // Point 0 is slow, so with 3 slots point 2 waits for it while point 3 starts once point 1 ends
+  const SweepSpec spec = ParseSweepSpec(
+      "{scenarios: [s.yaml], pipelines: [p1.yaml, p2.yaml], matrix: {mode: [x]}, seeds: [1, 2]}",
+      "test.yaml",
+      "");
+  SweepOptions options = Options(3);
+  const std::string log = (dir_ / "order.txt").string();
+  options.command = [log](const SweepPoint& p, const std::string& out) {
+    const std::string id = std::to_string(p.index);
+    const std::string pause = p.index == 0 ? "0.5" : "0";
+    return std::vector<std::string>{"/bin/sh",
+                                    "-c",
+                                    "echo start " + id + " >> " + log + "; sleep " + pause +
+                                        "; mkdir -p " + out + "/result; echo '{}' > " + out +
+                                        "/result/metrics.json; echo end " + id + " >> " + log};
+  };
+  const auto points = ExpandSweep(spec);
+  ASSERT_EQ(points.size(), 4u);
+  ASSERT_EQ(points[2].same_dataset_as, 0);
+  ASSERT_EQ(points[3].same_dataset_as, 1);
+  const SweepSummary summary = RunSweep(spec, options);
+  EXPECT_EQ(summary.ok, 4);
+  std::vector<std::string> order;
+  std::ifstream in(log);
+  for (std::string line; std::getline(in, line);) order.push_back(line);
+  const auto at = [&](const std::string& event) {
+    return std::find(order.begin(), order.end(), event) - order.begin();
+  };
+  ASSERT_EQ(order.size(), 8u);
+  EXPECT_LT(at("end 0"), at("start 2")) << ::testing::PrintToString(order);
+  EXPECT_LT(at("start 3"), at("end 0")) << ::testing::PrintToString(order);
 }
 
 TEST_F(SweepRunnerTest, SqliteRowsEqualTheMetricsJsonFiles) {

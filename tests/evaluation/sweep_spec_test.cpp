@@ -72,6 +72,30 @@ TEST(SweepSpec, ExpansionIsTheOrderedProductOfPipelinesMatrixAndSeeds) {
   EXPECT_EQ(ids.size(), points.size());
 }
 
+TEST(SweepSpec, PointsThatNeedTheSameDatasetNameTheFirstThatMakesIt) {
+  const auto points = ExpandSweep(ParseSweepSpec(kSweep, "study.yaml", "/base"));
+  int firsts = 0;
+  for (const SweepPoint& p : points) {
+    // the scenario side is speed x seed: the 6 points of p1 at 50 iterations make the datasets
+    const bool makes_it = p.pipeline == "/base/p1.yaml" && p.params[1].second == "50";
+    EXPECT_EQ(!p.same_dataset_as.has_value(), makes_it) << p.run_id;
+    if (!p.same_dataset_as) {
+      ++firsts;
+      continue;
+    }
+    const SweepPoint& first = points.at(static_cast<size_t>(*p.same_dataset_as));
+    EXPECT_LT(first.index, p.index);
+    EXPECT_FALSE(first.same_dataset_as.has_value());
+    EXPECT_EQ(first.scenario_overrides, p.scenario_overrides) << p.run_id;
+  }
+  EXPECT_EQ(firsts, 6);
+  const auto argv = RunCommandLine(points[1], "/bin/rgbdlab", "/out/b", "/out/a/dataset");
+  ASSERT_GE(argv.size(), 2u);
+  EXPECT_EQ(argv[argv.size() - 2], "--reuse-dataset");
+  EXPECT_EQ(argv.back(), "/out/a/dataset");
+  EXPECT_EQ(RunCommandLine(points[1], "/bin/rgbdlab", "/out/b").size(), argv.size() - 2);
+}
+
 TEST(SweepSpec, RunIdsAreStableAndReadable) {
   const auto a = ExpandSweep(ParseSweepSpec(kSweep, "study.yaml", "/base"));
   const auto b = ExpandSweep(ParseSweepSpec(kSweep, "study.yaml", "/base"));

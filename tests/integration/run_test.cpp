@@ -132,6 +132,53 @@ TEST_F(Run, WritesDatasetAndResultWithMetricsDeterministically) {
             WithoutTimes(io::ReadTextFile((root / "b" / "result" / "frames.csv").string())));
 }
 
+// the corridor robot: odometry and localizer poses, and the 3DLM mapper that uses them
+std::string CorridorRun(const fs::path& out, const std::string& extra = "") {
+  return "run scenes/scenarios/corridor_3dlm.yaml -c slam/configs/3dlm_icp.yaml -o " +
+         out.string() + " --frames 6 --set robot.max_linear_mps=0.2 " + extra;
+}
+
+TEST_F(Run, GivesWhatSlamGivesOnItsDatasetAndReusingTheDatasetChangesNothing) {
+  const fs::path root = TempDir("reuse");
+  const CommandResult a = RunRgbdlab(CorridorRun(root / "a"));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const fs::path dataset = root / "a" / "dataset";
+
+  // `rgbdlab slam` on the run's dataset: the pipeline saw each frame as the dataset holds it
+  const CommandResult s = RunRgbdlab("slam " + dataset.string() +
+                                     " -c slam/configs/3dlm_icp.yaml -o " + (root / "s").string());
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  // the same run on the same dataset, hard-linked instead of simulated again
+  const CommandResult r =
+      RunRgbdlab(CorridorRun(root / "r", "--reuse-dataset " + dataset.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("simulating")));
+  for (const char* f : {"trajectory.txt", "map.ply"}) {
+    const std::string expected = io::ReadTextFile((root / "a" / "result" / f).string());
+    EXPECT_EQ(io::ReadTextFile((root / "s" / f).string()), expected) << f;
+    EXPECT_EQ(io::ReadTextFile((root / "r" / "result" / f).string()), expected) << f;
+  }
+  const std::string frames = io::ReadTextFile((root / "a" / "result" / "frames.csv").string());
+  EXPECT_EQ(WithoutTimes(io::ReadTextFile((root / "s" / "frames.csv").string())),
+            WithoutTimes(frames));
+  EXPECT_EQ(WithoutTimes(io::ReadTextFile((root / "r" / "result" / "frames.csv").string())),
+            WithoutTimes(frames));
+  for (const char* f : {"depth.txt", "odometry.txt", "localizer.txt", "scene.ply"}) {
+    EXPECT_TRUE(fs::equivalent(dataset / f, root / "r" / "dataset" / f)) << f;  // linked
+  }
+
+  // a dataset of other overrides is no stand-in: the run says so and simulates its own
+  const CommandResult other = RunRgbdlab(CorridorRun(
+      root / "o", "--set robot.max_angular_dps=40 --reuse-dataset " + dataset.string()));
+  ASSERT_EQ(other.exit_code, 0) << other.output;
+  EXPECT_THAT(other.output,
+              HasSubstr("simulating, as " + dataset.string() +
+                        " was made by another scenario or other overrides"));
+  EXPECT_FALSE(fs::equivalent(dataset / "depth.txt", root / "o" / "dataset" / "depth.txt"));
+  EXPECT_NE(io::ReadTextFile((root / "o" / "dataset" / "scenario.yaml").string()),
+            io::ReadTextFile((dataset / "scenario.yaml").string()));
+}
+
 TEST_F(Run, RealtimeWithALargeSlowdownDropsFrames) {
   const fs::path out = TempDir("realtime") / "run";
   const CommandResult r = RunRgbdlab(RunCommand(out, "--realtime --slowdown 1000"));
