@@ -53,9 +53,8 @@ const std::vector<OptionSpec> kOptions = {
      "",
      true,
      false,
-     "DATASET that this scenario made before (e.g. another run's RUN/dataset): hard-linked as\n"
-     "RUN/dataset instead of simulating again when its scenario.yaml and rgbdlab version\n"
-     "match; otherwise the run simulates, as without the option"},
+     "a dataset this scenario made before (another run's RUN/dataset): hard-linked, not simulated "
+     "again"},
     {"--threads", "", true, false, "ray-casting threads (default: all cores; output is identical)"},
     {"--tau", "", true, false, "map score threshold tau [m] (default 0.05)"},
 };
@@ -71,7 +70,9 @@ constexpr const char* kDescription =
     "  run.json   how the run was made: scenario, pipeline, overrides, realtime, slowdown\n"
     "The pipeline sees each frame as the dataset holds it (depth on the PNG's 1/5000 m grid,\n"
     "poses as the TUM files print them), so its result is byte for byte what `rgbdlab slam`\n"
-    "gives on RUN/dataset, and --reuse-dataset changes nothing but the time taken.\n"
+    "gives on RUN/dataset. --reuse-dataset DATASET takes DATASET (its files hard-linked)\n"
+    "when its scenario.yaml and rgbdlab version are this run's, and says why and simulates\n"
+    "otherwise; either way the bytes are the same, only the time differs.\n"
     "Without --realtime every frame is processed and the run is deterministic: the same\n"
     "trajectory.txt, map.ply and frames.csv bytes, except the time_ms column. With --realtime\n"
     "the sensor clock is replayed in virtual time (nothing sleeps): frame i arrives at its\n"
@@ -156,7 +157,7 @@ void LinkDataset(const std::string& from, const std::string& to) {
 int RunMain(const CommandArgs& argv) {
   const std::string synopsis =
       "rgbdlab run SCENARIO.yaml -c PIPELINE.yaml -o RUN [--realtime] [--slowdown K] "
-      "[--set k=v]... [--pipeline-set k=v]...";
+      "[--set k=v]... [--pipeline-set k=v]... [--reuse-dataset DATASET]";
   const auto args = ParseArgs(argv, kOptions, 1, 1);
   if (!args) {
     std::printf("%s", FormatHelp(synopsis, kDescription, kOptions).c_str());
