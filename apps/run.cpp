@@ -72,7 +72,8 @@ constexpr const char* kDescription =
     "poses as the TUM files print them), so its result is byte for byte what `rgbdlab slam`\n"
     "gives on RUN/dataset. --reuse-dataset DATASET takes DATASET (its files hard-linked)\n"
     "when its scenario.yaml and rgbdlab version are this run's, and says why and simulates\n"
-    "otherwise; either way the bytes are the same, only the time differs.\n"
+    "otherwise; either way result/ holds the same bytes, only the time differs (the version\n"
+    "is the release number: a dataset of another build of it is taken too).\n"
     "Without --realtime every frame is processed and the run is deterministic: the same\n"
     "trajectory.txt, map.ply and frames.csv bytes, except the time_ms column. With --realtime\n"
     "the sensor clock is replayed in virtual time (nothing sleeps): frame i arrives at its\n"
@@ -121,7 +122,8 @@ std::optional<std::string> WhyNotSameDataset(const std::string& dataset,
   }
   const std::string text = io::ReadTextFile((root / "scenario.yaml").string());
   const size_t body = text.find('\n');  // after the comment line, which names the scenario file
-  if (body == std::string::npos || text.compare(body + 1, std::string::npos, SaveYaml(scenario))) {
+  if (body == std::string::npos ||
+      text.compare(body + 1, std::string::npos, SaveYaml(scenario)) != 0) {
     return dataset + " was made by another scenario or other overrides";
   }
   try {

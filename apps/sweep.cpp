@@ -97,11 +97,9 @@ int SweepMain(const CommandArgs& argv) {
   const std::vector<eval::SweepPoint> points = eval::ExpandSweep(spec);
   CheckConfigs(points);
   if (args->Has("--dry-run")) {
-    for (const auto& p : points) {
-      std::string line = p.run_id + ":";
-      for (const auto& a : eval::RunCommandLine(p, "rgbdlab", eval::RunDir(*output, p.run_id))) {
-        line += " " + a;
-      }
+    for (size_t i = 0; i < points.size(); ++i) {
+      std::string line = points[i].run_id + ":";
+      for (const auto& a : eval::PointCommandLine(points, i, "rgbdlab", *output)) line += " " + a;
       std::printf("%s\n", line.c_str());
     }
     std::printf("sweep: %zu runs (dry run, nothing written)\n", points.size());

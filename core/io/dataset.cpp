@@ -53,8 +53,8 @@ DatasetCalibration ReadCalibration(const YAML::Node& yaml, const std::string& wh
 DatasetWriter::DatasetWriter(std::string path, DatasetCalibration calibration)
     : path_(std::move(path)),
       calibration_(std::move(calibration)),
-      recorded_calibration_(
-          ReadCalibration(ParseYaml(CalibrationYaml(calibration_), path_), "calibration.yaml")) {
+      recorded_calibration_(ReadCalibration(
+          ParseYaml(CalibrationYaml(calibration_), "calibration.yaml"), "calibration.yaml")) {
   if (path_.empty()) throw std::invalid_argument("dataset path is empty");
   while (path_.size() > 1 && path_.back() == '/') path_.pop_back();
   staging_ = path_ + ".partial" + std::to_string(::getpid());

@@ -60,7 +60,9 @@ class DatasetWriter {
   /// The frame as DatasetReader reads it back from this folder once written: depth on the PNG's
   /// grid, odometry and localizer poses as the TUM files hold them, intrinsics and T_body_camera
   /// as calibration.yaml holds them. `rgbdlab run` gives its pipeline these, so that it sees
-  /// exactly what `rgbdlab slam` on the dataset sees.
+  /// exactly what `rgbdlab slam` on the dataset sees. (The reader pairs each depth image with
+  /// the poses nearest in time: a frame's own, as long as a frame without a pose has no
+  /// neighbour with one within 20 ms, which the simulator's frames never have.)
   SensorFrame Recorded(SensorFrame frame) const;
   /// Writes the text files (rgb.txt, depth.txt, trajectories, calibration.yaml) and moves the
   /// folder into place.

@@ -15,6 +15,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "core/check.hpp"
+
 namespace rgbdlab::eval {
 namespace {
 
@@ -100,10 +102,8 @@ bool RunLocal(const std::vector<ProcessJob>& jobs,
   const auto poll = std::chrono::duration<double>(config.poll_interval_s);
 
   for (size_t j = 0; j < jobs.size(); ++j) {
-    if (jobs[j].after && *jobs[j].after >= j) {
-      throw std::invalid_argument("job " + std::to_string(j) + " waits for job " +
-                                  std::to_string(*jobs[j].after) + ", which is not before it");
-    }
+    RGBDLAB_CHECK(!jobs[j].after || *jobs[j].after < j,
+                  "RunLocal: a job waits for a job that is not before it");
   }
 
   std::vector<Running> running;

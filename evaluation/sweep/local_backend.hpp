@@ -52,11 +52,11 @@ struct LocalBackendConfig {
 };
 
 /// Runs `jobs` in order (a job with `after` once that job has ended), at most config.jobs at a
-/// time, and calls `on_done(index, outcome)` in the
-/// calling thread as each one ends (in completion order). Children get SIGKILL if this process
-/// dies (PR_SET_PDEATHSIG), so a killed sweep leaves no orphans behind. Call from the main thread.
+/// time, and calls `on_done(index, outcome)` in the calling thread as each one ends (in
+/// completion order). Children get SIGKILL if this process dies (PR_SET_PDEATHSIG), so a killed
+/// sweep leaves no orphans behind. Call from the main thread.
 /// @returns false if stopped through config.stop_requested before every job ended.
-/// @throws std::exception if the config or a job's `after` is invalid, or fork() fails.
+/// @throws std::exception if the config is invalid or fork() fails.
 bool RunLocal(const std::vector<ProcessJob>& jobs,
               const LocalBackendConfig& config,
               const std::function<void(size_t index, const ProcessOutcome& outcome)>& on_done);

@@ -69,8 +69,17 @@ nlohmann::json CommandsJson(const std::vector<SweepPoint>& points,
                             const std::vector<std::vector<std::string>>& argvs) {
   nlohmann::json j = nlohmann::json::object();
   for (size_t i = 0; i < points.size(); ++i) {
-    // argv[0] (the binary's path) may differ between invocations without changing the run
-    j[points[i].run_id] = std::vector<std::string>(argvs[i].begin() + 1, argvs[i].end());
+    // argv[0] (the binary's path) may differ between invocations without changing the run, and
+    // so may --reuse-dataset, which changes only how long it takes
+    std::vector<std::string> args;
+    for (size_t a = 1; a < argvs[i].size(); ++a) {
+      if (argvs[i][a] == "--reuse-dataset" && a + 1 < argvs[i].size()) {
+        ++a;
+        continue;
+      }
+      args.push_back(argvs[i][a]);
+    }
+    j[points[i].run_id] = args;
   }
   return j;
 }
@@ -85,6 +94,21 @@ std::string RunDir(const std::string& sweep_dir, const std::string& run_id) {
   return (fs::path(sweep_dir) / "runs" / run_id).string();
 }
 
+std::vector<std::string> PointCommandLine(const std::vector<SweepPoint>& points,
+                                          size_t i,
+                                          const std::string& program,
+                                          const std::string& sweep_dir) {
+  const SweepPoint& p = points.at(i);
+  const std::string reuse =
+      p.same_dataset_as
+          ? (fs::path(
+                 RunDir(sweep_dir, points.at(static_cast<size_t>(*p.same_dataset_as)).run_id)) /
+             "dataset")
+                .string()
+          : "";
+  return RunCommandLine(p, program, RunDir(sweep_dir, p.run_id), reuse);
+}
+
 SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (options.sweep_dir.empty()) throw std::invalid_argument("SweepOptions::sweep_dir is empty");
@@ -93,14 +117,8 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   const std::string program = options.program.empty() ? DefaultProgram() : options.program;
   auto command = options.command;
   if (!command) {
-    // a point whose dataset an earlier point simulates reuses that one
-    command = [&](const SweepPoint& p, const std::string& out) {
-      const std::string reuse =
-          p.same_dataset_as
-              ? (fs::path(RunDir(options.sweep_dir, points[*p.same_dataset_as].run_id)) / "dataset")
-                    .string()
-              : "";
-      return RunCommandLine(p, program, out, reuse);
+    command = [&](const SweepPoint& p, const std::string&) {
+      return PointCommandLine(points, static_cast<size_t>(p.index), program, options.sweep_dir);
     };
   }
   std::vector<std::vector<std::string>> argvs;

@@ -29,6 +29,14 @@ std::string RunMetricsPath(const std::string& run_dir);
 /// SWEEP_DIR/runs/<run_id>: the folder passed to `rgbdlab run -o`.
 std::string RunDir(const std::string& sweep_dir, const std::string& run_id);
 
+/// The `rgbdlab run` argument list of points[i] with its output in SWEEP_DIR/runs/<run_id>:
+/// RunCommandLine(), plus --reuse-dataset SWEEP_DIR/runs/<first>/dataset when an earlier point
+/// makes its dataset (SweepPoint::same_dataset_as). @pre points is ExpandSweep()'s, i < size.
+std::vector<std::string> PointCommandLine(const std::vector<SweepPoint>& points,
+                                          size_t i,
+                                          const std::string& program,
+                                          const std::string& sweep_dir);
+
 /// Progress of a sweep, reported after each finished run.
 struct SweepProgress {
   int done = 0;    ///< Runs finished in this invocation.

@@ -133,7 +133,7 @@ TEST(Dataset, RecordedIsExactlyWhatTheReaderReadsBack) {
     EXPECT_EQ(frame->T_map_body_localizer->matrix(), r.T_map_body_localizer->matrix());
     // and the frame as simulated is not already on those grids: the test can tell
     const Frame simulated = OffGridFrame(i);
-    EXPECT_NE(simulated.sensors.depth.depth_m, r.depth.depth_m);
+    EXPECT_NE(simulated.sensors.depth.depth_m[1], r.depth.depth_m[1]);
     EXPECT_NE(simulated.sensors.T_odom_body->matrix(), r.T_odom_body->matrix());
   }
   EXPECT_EQ(recorded[0].depth.depth_m[2], 0.0f);

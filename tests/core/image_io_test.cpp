@@ -56,7 +56,7 @@ TEST(ImagePng, QuantizeDepthIsExactlyWhatADepthPngGivesBack) {
   const DepthImage quantized = QuantizeDepth(depth);
   const DepthImage back = ReadDepthPng(Write("quantized.png", EncodeDepthPng(depth)).string());
   EXPECT_EQ(quantized.depth_m, back.depth_m);
-  EXPECT_NE(quantized.depth_m, depth.depth_m);
+  EXPECT_NE(quantized.depth_m[5], depth.depth_m[5]);
   EXPECT_EQ(quantized.depth_m[2], 0.0f);
   EXPECT_EQ(quantized.depth_m[3], 0.0f);
   // a depth already on the grid stays

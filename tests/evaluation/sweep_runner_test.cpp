@@ -160,9 +160,22 @@ TEST_F(SweepRunnerTest, CrashAndTimeoutBecomeFailedRowsWhileOthersComplete) {
   EXPECT_EQ(lines, 10);
 }
 
+TEST(PointCommandLine, ReusesTheDatasetOfTheFirstPointThatMakesIt) {
+  const auto points = ExpandSweep(ParseSweepSpec(
+      "{scenarios: [s.yaml], pipelines: [p1.yaml, p2.yaml], seeds: [1]}", "test.yaml", "/base"));
+  ASSERT_EQ(points.size(), 2u);
+  const auto first = PointCommandLine(points, 0, "rgbdlab", "/out");
+  const auto second = PointCommandLine(points, 1, "rgbdlab", "/out");
+  EXPECT_EQ(first, RunCommandLine(points[0], "rgbdlab", RunDir("/out", points[0].run_id)));
+  ASSERT_EQ(second.size(), first.size() + 2);
+  EXPECT_EQ(second[second.size() - 2], "--reuse-dataset");
+  EXPECT_EQ(second.back(), RunDir("/out", points[0].run_id) + "/dataset");
+}
+
 TEST_F(SweepRunnerTest, ARunStartsOnlyOnceTheRunThatMakesItsDatasetHasEnded) {
   // two pipelines x two seeds: points 2 and 3 (p2) need the datasets of points 0 and 1 (p1).
-  // Point 0 is slow, so with 3 slots point 2 waits for it while point 3 starts once point 1 ends
+  // With 3 slots, point 2 waits for point 0, which ends only once point 3 (after point 1) has
+  // started (or after 10 s, and then the test fails)
   const SweepSpec spec = ParseSweepSpec(
       "{scenarios: [s.yaml], pipelines: [p1.yaml, p2.yaml], matrix: {mode: [x]}, seeds: [1, 2]}",
       "test.yaml",
@@ -171,11 +184,13 @@ TEST_F(SweepRunnerTest, ARunStartsOnlyOnceTheRunThatMakesItsDatasetHasEnded) {
   const std::string log = (dir_ / "order.txt").string();
   options.command = [log](const SweepPoint& p, const std::string& out) {
     const std::string id = std::to_string(p.index);
-    const std::string pause = p.index == 0 ? "0.5" : "0";
+    const std::string wait = p.index == 0 ? "for i in $(seq 200); do grep -q 'start 3' " + log +
+                                                " && break; sleep 0.05; done; "
+                                          : "";
     return std::vector<std::string>{"/bin/sh",
                                     "-c",
-                                    "echo start " + id + " >> " + log + "; sleep " + pause +
-                                        "; mkdir -p " + out + "/result; echo '{}' > " + out +
+                                    "echo start " + id + " >> " + log + "; " + wait + "mkdir -p " +
+                                        out + "/result; echo '{}' > " + out +
                                         "/result/metrics.json; echo end " + id + " >> " + log};
   };
   const auto points = ExpandSweep(spec);
