@@ -5,7 +5,7 @@ rgbdlab_add_library(slam_preprocess
   PRIVATE_DEPS TBB::tbb)
 
 rgbdlab_add_library(slam_search
-  SOURCES search/kd_tree.cpp search/cell_hash.cpp search/gate_distance.cpp
+  SOURCES search/kd_tree.cpp search/cell_table.cpp search/gate_distance.cpp
   DEPS rgbdlab::core)
 
 rgbdlab_add_library(slam_filters

@@ -137,13 +137,13 @@ IcpTarget::IcpTarget(const PointCloud& points, const FastIcpConfig& config) {
   for (const Eigen::Vector3d& p : points) {
     if (p.allFinite()) points_.push_back(p);
   }
-  // the tree answers the searches of 4-15 cm (and the fitness's longer ones): leaves of 16 points
+  // the tree answers the searches beyond 16 cm (of unmatched points): leaves of 16 points
   // took about 5 % less time there than 10 (6 was slower, 24 no faster). The same distances, but
   // of two points at exactly the same distance (the depth's grid makes such ties) another may win:
   // 8 of the 16 runs of the 3DLM study changed, 7 in their last digits and one SAC-IA run by more
   constexpr int kLeafSize = 16;
   tree_ = std::make_shared<const KdTree>(points_, kLeafSize);
-  near_ = std::make_shared<const CellHash>(points_, kShortSearchM);
+  near_ = std::make_shared<const CellTable>(points_, kTableCellM);
   if (config.metric == "point_to_plane") {
     normals_ = EstimateNormals(points_, *tree_, config.normal_neighbors);
   }
@@ -211,7 +211,7 @@ IcpTarget::IcpTarget(const OrganizedCloud& cloud,
 }
 
 int IcpTarget::Nearest(const Eigen::Vector3d& p, double max_dist_sq, double* dist_sq) const {
-  return max_dist_sq <= kShortSearchM * kShortSearchM ? near_->Nearest(p, max_dist_sq, dist_sq)
+  return max_dist_sq <= kTableSearchM * kTableSearchM ? near_->Nearest(p, max_dist_sq, dist_sq)
                                                       : tree_->Nearest(p, max_dist_sq, dist_sq);
 }
 

@@ -11,7 +11,7 @@
 #include "core/types.hpp"
 #include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/icp.hpp"
-#include "slam/search/cell_hash.hpp"
+#include "slam/search/cell_table.hpp"
 #include "slam/search/kd_tree.hpp"
 
 namespace rgbdlab::slam {
@@ -76,19 +76,22 @@ class IcpTarget {
   /// @pre has_tree().
   const KdTree& tree() const { return *tree_; }
   /// Index of the nearest target point to p with squared distance <= max_dist_sq [m^2], or -1;
-  /// writes the squared distance to *dist_sq. Exact: the cell hash answers short searches (a
-  /// bound within kShortSearchM, as ICP's matches of the last iteration give), the k-d tree
-  /// the rest. @pre has_tree().
+  /// writes the squared distance to *dist_sq. Exact: the cell table answers searches within
+  /// kTableSearchM (those of points that ICP's last iteration matched, bounded by that match,
+  /// and the fitness's), the k-d tree the longer ones. @pre has_tree().
   int Nearest(const Eigen::Vector3d& p, double max_dist_sq, double* dist_sq) const;
-  /// The cell of the hash [m], and so the longest search it answers: about twice the 2 cm
-  /// voxel spacing of the papers' clouds. Any size gives the same answers, only at other speeds.
-  static constexpr double kShortSearchM = 0.04;
+  /// The cells of the table [m]: about twice the 2 cm voxel spacing of the papers' clouds.
+  static constexpr double kTableCellM = 0.04;
+  /// The longest search the table answers [m], four of its cells: on the 3DLM corridor's turn it
+  /// was faster than the tree up to about 20 cm (ICP's gate there is 15 cm), and 3 or 5 cm cells
+  /// no faster. Any sizes give the same nearest distances, only at other speeds.
+  static constexpr double kTableSearchM = 0.16;
 
  private:
   PointCloud points_;
   std::vector<Eigen::Vector3d> normals_;
   std::shared_ptr<const KdTree> tree_;
-  std::shared_ptr<const CellHash> near_;
+  std::shared_ptr<const CellTable> near_;
   // pixel lookup of a projective target; @pre the points are set
   void IndexPixels(const std::vector<Eigen::Vector2i>& pixels, const CameraIntrinsics& K);
 

@@ -1,6 +1,6 @@
 rgbdlab_add_test(depth_to_cloud_test DEPS rgbdlab::slam_preprocess rgbdlab::slam_filters)
 rgbdlab_add_test(kd_tree_test DEPS rgbdlab::slam_search)
-rgbdlab_add_test(cell_hash_test DEPS rgbdlab::slam_search)
+rgbdlab_add_test(cell_table_test DEPS rgbdlab::slam_search)
 rgbdlab_add_test(gate_distance_test DEPS rgbdlab::slam_search)
 rgbdlab_add_test(filters_test DEPS rgbdlab::slam_filters rgbdlab::slam_search rgbdlab::pcl TBB::tbb)
 rgbdlab_add_test(icp_test DEPS rgbdlab::slam_registration rgbdlab::sim_sensors rgbdlab::scenes TBB::tbb)
