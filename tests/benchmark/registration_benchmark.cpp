@@ -12,6 +12,12 @@
 // errors there measure the sensor; truth_depth:1, the same cameras' noise-free depth, measures
 // the ICPs.
 //
+// BM_IcpNearest/kdtree|table: the searches of ICP's later iterations on that pair: each source
+// point, at the true relative pose, looks for its nearest target point within its distance to
+// that point plus 3 mm (the last iteration's match bounds it so), within ICP's 15 cm gate.
+// kdtree (KdTree, the baseline) against table (CellTable, which AlignIcpFast uses for them);
+// the same answers. items/s = searches/s.
+//
 // BM_FrameToFrame/raw|random|bionic: one whole frame of the RGB-D ICP pipeline
 // (slam/configs/rgbd_icp_*.yaml: features, clouds, ICP, keyframes into the map) over the walk's
 // consecutive frames. items/s = frames/s. Goal: bionic under 33 ms per frame on 2 cores.
@@ -31,6 +37,8 @@
 #include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/fast_icp.hpp"
 #include "slam/registration/icp.hpp"
+#include "slam/search/cell_table.hpp"
+#include "slam/search/kd_tree.hpp"
 #include "tests/slam/synthetic_clouds.hpp"
 
 namespace rgbdlab::slam {
@@ -140,6 +148,40 @@ BENCHMARK_CAPTURE(BM_IcpFast, point_to_point, std::string("point_to_point"))
     ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+template <typename Search>
+void BM_IcpNearest(benchmark::State& state) {
+  if (SkipWithoutScenario(state)) return;
+  const Pair& pair = CorridorPair(false);
+  const KdTree tree(pair.target, 16);
+  constexpr double kGate = 0.15;
+  std::vector<Eigen::Vector3d> queries;
+  std::vector<double> bounds_d2;
+  for (const Eigen::Vector3d& p : pair.source) {
+    const Eigen::Vector3d q = pair.T_target_source * p;
+    double d2 = 0.0;
+    if (tree.Nearest(q, kGate * kGate, &d2) < 0) continue;
+    queries.push_back(q);
+    bounds_d2.push_back(std::min(kGate * kGate, std::pow(std::sqrt(d2) + 0.003, 2)));
+  }
+  const Search search(pair.target, IcpTarget::kTableCellM);
+  long found = 0;
+  for (auto _ : state) {
+    for (size_t i = 0; i < queries.size(); ++i) {
+      double d2 = 0.0;
+      found += search.Nearest(queries[i], bounds_d2[i], &d2) >= 0 ? 1 : 0;
+      benchmark::DoNotOptimize(d2);
+    }
+  }
+  benchmark::DoNotOptimize(found);
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(queries.size()));
+}
+// KdTree with AlignIcpFast's leaves of 16 points (its second argument)
+struct Tree16 : KdTree {
+  Tree16(const PointCloud& points, double) : KdTree(points, 16) {}
+};
+BENCHMARK_TEMPLATE(BM_IcpNearest, Tree16)->Name("BM_IcpNearest/kdtree")->UseRealTime();
+BENCHMARK_TEMPLATE(BM_IcpNearest, CellTable)->Name("BM_IcpNearest/table")->UseRealTime();
 
 // one frame of the pipeline per iteration, the walk's frames in order; the pipeline restarts
 // (untimed) at the end of the walk
