@@ -137,13 +137,15 @@ IcpTarget::IcpTarget(const PointCloud& points, const FastIcpConfig& config) {
   for (const Eigen::Vector3d& p : points) {
     if (p.allFinite()) points_.push_back(p);
   }
-  // the tree answers the searches beyond 16 cm (of unmatched points): leaves of 16 points
-  // took about 5 % less time there than 10 (6 was slower, 24 no faster). The same distances, but
-  // of two points at exactly the same distance (the depth's grid makes such ties) another may win:
-  // 8 of the 16 runs of the 3DLM study changed, 7 in their last digits and one SAC-IA run by more
+  // leaves of 16 points took about 5 % less time than 10 on the 4-15 cm searches the tree then
+  // answered (6 was slower, 24 no faster). The same distances, but of two points at exactly the
+  // same distance (the depth's grid makes such ties) another may win: 8 of the 16 runs of the 3DLM
+  // study changed, 7 in their last digits and one SAC-IA run by more
   constexpr int kLeafSize = 16;
   tree_ = std::make_shared<const KdTree>(points_, kLeafSize);
   near_ = std::make_shared<const CellTable>(points_, kTableCellM);
+  // a cloud too wide for the table's 4 cm cells gets coarser ones, whose rows hold too many points
+  if (near_->cell_size_m() != kTableCellM) near_.reset();
   if (config.metric == "point_to_plane") {
     normals_ = EstimateNormals(points_, *tree_, config.normal_neighbors);
   }
@@ -211,8 +213,9 @@ IcpTarget::IcpTarget(const OrganizedCloud& cloud,
 }
 
 int IcpTarget::Nearest(const Eigen::Vector3d& p, double max_dist_sq, double* dist_sq) const {
-  return max_dist_sq <= kTableSearchM * kTableSearchM ? near_->Nearest(p, max_dist_sq, dist_sq)
-                                                      : tree_->Nearest(p, max_dist_sq, dist_sq);
+  return near_ != nullptr && max_dist_sq <= kTableSearchM * kTableSearchM
+             ? near_->Nearest(p, max_dist_sq, dist_sq)
+             : tree_->Nearest(p, max_dist_sq, dist_sq);
 }
 
 void IcpTarget::IndexPixels(const std::vector<Eigen::Vector2i>& pixels, const CameraIntrinsics& K) {

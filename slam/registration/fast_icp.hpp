@@ -78,13 +78,17 @@ class IcpTarget {
   /// Index of the nearest target point to p with squared distance <= max_dist_sq [m^2], or -1;
   /// writes the squared distance to *dist_sq. Exact: the cell table answers searches within
   /// kTableSearchM (those of points that ICP's last iteration matched, bounded by that match,
-  /// and the fitness's), the k-d tree the longer ones. @pre has_tree().
+  /// and most of the fitness's), the k-d tree the longer ones, and all of them where the cloud
+  /// spans more than CellTable::kMaxCells of the table's cells. The two give the same distances,
+  /// but of target points at exactly the same distance they may pick different ones.
+  /// @pre has_tree().
   int Nearest(const Eigen::Vector3d& p, double max_dist_sq, double* dist_sq) const;
   /// The cells of the table [m]: about twice the 2 cm voxel spacing of the papers' clouds.
   static constexpr double kTableCellM = 0.04;
   /// The longest search the table answers [m], four of its cells: on the 3DLM corridor's turn it
   /// was faster than the tree up to about 20 cm (ICP's gate there is 15 cm), and 3 or 5 cm cells
-  /// no faster. Any sizes give the same nearest distances, only at other speeds.
+  /// no faster. Any sizes give the same nearest distances, only at other speeds (and ties
+  /// broken in another cell order).
   static constexpr double kTableSearchM = 0.16;
 
  private:

@@ -25,7 +25,7 @@ std::int64_t CellTable::CellOf(double x) const {
 
 CellTable::CellTable(const PointCloud& points, double cell_size_m)
     : cell_size_m_(cell_size_m), inverse_(1.0 / cell_size_m) {
-  if (!(cell_size_m > 0.0) || !std::isfinite(cell_size_m)) {
+  if (!(cell_size_m > 0.0) || !std::isfinite(cell_size_m) || !std::isfinite(inverse_)) {
     throw std::invalid_argument("CellTable: cell_size_m must be > 0 and finite");
   }
   if (points.size() >= static_cast<size_t>(std::numeric_limits<int>::max())) {
@@ -47,30 +47,12 @@ CellTable::CellTable(const PointCloud& points, double cell_size_m)
   if (points.empty()) return;
 
   // the box of the points' cells; twice the cells' size while it would not fit the table
-  double cells = 0.0;
-  do {
-    if (cells > 0.0) {
-      cell_size_m_ *= 2.0;
-      inverse_ = 1.0 / cell_size_m_;
-    }
-    std::int64_t hi[3];
-    for (int d = 0; d < 3; ++d) {
-      cell0_[d] = std::numeric_limits<std::int64_t>::max();
-      hi[d] = std::numeric_limits<std::int64_t>::min();
-    }
-    for (const Eigen::Vector3d& p : points) {
-      for (int d = 0; d < 3; ++d) {
-        const std::int64_t c = CellOf(p[d]);
-        cell0_[d] = std::min(cell0_[d], c);
-        hi[d] = std::max(hi[d], c);
-      }
-    }
-    cells = 1.0;
-    for (int d = 0; d < 3; ++d) {
-      extent_[d] = hi[d] - cell0_[d] + 1;
-      cells *= static_cast<double>(extent_[d]);
-    }
-  } while (cells > static_cast<double>(kMaxCells));
+  double cells = BoundingCells(points);
+  while (cells > static_cast<double>(kMaxCells)) {
+    cell_size_m_ *= 2.0;
+    inverse_ = 1.0 / cell_size_m_;
+    cells = BoundingCells(points);
+  }
 
   // counting sort by cell, in input order within a cell
   std::vector<int> cell_of(points.size());
@@ -94,6 +76,27 @@ CellTable::CellTable(const PointCloud& points, double cell_size_m)
   // each cell's cursor has reached where the next cell begins
   std::copy_backward(start_.begin(), start_.end() - 1, start_.end());
   start_[0] = 0;
+}
+
+double CellTable::BoundingCells(const PointCloud& points) {
+  std::int64_t hi[3];
+  for (int d = 0; d < 3; ++d) {
+    cell0_[d] = std::numeric_limits<std::int64_t>::max();
+    hi[d] = std::numeric_limits<std::int64_t>::min();
+  }
+  for (const Eigen::Vector3d& p : points) {
+    for (int d = 0; d < 3; ++d) {
+      const std::int64_t c = CellOf(p[d]);
+      cell0_[d] = std::min(cell0_[d], c);
+      hi[d] = std::max(hi[d], c);
+    }
+  }
+  double cells = 1.0;
+  for (int d = 0; d < 3; ++d) {
+    extent_[d] = hi[d] - cell0_[d] + 1;
+    cells *= static_cast<double>(extent_[d]);
+  }
+  return cells;
 }
 
 RGBDLAB_VECTOR_CLONES int CellTable::Nearest(const Eigen::Vector3d& q,

@@ -34,12 +34,14 @@ class CellTable {
 
   /// Index of the nearest point to q with squared distance <= max_dist_sq [m^2], or -1 when none
   /// is that close; on success writes its squared distance to *dist_sq (may be null). Among
-  /// points at the same distance the first in cell order (x fastest, then y, z; input order
-  /// within a cell) wins.
+  /// points at the same distance the first in cell order (the cells of cell_size_m(), x fastest,
+  /// then y, z; input order within a cell) wins.
   int Nearest(const Eigen::Vector3d& q, double max_dist_sq, double* dist_sq) const;
 
  private:
   std::int64_t CellOf(double x) const;
+  // sets cell0_ and extent_ to the box of the points' cells; returns its number of cells
+  double BoundingCells(const PointCloud& points);
 
   double cell_size_m_;
   double inverse_;
@@ -47,7 +49,9 @@ class CellTable {
   std::int64_t extent_[3] = {0, 0, 0};   // and its cells per axis
   std::vector<Eigen::Vector3d> points_;  // sorted by cell (linear index, x fastest), then input
   std::vector<int> indices_;             // sorted position -> input index
-  std::vector<int> start_;  // first sorted point of each cell of the box, by linear index; + size
+  // first sorted point of each cell of the box, by linear index, then size() (where the last
+  // cell ends)
+  std::vector<int> start_;
 };
 
 }  // namespace rgbdlab::slam

@@ -16,12 +16,13 @@
 // point, at the true relative pose, looks for its nearest target point within its distance to
 // that point plus 3 mm (the last iteration's match bounds it so), within ICP's 15 cm gate.
 // kdtree (KdTree, the baseline) against table (CellTable, which AlignIcpFast uses for them);
-// the same answers. items/s = searches/s.
+// the same distances (checked before timing). items/s = searches/s.
 //
 // BM_FrameToFrame/raw|random|bionic: one whole frame of the RGB-D ICP pipeline
 // (slam/configs/rgbd_icp_*.yaml: features, clouds, ICP, keyframes into the map) over the walk's
 // consecutive frames. items/s = frames/s. Goal: bionic under 33 ms per frame on 2 cores.
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -165,7 +166,17 @@ void BM_IcpNearest(benchmark::State& state) {
     bounds_d2.push_back(std::min(kGate * kGate, std::pow(std::sqrt(d2) + 0.003, 2)));
   }
   const Search search(pair.target, IcpTarget::kTableCellM);
-  long found = 0;
+  std::vector<double> tree_d2(queries.size());
+  for (size_t i = 0; i < queries.size(); ++i) tree.Nearest(queries[i], bounds_d2[i], &tree_d2[i]);
+  for (size_t i = 0; i < queries.size(); ++i) {
+    double d2 = -1.0;
+    search.Nearest(queries[i], bounds_d2[i], &d2);
+    if (d2 != tree_d2[i]) {
+      state.SkipWithError("a search found another distance than the k-d tree");
+      return;
+    }
+  }
+  std::int64_t found = 0;
   for (auto _ : state) {
     for (size_t i = 0; i < queries.size(); ++i) {
       double d2 = 0.0;
@@ -174,7 +185,7 @@ void BM_IcpNearest(benchmark::State& state) {
     }
   }
   benchmark::DoNotOptimize(found);
-  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(queries.size()));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(queries.size()));
 }
 // KdTree with AlignIcpFast's leaves of 16 points (its second argument)
 struct Tree16 : KdTree {

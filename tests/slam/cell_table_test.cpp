@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -120,15 +121,26 @@ TEST(CellTable, ACloudTooWideForTheTableGetsCoarserCellsAndTheSameAnswers) {
   }
 }
 
-TEST(CellTable, NegativeCoordinatesEmptyCloudsAndBadInput) {
+TEST(CellTable, HandlesNegativeCoordinatesEmptyAndOnePointCloudsAndBadInput) {
   const CellTable empty(PointCloud{}, 0.04);
   EXPECT_EQ(empty.Nearest({0, 0, 0}, 1.0, nullptr), -1);
+  // one point: an unbounded search finds it from anywhere, a bounded one only nearby
+  const CellTable one(PointCloud{{1.0, -2.0, 3.0}}, 0.04);
+  const double inf = std::numeric_limits<double>::infinity();
+  double d2 = 0.0;
+  EXPECT_EQ(one.Nearest({-50.0, 70.0, 0.0}, inf, &d2), 0);
+  EXPECT_EQ(d2,
+            (Eigen::Vector3d(1.0, -2.0, 3.0) - Eigen::Vector3d(-50.0, 70.0, 0.0)).squaredNorm());
+  EXPECT_EQ(one.Nearest({1.01, -2.0, 3.0}, 0.02 * 0.02, nullptr), 0);
+  EXPECT_EQ(one.Nearest({1.03, -2.0, 3.0}, 0.02 * 0.02, nullptr), -1);
+  EXPECT_EQ(one.Nearest({1.0, -2.0, 3.0}, std::nan(""), nullptr), -1);
   // points on both sides of the cell boundaries at 0
   const CellTable two(PointCloud{{-0.001, -0.001, -0.001}, {0.001, 0.001, 0.001}}, 0.04);
   EXPECT_EQ(two.Nearest({-0.0004, -0.0004, -0.0004}, 1e-4, nullptr), 0);
   EXPECT_EQ(two.Nearest({0.0004, 0.0004, 0.0004}, 1e-4, nullptr), 1);
   EXPECT_EQ(two.Nearest({0.5, 0.5, 0.5}, 1e-4, nullptr), -1);
   EXPECT_THROW(CellTable(PointCloud{{0, 0, 0}}, 0.0), std::invalid_argument);
+  EXPECT_THROW(CellTable(PointCloud{{0, 0, 0}}, 1e-320), std::invalid_argument);
   EXPECT_THROW(CellTable(PointCloud{{1e9, 0, 0}}, 0.04), std::invalid_argument);
   EXPECT_THROW(CellTable(PointCloud{{0, std::nan(""), 0}}, 0.04), std::invalid_argument);
   EXPECT_EQ(two.Nearest({std::nan(""), 0, 0}, 1.0, nullptr), -1);
