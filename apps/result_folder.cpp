@@ -1,5 +1,6 @@
 #include "apps/result_folder.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -12,6 +13,7 @@
 #include "core/io/file_io.hpp"
 #include "core/io/ply_io.hpp"
 #include "core/io/trajectory_io.hpp"
+#include "evaluation/evaluate/frames_csv.hpp"
 
 namespace rgbdlab::apps {
 namespace {
@@ -56,19 +58,54 @@ void StagedFolder::Commit() {
 }
 
 std::string FramesCsv(const std::vector<slam::FrameStats>& frames) {
-  std::string text = "timestamp,decision,fitness,iterations,points_in,points_used,time_ms\n";
+  std::string text = std::string(eval::kFramesCsvHeader) + "\n";
   char line[256];
   for (const slam::FrameStats& f : frames) {
     std::snprintf(line,
                   sizeof(line),
-                  "%s,%s,%.9g,%d,%d,%d,%.3f\n",
+                  "%s,%s,%.9g,%d,%d,%d,%.3f,%d\n",
                   io::FormatNsAsSeconds(f.stamp_ns).c_str(),
                   slam::ToString(f.decision),
                   f.fitness,
                   f.iterations,
                   f.points_in,
                   f.points_used,
-                  f.time_ms);
+                  f.time_ms,
+                  f.loop_closures);
+    text += line;
+  }
+  return text;
+}
+
+std::string LoopsCsv(const std::vector<slam::LoopRecord>& loops) {
+  std::string text =
+      "from_timestamp,to_timestamp,from_frame,to_frame,tx,ty,tz,qx,qy,qz,qw,feature_inliers,"
+      "overlap,rmse_m,verdict,reason\n";
+  char line[512];
+  for (const slam::LoopRecord& r : loops) {
+    const Eigen::Vector3d t = r.loop.T_from_to.translation();
+    const Eigen::Quaterniond q(r.loop.T_from_to.linear());
+    std::string reason = r.loop.accepted ? "" : r.loop.verdict;
+    std::replace(reason.begin(), reason.end(), ',', ';');
+    std::snprintf(line,
+                  sizeof(line),
+                  "%s,%s,%llu,%llu,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%d,%.6g,%.6g,%s,%s\n",
+                  io::FormatNsAsSeconds(r.from_stamp_ns).c_str(),
+                  io::FormatNsAsSeconds(r.to_stamp_ns).c_str(),
+                  static_cast<unsigned long long>(r.from_index),
+                  static_cast<unsigned long long>(r.to_index),
+                  t.x(),
+                  t.y(),
+                  t.z(),
+                  q.x(),
+                  q.y(),
+                  q.z(),
+                  q.w(),
+                  r.loop.feature_inliers,
+                  r.loop.overlap,
+                  r.loop.rmse_m,
+                  r.loop.accepted ? "accepted" : "rejected",
+                  reason.c_str());
     text += line;
   }
   return text;
@@ -106,6 +143,7 @@ void WriteResultFiles(const StagedFolder& folder,
                          "depth camera in the map frame, rgbdlab slam " + config.type);
   io::WritePlyPoints(folder.File("map.ply"), estimate.map.points, estimate.map.colors);
   io::WriteFileAtomic(folder.File("frames.csv"), FramesCsv(frames));
+  if (estimate.has_backend) io::WriteFileAtomic(folder.File("loops.csv"), LoopsCsv(estimate.loops));
   io::WriteFileAtomic(folder.File("pipeline.yaml"),
                       "# " + config_path + " with every default filled in\n" + SaveYaml(config));
 }

@@ -40,11 +40,16 @@ class StagedFolder {
 /// RESULT/frames.csv: the header and one row per input frame (INTERFACE.md).
 std::string FramesCsv(const std::vector<slam::FrameStats>& frames);
 
+/// RESULT/loops.csv: one row per loop closure the back end tried (INTERFACE.md): the two
+/// keyframes' stamps and frame indices, the estimate T_from_to (the newer camera in the older's;
+/// TUM order t, q), the fit, accepted or rejected, and why.
+std::string LoopsCsv(const std::vector<slam::LoopRecord>& loops);
+
 /// One line: how many frames got which decision, and the mean time per frame.
 std::string FramesSummary(const std::vector<slam::FrameStats>& frames);
 
-/// Writes trajectory.txt, map.ply, frames.csv and pipeline.yaml into `folder` (not committed).
-/// `config_path` names the config file in pipeline.yaml's header comment.
+/// Writes trajectory.txt, map.ply, frames.csv, pipeline.yaml (and loops.csv with a back end) into
+/// `folder` (not committed). `config_path` names the config file in pipeline.yaml's header comment.
 void WriteResultFiles(const StagedFolder& folder,
                       const slam::Estimate& estimate,
                       const std::vector<slam::FrameStats>& frames,

@@ -8,6 +8,7 @@ find_package(embree 3 REQUIRED)                                               # 
 find_package(TBB REQUIRED)                                                    # TBB::tbb
 find_package(PNG REQUIRED)                                                    # PNG::PNG
 find_package(SQLite3 REQUIRED)                                                # SQLite::SQLite3
+find_package(Ceres REQUIRED)                                                  # Ceres::ceres (slam/backend only)
 if(RGBDLAB_BUILD_TESTS)
   find_package(GTest REQUIRED)                                                # GTest::gtest_main
 endif()

@@ -28,6 +28,7 @@ rgbdlab_add_library(slam_registration
     registration/fast_icp.cpp
     registration/sac_ia.cpp
     registration/feature_alignment.cpp
+    registration/rgbd_alignment.cpp
   DEPS rgbdlab::core rgbdlab::slam_search rgbdlab::slam_filters rgbdlab::slam_preprocess
   PRIVATE_DEPS rgbdlab::pcl TBB::tbb opencv_core opencv_imgproc opencv_features2d)
 
@@ -54,6 +55,13 @@ rgbdlab_add_library(slam_odometry
   DEPS rgbdlab::slam_mapping
   PRIVATE_DEPS TBB::tbb)
 
+# back end: keyframe pose graph, loop closure; Ceres stays private (only pose_graph.cpp includes it)
+rgbdlab_add_library(slam_backend
+  SOURCES backend/pose_graph.cpp backend/loop_closure.cpp backend/graph_backend.cpp
+  DEPS rgbdlab::core rgbdlab::slam_odometry rgbdlab::slam_registration
+  PRIVATE_DEPS Ceres::ceres)
+
 rgbdlab_add_library(slam_pipeline
   SOURCES pipeline/pipeline.cpp
-  DEPS rgbdlab::slam_mapping rgbdlab::slam_odometry)
+  DEPS rgbdlab::slam_mapping rgbdlab::slam_odometry rgbdlab::slam_backend)
+

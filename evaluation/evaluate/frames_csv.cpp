@@ -72,6 +72,7 @@ std::vector<FrameRow> ParseFramesCsv(const std::string& text, const std::string&
   size_t start = 0;
   int line_number = 0;
   bool header_seen = false;
+  size_t columns = 8;
   while (start < text.size()) {
     size_t end = text.find('\n', start);
     if (end == std::string::npos) end = text.size();
@@ -83,7 +84,9 @@ std::vector<FrameRow> ParseFramesCsv(const std::string& text, const std::string&
 
     // the header names the columns in INTERFACE.md's order
     if (!header_seen) {
-      if (line != kFramesCsvHeader) {
+      if (line == kFramesCsvHeaderWithoutLoops) {
+        columns = 7;
+      } else if (line != kFramesCsvHeader) {
         Fail(where, line_number, std::string("expected the header \"") + kFramesCsvHeader + "\"");
       }
       header_seen = true;
@@ -92,10 +95,11 @@ std::vector<FrameRow> ParseFramesCsv(const std::string& text, const std::string&
 
     // one frame per row
     const std::vector<std::string> fields = SplitFields(line);
-    if (fields.size() != 7) {
+    if (fields.size() != columns) {
       Fail(where,
            line_number,
-           "expected 7 comma-separated fields, got " + std::to_string(fields.size()));
+           "expected " + std::to_string(columns) + " comma-separated fields, got " +
+               std::to_string(fields.size()));
     }
     FrameRow row;
     if (!io::ParseSecondsToNs(fields[0], &row.stamp_ns)) {
@@ -115,6 +119,9 @@ std::vector<FrameRow> ParseFramesCsv(const std::string& text, const std::string&
     row.points_in = ParseInt(fields[4], "points_in", where, line_number);
     row.points_used = ParseInt(fields[5], "points_used", where, line_number);
     row.time_ms = ParseDouble(fields[6], "time_ms", where, line_number);
+    if (columns == 8) {
+      row.loop_closures = ParseInt(fields[7], "loop_closures", where, line_number);
+    }
     if (!rows.empty() && row.stamp_ns < rows.back().stamp_ns) {
       Fail(where, line_number, "timestamp goes backwards");
     }

@@ -13,6 +13,9 @@ namespace rgbdlab::eval {
 
 /// The header line frames.csv must start with.
 inline constexpr const char* kFramesCsvHeader =
+    "timestamp,decision,fitness,iterations,points_in,points_used,time_ms,loop_closures";
+/// The header of results written before the loop_closures column, still read.
+inline constexpr const char* kFramesCsvHeaderWithoutLoops =
     "timestamp,decision,fitness,iterations,points_in,points_used,time_ms";
 
 /// One row of frames.csv. Numbers the pipeline did not compute are -1.
@@ -24,10 +27,12 @@ struct FrameRow {
   int points_in = -1;        ///< Points back-projected from the depth image [1].
   int points_used = -1;      ///< Points given to registration [1].
   double time_ms = -1.0;     ///< Processing time of the frame [ms]; -1 when not processed.
+  int loop_closures = 0;     ///< Loop closures the back end accepted at this frame [1].
 };
 
 /// Parses the text of a frames.csv; `where` (the path) prefixes every error message.
-/// @throws std::exception naming `where` and the line for a wrong header, a row without 7 fields,
+/// @throws std::exception naming `where` and the line for a wrong header, a row without the
+/// header's 8 (or 7) fields,
 ///         a number that does not parse, an unknown decision or stamps that go backwards.
 std::vector<FrameRow> ParseFramesCsv(const std::string& text, const std::string& where);
 

@@ -7,14 +7,13 @@ rgbd_icp:
   random:
     ratio: 0.5
     seed: 0
+  # ICP of the thinned cloud against the current keyframe: rgbdlab's point-to-plane alignment,
+  # each source point paired with the keyframe's pixel it projects to (KinectFusion's projective
+  # association), coarse to fine, with the ORB inliers in the objective (RGBD-ICP), every term
+  # weighted by the Kinect's depth noise. `icp: {backend: pcl, association: kdtree}` is PCL's
+  # point-to-point ICP between the two thinned clouds instead, 5-10x slower.
   icp:
-    # rgbdlab's ICP: point-to-plane, each source point paired with the reference frame's pixel
-    # it projects to (KinectFusion's projective association), the feature inliers in the
-    # objective (RGBD-ICP, feature_weight); `backend: pcl` with `association: kdtree` is PCL's
-    # point-to-point ICP between the two thinned clouds, 5-10x slower.
-    backend: fast
-    metric: point_to_plane
     association: projective
-    projective_window_px: 0
-    max_correspondence_m: 0.05
-  feature_weight: 0.05
+  alignment:
+    gate_m: 0.05
+    feature_weight: 1.0

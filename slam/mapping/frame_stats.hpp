@@ -30,6 +30,7 @@ struct FrameStats {
   int points_in = -1;     ///< Points back-projected from the depth image [1].
   int points_used = -1;   ///< Points of the filtered cloud given to registration [1].
   double time_ms = -1.0;  ///< Wall time of the frame, steady clock [ms]; reported only.
+  int loop_closures = 0;  ///< Loop closures the back end accepted at this frame [1].
 };
 
 }  // namespace rgbdlab::slam

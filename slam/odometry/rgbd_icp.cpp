@@ -30,11 +30,18 @@ std::optional<std::string> RgbdIcpConfig::Validate() const {
            "target is the whole organised frame)";
   }
   if (auto e = target_normals.Validate()) return "RgbdIcpConfig::target_normals: " + *e;
-  if (!(feature_weight >= 0.0 && feature_weight < 1.0)) {
-    return "RgbdIcpConfig::feature_weight must be in [0, 1)";
+  if (auto e = alignment.Validate()) return "RgbdIcpConfig::alignment: " + *e;
+  if (!(motion_prior_translation_m > 0.0)) {
+    return "RgbdIcpConfig::motion_prior_translation_m must be > 0";
+  }
+  if (!(motion_prior_rotation_deg > 0.0)) {
+    return "RgbdIcpConfig::motion_prior_rotation_deg must be > 0";
   }
   if (!(keyframe_translation_m >= 0.0)) return "RgbdIcpConfig::keyframe_translation_m must be >= 0";
   if (!(keyframe_rotation_deg >= 0.0)) return "RgbdIcpConfig::keyframe_rotation_deg must be >= 0";
+  if (!(keyframe_min_inlier_ratio >= 0.0 && keyframe_min_inlier_ratio <= 1.0)) {
+    return "RgbdIcpConfig::keyframe_min_inlier_ratio must be in [0, 1]";
+  }
   if (map_pixel_stride < 1) return "RgbdIcpConfig::map_pixel_stride must be >= 1";
   if (auto e = map.Validate()) return "RgbdIcpConfig::map: " + *e;
   return std::nullopt;
@@ -70,112 +77,194 @@ PointCloud RgbdIcpOdometry::FilterInput(const PointCloud& points, std::uint64_t 
   return in_range;
 }
 
-void RgbdIcpOdometry::MaybeAddKeyframe(const SensorFrame& frame,
-                                       const PointCloud& points,
-                                       const Pose& T_map_camera) {
-  if (T_map_keyframe_) {
-    const Pose T_keyframe_camera = T_map_keyframe_->inverse() * T_map_camera;
-    const double angle_deg =
-        Eigen::AngleAxisd(T_keyframe_camera.linear()).angle() * 180.0 / std::numbers::pi;
-    if (T_keyframe_camera.translation().norm() < config_.keyframe_translation_m &&
-        angle_deg < config_.keyframe_rotation_deg) {
-      return;
-    }
+bool RgbdIcpOdometry::NeedsKeyframe(const Pose& T_keyframe_camera, double inlier_ratio) const {
+  const double angle_deg =
+      Eigen::AngleAxisd(T_keyframe_camera.linear()).angle() * 180.0 / std::numbers::pi;
+  return T_keyframe_camera.translation().norm() >= config_.keyframe_translation_m ||
+         angle_deg >= config_.keyframe_rotation_deg ||
+         (projective() && inlier_ratio < config_.keyframe_min_inlier_ratio);
+}
+
+void RgbdIcpOdometry::AddKeyframe(const SensorFrame& frame,
+                                  const PointCloud& points,
+                                  PointCloud cloud,
+                                  std::optional<FeatureSet> features,
+                                  const Pose& T_previous_keyframe,
+                                  const Eigen::Matrix<double, 6, 6>& information) {
+  Keyframe keyframe;
+  keyframe.frame_index = frame.index;
+  keyframe.stamp_ns = frame.stamp_ns;
+  keyframe.T_map_camera =
+      keyframes_.empty() ? Pose::Identity() : keyframes_.back().T_map_camera * T_previous_keyframe;
+  keyframe.T_previous_keyframe = T_previous_keyframe;
+  keyframe.information = information;
+  keyframe.features = std::move(features);
+  if (frame.T_odom_body) keyframe.T_odom_camera = *frame.T_odom_body * frame.T_body_camera;
+
+  // the frames after it are aligned to its organised cloud (projective association)
+  if (projective()) {
+    DepthToOrganizedCloud(frame, config_.depth_to_cloud, config_.target_normals, &organized_);
+    target_.emplace(organized_, frame.intrinsics, config_.icp.fast());
   }
-  // every map_pixel_stride-th pixel: the 2 cm voxels still get several points each
-  PointCloud map_points;
+
+  // into the voxel map (paper 000 II.A step 5) with every map_pixel_stride-th pixel: the 2 cm
+  // voxels still get several points each
   if (config_.map_pixel_stride == 1) {
-    map_points = points;
+    keyframe.map_points = points;
   } else {
     DepthToCloudConfig sparse = config_.depth_to_cloud;
     sparse.pixel_stride = config_.depth_to_cloud.pixel_stride * config_.map_pixel_stride;
-    map_points = DepthToCloud(frame, sparse);
+    keyframe.map_points = DepthToCloud(frame, sparse);
   }
-  map_.Insert(map_points, ColorsFromImage(map_points, frame), T_map_camera);
-  T_map_keyframe_ = T_map_camera;
+  keyframe.map_colors = ColorsFromImage(keyframe.map_points, frame);
+  map_.Insert(keyframe.map_points, keyframe.map_colors, keyframe.T_map_camera);
+  keyframe.cloud = std::move(cloud);
+  keyframes_.push_back(std::move(keyframe));
+  T_keyframe_last_ = Pose::Identity();
 }
+
+namespace {
+
+// the information of a pose in rotation-then-translation order, in translation-then-rotation
+Eigen::Matrix<double, 6, 6> TranslationFirst(const Eigen::Matrix<double, 6, 6>& information) {
+  Eigen::Matrix<double, 6, 6> out;
+  out.topLeftCorner<3, 3>() = information.bottomRightCorner<3, 3>();
+  out.bottomRightCorner<3, 3>() = information.topLeftCorner<3, 3>();
+  out.topRightCorner<3, 3>() = information.bottomLeftCorner<3, 3>();
+  out.bottomLeftCorner<3, 3>() = information.topRightCorner<3, 3>();
+  return out;
+}
+
+// the motion T continued at the same velocity for `factor` times as long (its rotation angle
+// and translation scaled): the constant-velocity prediction across frames that were skipped or
+// rejected
+Pose ScaledMotion(const Pose& T, double factor) {
+  const Eigen::AngleAxisd rotation(T.linear());
+  Pose scaled = Pose::Identity();
+  scaled.linear() = Eigen::AngleAxisd(rotation.angle() * factor, rotation.axis()).matrix();
+  scaled.translation() = factor * T.translation();
+  return scaled;
+}
+
+}  // namespace
 
 FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
   FrameStats stats;
   stats.index = frame.index;
   stats.stamp_ns = frame.stamp_ns;
 
-  // preprocess, beside the features and their match to the reference's (paper 000 II.A steps
+  // preprocess, beside the features and their match to the keyframe's (paper 000 II.A steps
   // 1-2): depth image -> camera-frame points; the ICP input is the stadia range, thinned (paper
-  // 000 Fig. 6-8); the organised target this frame will be when it is the reference
+  // 000 Fig. 6-8)
   PointCloud points;
   PointCloud cloud;
-  Reference next;
+  std::optional<FeatureSet> frame_features;
   std::optional<FeatureAlignmentResult> features;
   const bool use_features = config_.features_enabled && !frame.rgb.empty();
+  const Keyframe* keyframe = keyframes_.empty() ? nullptr : &keyframes_.back();
   tbb::parallel_invoke(
       [&] {
         if (!use_features) return;
-        next.features = DetectFeatures(frame, config_.features);
-        if (reference_ && reference_->features) {
-          features = AlignFeatures(*next.features, *reference_->features, config_.features);
+        frame_features = DetectFeatures(frame, config_.features);
+        if (keyframe != nullptr && keyframe->features) {
+          features = AlignFeatures(*frame_features, *keyframe->features, config_.features);
         }
       },
       [&] {
         points = DepthToCloud(frame, config_.depth_to_cloud);
         cloud = FilterInput(points, frame.index);
-        if (projective() && !cloud.empty()) {
-          DepthToOrganizedCloud(frame, config_.depth_to_cloud, config_.target_normals, &organized_);
-          next.target.emplace(organized_, frame.intrinsics, config_.icp.fast());
-        }
       });
   stats.points_in = static_cast<int>(points.size());
   stats.points_used = static_cast<int>(cloud.size());
   if (cloud.empty()) return stats;  // skipped: nothing to align
 
-  // the first frame is the map origin
-  if (!reference_) {
+  // the first frame is the map origin and the first keyframe
+  if (keyframe == nullptr) {
     stats.decision = FrameDecision::kAccepted;
+    AddKeyframe(frame,
+                points,
+                std::move(cloud),
+                std::move(frame_features),
+                Pose::Identity(),
+                Eigen::Matrix<double, 6, 6>::Zero());
+    frames_.push_back({frame.stamp_ns, 0, Pose::Identity()});
     trajectory_.Append(frame.stamp_ns, Pose::Identity());
-    MaybeAddKeyframe(frame, points, Pose::Identity());
-    next.cloud = std::move(cloud);
-    reference_ = std::move(next);
+    last_stamp_ns_ = frame.stamp_ns;
     return stats;
   }
 
-  // initial guess: ORB features + RANSAC, else the last motion (paper 000 II.A steps 1-2)
-  Pose guess = T_last_delta_;
-  FixedPairs feature_pairs;
-  if (features && features->success) {
-    guess = features->T_target_source;
-    feature_pairs = {std::move(features->inlier_source),
-                     std::move(features->inlier_target),
-                     config_.feature_weight};
-  }
+  // initial guess: ORB features + RANSAC (paper 000 II.A steps 1-2), else the constant-velocity
+  // prediction
+  const Pose predicted =
+      T_keyframe_last_ * ScaledMotion(T_last_delta_,
+                                      last_delta_ns_ > 0
+                                          ? static_cast<double>(frame.stamp_ns - last_stamp_ns_) /
+                                                static_cast<double>(last_delta_ns_)
+                                          : 1.0);
+  const bool features_hold = features && features->success;
+  const Pose guess = features_hold ? features->T_target_source : predicted;
 
-  // frame-to-frame ICP from the guess (paper 000 II.A step 3), with the feature inliers in its
-  // objective (RGBD-ICP) where the ICP is ours and point-to-plane
-  const bool with_features = config_.feature_weight > 0.0 && config_.icp.backend == "fast" &&
-                             config_.icp.metric == "point_to_plane";
-  const IcpResult icp = projective() ? AlignIcpFast(cloud,
-                                                    *reference_->target,
-                                                    guess,
-                                                    config_.icp.fast(),
-                                                    with_features ? &feature_pairs : nullptr)
-                                     : AlignIcp(cloud, reference_->cloud, guess, config_.icp);
-  stats.fitness = icp.fitness;
-  stats.iterations = icp.iterations;
-  const bool aligned = icp.termination != IcpTermination::kNotRun &&
-                       icp.termination != IcpTermination::kTooFewCorrespondences;
+  // ICP against the keyframe from the guess (paper 000 II.A step 3): with projective association
+  // the feature inliers join its objective (RGBD-ICP), weighted by their noise
+  Pose T_keyframe_camera = guess;
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
+  double inlier_ratio = 1.0;
+  bool aligned = false;
+  if (projective()) {
+    PosePrior prior;
+    prior.T_target_source = predicted;
+    const double sigma_rotation_rad = config_.motion_prior_rotation_deg * std::numbers::pi / 180.0;
+    prior.information.diagonal() << Eigen::Vector3d::Constant(
+        1.0 / (sigma_rotation_rad * sigma_rotation_rad)),
+        Eigen::Vector3d::Constant(
+            1.0 / (config_.motion_prior_translation_m * config_.motion_prior_translation_m));
+    RgbdAlignmentResult dense = AlignRgbd(cloud,
+                                          *target_,
+                                          guess,
+                                          config_.alignment,
+                                          features_hold ? &features->inlier_source : nullptr,
+                                          features_hold ? &features->inlier_target : nullptr,
+                                          &prior);
+    // a feature guess that leaves the cloud without pairs was a wrong consensus: the
+    // prediction alone, then
+    if (!dense.message.empty() && features_hold) {
+      dense = AlignRgbd(cloud, *target_, predicted, config_.alignment, nullptr, nullptr, &prior);
+    }
+    aligned = dense.iterations > 0 && dense.message.empty();
+    stats.fitness = dense.rmse_m >= 0.0 ? dense.rmse_m * dense.rmse_m : -1.0;
+    stats.iterations = dense.iterations;
+    if (aligned) {
+      T_keyframe_camera = dense.T_target_source;
+      information = TranslationFirst(dense.information);
+      inlier_ratio = dense.inlier_ratio;
+    }
+  } else {
+    const IcpResult icp = AlignIcp(cloud, keyframes_.back().cloud, guess, config_.icp);
+    aligned = icp.termination != IcpTermination::kNotRun &&
+              icp.termination != IcpTermination::kTooFewCorrespondences;
+    stats.fitness = icp.fitness;
+    stats.iterations = icp.iterations;
+    if (aligned) T_keyframe_camera = icp.T_target_source;
+  }
   stats.decision = aligned ? FrameDecision::kAccepted : FrameDecision::kRejected;
 
-  // chain the pose; a rejected frame keeps its guess and the reference stays
-  const Pose T_reference_camera = aligned ? icp.T_target_source : guess;
-  const Pose T_map_camera = reference_->T_map_camera * T_reference_camera;
-  trajectory_.Append(frame.stamp_ns, T_map_camera);
+  // the pose in its keyframe; a rejected frame keeps the prediction and the keyframe stays
+  if (!aligned) T_keyframe_camera = predicted;
+  const int keyframe_id = static_cast<int>(keyframes_.size()) - 1;
+  frames_.push_back({frame.stamp_ns, keyframe_id, T_keyframe_camera});
+  trajectory_.Append(frame.stamp_ns, keyframes_.back().T_map_camera * T_keyframe_camera);
   if (!aligned) return stats;
+  T_last_delta_ = T_keyframe_last_.inverse() * T_keyframe_camera;
+  T_keyframe_last_ = T_keyframe_camera;
+  last_delta_ns_ = frame.stamp_ns - last_stamp_ns_;
+  last_stamp_ns_ = frame.stamp_ns;
 
-  // keyframes into the voxel map (paper 000 II.A step 5); this frame is the next reference
-  MaybeAddKeyframe(frame, points, T_map_camera);
-  T_last_delta_ = T_reference_camera;
-  next.cloud = std::move(cloud);
-  next.T_map_camera = T_map_camera;
-  reference_ = std::move(next);
+  // far enough, or overlapping too little: the next keyframe (paper 000 II.A step 5)
+  if (NeedsKeyframe(T_keyframe_camera, inlier_ratio)) {
+    AddKeyframe(
+        frame, points, std::move(cloud), std::move(frame_features), T_keyframe_camera, information);
+    frames_.back() = {frame.stamp_ns, keyframe_id + 1, Pose::Identity()};
+  }
   return stats;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 
-/// Frame-to-frame RGB-D ICP (paper 000, section II.A and Figure 1): a feature-based initial guess,
-/// ICP on a thinned cloud, poses chained from the first camera, keyframes fused into a voxel map.
+/// RGB-D odometry (paper 000, section II.A and Figure 1): a feature-based initial guess, ICP of
+/// the thinned cloud against the current keyframe, keyframes chained from the first camera and
+/// fused into a voxel map.
 
 #include <optional>
 #include <string>
@@ -17,6 +18,7 @@
 #include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/fast_icp.hpp"
 #include "slam/registration/feature_alignment.hpp"
+#include "slam/registration/rgbd_alignment.hpp"
 
 namespace rgbdlab::slam {
 
@@ -35,24 +37,28 @@ struct RgbdIcpConfig {
   BionicFilterConfig bionic;     ///< Used when input_filter is "bionic"; seed mixed with the frame.
   bool features_enabled = true;  ///< Initial guess from ORB + RANSAC (paper 000 II.A steps 1-2).
   FeatureAlignmentConfig features;  ///< Its parameters.
-  /// Frame-to-frame ICP (paper 000 II.A step 3). Its correspondence gate is ours: 5 cm, as the
-  /// feature guess is already within a few centimetres (3DLM's 15 cm serves clouds posed by a
-  /// localizer). With the fast backend and projective association the target is the reference
-  /// frame's whole organised cloud (KinectFusion's target: no search structure to build) and
-  /// only the source is thinned; otherwise the target is the reference's thinned cloud.
+  /// ICP against the keyframe (paper 000 II.A step 3) with association "kdtree": the fast or
+  /// PCL backend between the two thinned clouds (features as the initial guess only). With
+  /// association "projective" (the default) AlignRgbd() runs instead, with `alignment`.
   IcpStageConfig icp = DefaultIcp();
-  /// Normals of the organised target (projective association only).
+  /// Normals of the keyframe's organised cloud (projective association only).
   ImageNormalsConfig target_normals;
-  /// alpha of RGBD-ICP (Henry et al. 2012, which paper 000 builds on): the feature inliers' share
-  /// of the ICP objective (FixedPairs), beside the dense point-to-plane term; 0 leaves the
-  /// features as the initial guess only (ours: 0.05, chosen on lab_desk_pair, lab_turntable_45 and
-  /// corridor_walk). Fast point_to_plane only. @pre in [0, 1).
-  double feature_weight = 0.05;
-  /// A frame becomes a keyframe, and enters the map, when it has moved this far from the last
-  /// keyframe [m] (ours). @pre >= 0.
-  double keyframe_translation_m = 0.10;
+  /// The dense alignment of projective association: point-to-plane against the keyframe's
+  /// organised cloud with the feature inliers in the objective (RGBD-ICP, Henry et al. 2012,
+  /// which paper 000 builds on), each weighted by its depth noise, coarse to fine.
+  RgbdAlignmentConfig alignment;
+  /// The constant-velocity prediction as a prior of the alignment: its standard deviation in
+  /// translation [m] (ours: a weak prior that holds only what the data leave free). @pre > 0.
+  double motion_prior_translation_m = 0.02;
+  double motion_prior_rotation_deg = 1.0;  ///< ... and in rotation [deg] (ours). @pre > 0.
+  /// A frame becomes the next keyframe, the reference of the frames after it and a part of the
+  /// map, when it has moved this far from the current keyframe [m] (ours). @pre >= 0.
+  double keyframe_translation_m = 0.15;
   /// ... or turned this far [deg] (ours). @pre >= 0.
-  double keyframe_rotation_deg = 5.0;
+  double keyframe_rotation_deg = 7.0;
+  /// ... or when fewer than this share of its ICP points found a pair in the keyframe [1]
+  /// (ours; projective association only). @pre in [0, 1].
+  double keyframe_min_inlier_ratio = 0.5;
   VoxelMapConfig map;  ///< Voxel map of the keyframes (paper 000 II.A step 5), 2 cm.
   /// A keyframe enters the map with every n-th pixel in u and v (ours: 2, which keeps 3 or more
   /// points per 2 cm voxel side out to 3.5 m at a quarter of the cost). @pre >= 1.
@@ -72,9 +78,12 @@ struct RgbdIcpConfig {
     a->Visit(RGBDLAB_NVP(features));
     a->Visit(RGBDLAB_NVP(icp));
     a->Visit(RGBDLAB_NVP(target_normals));
-    a->Visit(RGBDLAB_NVP(feature_weight));
+    a->Visit(RGBDLAB_NVP(alignment));
+    a->Visit(RGBDLAB_NVP(motion_prior_translation_m));
+    a->Visit(RGBDLAB_NVP(motion_prior_rotation_deg));
     a->Visit(RGBDLAB_NVP(keyframe_translation_m));
     a->Visit(RGBDLAB_NVP(keyframe_rotation_deg));
+    a->Visit(RGBDLAB_NVP(keyframe_min_inlier_ratio));
     a->Visit(RGBDLAB_NVP(map));
     a->Visit(RGBDLAB_NVP(map_pixel_stride));
   }
@@ -84,13 +93,42 @@ struct RgbdIcpConfig {
   static IcpStageConfig DefaultIcp();
 };
 
-/// RGB-D odometry in the shape of paper 000's RGBD-ICP. The map frame is the camera frame of the
-/// first processed frame. Each frame is aligned to the previous accepted one: the feature guess
-/// (when it succeeds; else the last motion) starts an ICP of the filtered cloud against the
-/// reference; the frame is accepted when the ICP found correspondences, else rejected (its pose
-/// is then the guess, and the next frame is aligned to the same reference). Frames with no
-/// points after the filter are skipped. Keyframes put their full cloud, with colours, into the
-/// voxel map. A frame's features and its clouds are computed in parallel.
+/// A keyframe of RgbdIcpOdometry: what the frames after it are aligned to, what the map and a
+/// back end need of it.
+struct Keyframe {
+  std::uint64_t frame_index = 0;         ///< SensorFrame::index of the frame it was.
+  TimestampNs stamp_ns = 0;              ///< Its capture time.
+  Pose T_map_camera = Pose::Identity();  ///< Its pose as the odometry chained it.
+  /// Its pose relative to the keyframe before it (identity for the first) ...
+  Pose T_previous_keyframe = Pose::Identity();
+  /// ... and the information of that relative pose from its alignment (translation x y z [m],
+  /// then rotation x y z [rad]; zero for the first, or where the ICP gives none).
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
+  std::optional<FeatureSet> features;  ///< Its ORB features (none without RGB or features).
+  std::optional<Pose> T_odom_camera;   ///< Wheel odometry of its camera, when a robot drives.
+  PointCloud cloud;                    ///< Its ICP input: the filtered cloud, camera frame.
+  PointCloud map_points;               ///< What it gives the map, camera frame ...
+  std::vector<Rgb8> map_colors;        ///< ... and their colours (or empty).
+};
+
+/// Where a processed frame sits: relative to a keyframe, so that a back end that moves the
+/// keyframes moves it with them.
+struct FramePose {
+  TimestampNs stamp_ns = 0;
+  int keyframe = 0;                           ///< Index into keyframes().
+  Pose T_keyframe_camera = Pose::Identity();  ///< The frame's pose in its keyframe's camera.
+};
+
+/// RGB-D odometry in the shape of paper 000's RGBD-ICP, tracking frame to keyframe. The map
+/// frame is the camera frame of the first processed frame, its first keyframe. Each frame is
+/// aligned to the current keyframe: the ORB features matched to the keyframe's and RANSAC give
+/// the initial guess (else the last motion, as constant velocity), then the filtered cloud is
+/// aligned to the keyframe (AlignRgbd with projective association, else AlignIcp between the two
+/// thinned clouds). The frame is accepted when the alignment found correspondences, else
+/// rejected (its pose is the guess, and the keyframe stays). An accepted frame that has moved
+/// far enough from the keyframe, or overlaps it too little, becomes the next keyframe and puts
+/// its cloud, with colours, into the voxel map. Frames with no points after the filter are
+/// skipped. A frame's features and its clouds are computed in parallel.
 class RgbdIcpOdometry {
  public:
   /// @throws std::exception if the config is invalid.
@@ -99,35 +137,42 @@ class RgbdIcpOdometry {
   /// Processes one frame (time_ms is left to the caller).
   FrameStats Process(const SensorFrame& frame);
 
-  /// Camera poses in the map frame, one per processed (not skipped) frame.
+  /// Camera poses in the map frame, one per processed (not skipped) frame, each its keyframe's
+  /// chained pose times its pose in that keyframe.
   const Trajectory& trajectory() const { return trajectory_; }
+  /// The processed frames, relative to their keyframes; same length as trajectory().
+  const std::vector<FramePose>& frames() const { return frames_; }
+  const std::vector<Keyframe>& keyframes() const { return keyframes_; }
   const VoxelMap& map() const { return map_; }
   const RgbdIcpConfig& config() const { return config_; }
 
  private:
   // the ICP input of paper 000: stadia cut, then the input filter (section II.B step 2)
   PointCloud FilterInput(const PointCloud& points, std::uint64_t frame_index) const;
-  // enters the frame's full cloud into the map when it is far enough from the last keyframe
-  void MaybeAddKeyframe(const SensorFrame& frame,
-                        const PointCloud& points,
-                        const Pose& T_map_camera);
+  // true when a frame at T_keyframe_camera, whose alignment paired inlier_ratio of its points,
+  // should become the next keyframe
+  bool NeedsKeyframe(const Pose& T_keyframe_camera, double inlier_ratio) const;
+  // makes the frame the current keyframe and puts its full cloud into the map
+  void AddKeyframe(const SensorFrame& frame,
+                   const PointCloud& points,
+                   PointCloud cloud,
+                   std::optional<FeatureSet> features,
+                   const Pose& T_previous_keyframe,
+                   const Eigen::Matrix<double, 6, 6>& information);
+  bool projective() const { return config_.icp.association == "projective"; }
 
   RgbdIcpConfig config_;
   VoxelMap map_;
   Trajectory trajectory_;
-  // what the next frame is aligned to: the last accepted frame's features, ICP target and pose
-  struct Reference {
-    std::optional<FeatureSet> features;  // none without RGB or with features off
-    PointCloud cloud;                    // the filtered cloud (the target unless projective)
-    std::optional<IcpTarget> target;     // the organised target (projective association)
-    Pose T_map_camera = Pose::Identity();
-  };
-  bool projective() const { return config_.icp.association == "projective"; }
-
-  std::optional<Reference> reference_;
-  Pose T_last_delta_ = Pose::Identity();  // last accepted T_previous_current: fallback guess
-  std::optional<Pose> T_map_keyframe_;
-  // scratch of each frame's organised cloud (the target is built from it), kept so that its
+  std::vector<FramePose> frames_;
+  std::vector<Keyframe> keyframes_;
+  // the current keyframe's organised target (projective association)
+  std::optional<IcpTarget> target_;
+  Pose T_keyframe_last_ = Pose::Identity();  // the last accepted frame in the keyframe
+  Pose T_last_delta_ = Pose::Identity();     // last accepted T_previous_current: fallback guess
+  TimestampNs last_stamp_ns_ = 0;            // of the last accepted frame
+  TimestampNs last_delta_ns_ = 0;            // the time T_last_delta_ took
+  // scratch of the keyframes' organised clouds (the target is built from it), kept so that its
   // 7 MB arrays are allocated once
   OrganizedCloud organized_;
 };

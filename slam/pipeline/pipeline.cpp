@@ -11,6 +11,10 @@ std::optional<std::string> PipelineConfig::Validate() const {
   }
   if (auto e = rgbd_icp.Validate()) return "PipelineConfig::rgbd_icp: " + *e;
   if (auto e = mapper_3dlm.Validate()) return "PipelineConfig::mapper_3dlm: " + *e;
+  if (auto e = backend.Validate()) return "PipelineConfig::backend: " + *e;
+  if (backend.enabled && type != "rgbd_icp") {
+    return "PipelineConfig::backend: enabled needs type \"rgbd_icp\"";
+  }
   return std::nullopt;
 }
 
@@ -20,6 +24,7 @@ Pipeline::Pipeline(const PipelineConfig& config) : config_(config) {
     mapper_3dlm_ = std::make_unique<Mapper3dlm>(config_.mapper_3dlm);
   } else {
     rgbd_icp_ = std::make_unique<RgbdIcpOdometry>(config_.rgbd_icp);
+    if (config_.backend.enabled) backend_ = std::make_unique<GraphBackend>(config_.backend);
   }
 }
 
@@ -28,15 +33,48 @@ Pipeline::~Pipeline() = default;
 FrameStats Pipeline::Process(const SensorFrame& frame) {
   const auto start = std::chrono::steady_clock::now();
   FrameStats stats = mapper_3dlm_ ? mapper_3dlm_->Process(frame) : rgbd_icp_->Process(frame);
+  // a new keyframe goes to the back end
+  if (backend_ && rgbd_icp_->keyframes().size() > backend_->poses().size()) {
+    const size_t tried = backend_->loops().size();
+    backend_->AddKeyframe(rgbd_icp_->keyframes());
+    for (size_t i = tried; i < backend_->loops().size(); ++i) {
+      stats.loop_closures += backend_->loops()[i].accepted ? 1 : 0;
+    }
+  }
   stats.time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return stats;
 }
 
-Estimate Pipeline::Finish() const {
+Estimate Pipeline::Finish() {
   Estimate estimate;
-  estimate.trajectory = mapper_3dlm_ ? mapper_3dlm_->trajectory() : rgbd_icp_->trajectory();
-  estimate.map = mapper_3dlm_ ? mapper_3dlm_->map().Export() : rgbd_icp_->map().Export();
+  if (!backend_) {
+    estimate.trajectory = mapper_3dlm_ ? mapper_3dlm_->trajectory() : rgbd_icp_->trajectory();
+    estimate.map = mapper_3dlm_ ? mapper_3dlm_->map().Export() : rgbd_icp_->map().Export();
+    return estimate;
+  }
+
+  // every frame at its keyframe's optimised pose, the map rebuilt from the keyframes there
+  backend_->Finish();
+  const std::vector<Pose>& T_map_keyframes = backend_->poses();
+  const std::vector<Keyframe>& keyframes = rgbd_icp_->keyframes();
+  estimate.has_backend = true;
+  estimate.trajectory.parent_frame = "map";
+  for (const FramePose& frame : rgbd_icp_->frames()) {
+    estimate.trajectory.Append(
+        frame.stamp_ns,
+        T_map_keyframes[static_cast<size_t>(frame.keyframe)] * frame.T_keyframe_camera);
+  }
+  VoxelMap map(config_.rgbd_icp.map);
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    map.Insert(keyframes[k].map_points, keyframes[k].map_colors, T_map_keyframes[k]);
+  }
+  estimate.map = map.Export();
+  for (const LoopClosure& loop : backend_->loops()) {
+    const Keyframe& from = keyframes[static_cast<size_t>(loop.from)];
+    const Keyframe& to = keyframes[static_cast<size_t>(loop.to)];
+    estimate.loops.push_back({from.frame_index, to.frame_index, from.stamp_ns, to.stamp_ns, loop});
+  }
   return estimate;
 }
 

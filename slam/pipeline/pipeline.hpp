@@ -10,6 +10,7 @@
 
 #include "core/nvp.hpp"
 #include "core/types.hpp"
+#include "slam/backend/graph_backend.hpp"
 #include "slam/mapping/frame_stats.hpp"
 #include "slam/mapping/mapper_3dlm.hpp"
 #include "slam/mapping/voxel_map.hpp"
@@ -25,6 +26,9 @@ struct PipelineConfig {
   std::string type = "rgbd_icp";
   RgbdIcpConfig rgbd_icp;        ///< Used when type is "rgbd_icp".
   Mapper3dlmConfig mapper_3dlm;  ///< Used when type is "3dlm".
+  /// The pose graph with loop closure over rgbd_icp's keyframes, when enabled (the rgbd_slam
+  /// pipelines); rgbd_icp only.
+  BackendConfig backend;
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -33,7 +37,17 @@ struct PipelineConfig {
     a->Visit(RGBDLAB_NVP(type));
     a->Visit(RGBDLAB_NVP(rgbd_icp));
     a->Visit(RGBDLAB_NVP(mapper_3dlm));
+    a->Visit(RGBDLAB_NVP(backend));
   }
+};
+
+/// A loop closure the back end tried, between the frames its two keyframes were.
+struct LoopRecord {
+  std::uint64_t from_index = 0;  ///< SensorFrame::index of the older keyframe.
+  std::uint64_t to_index = 0;    ///< ... of the newer one.
+  TimestampNs from_stamp_ns = 0;
+  TimestampNs to_stamp_ns = 0;
+  LoopClosure loop;  ///< The estimate (T_from_to: the newer camera in the older), fit, verdict.
 };
 
 /// What a finished run has estimated.
@@ -42,6 +56,9 @@ struct Estimate {
   /// groundtruth.txt), in the "map" frame; one per processed (not skipped) frame.
   Trajectory trajectory;
   MapCloud map;  ///< Voxel centroids in the map frame, with colours where the frames had RGB.
+  /// The closures tried, with a back end (RESULT/loops.csv); empty without one.
+  std::vector<LoopRecord> loops;
+  bool has_backend = false;  ///< The pipeline ran a back end (loops.csv is written).
 };
 
 /// Runs the pipeline that a PipelineConfig names, one frame at a time.
@@ -57,8 +74,11 @@ class Pipeline {
   /// @throws std::exception on input the pipeline cannot use (3dlm: a frame without pose prior).
   FrameStats Process(const SensorFrame& frame);
 
-  /// The trajectory and map so far (the pipeline can go on afterwards).
-  Estimate Finish() const;
+  /// The trajectory and map so far. With a back end it first waits for a running optimisation
+  /// and runs the last one (so the pipeline can go on afterwards, its graph optimised), then
+  /// places every frame at its keyframe's optimised pose and rebuilds the map from the
+  /// keyframes there.
+  Estimate Finish();
 
   const PipelineConfig& config() const { return config_; }
 
@@ -66,6 +86,7 @@ class Pipeline {
   PipelineConfig config_;
   std::unique_ptr<RgbdIcpOdometry> rgbd_icp_;  // set when type is "rgbd_icp"
   std::unique_ptr<Mapper3dlm> mapper_3dlm_;    // set when type is "3dlm"
+  std::unique_ptr<GraphBackend> backend_;      // set when backend.enabled
 };
 
 }  // namespace rgbdlab::slam

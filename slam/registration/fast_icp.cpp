@@ -230,9 +230,6 @@ void IcpTarget::IndexPixels(const std::vector<Eigen::Vector2i>& pixels, const Ca
   }
 }
 
-namespace {
-
-// nearest target point among the pixels around the projection of p (target camera frame)
 int ProjectiveNearest(const IcpTarget& target,
                       const Eigen::Vector3d& p,
                       int window_px,
@@ -264,8 +261,6 @@ int ProjectiveNearest(const IcpTarget& target,
   if (best >= 0) *dist_sq = best_d2;
   return best;
 }
-
-}  // namespace
 
 namespace {
 

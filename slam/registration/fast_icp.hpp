@@ -103,6 +103,15 @@ class IcpTarget {
   std::vector<int> pixel_index_;  // (height x width), -1 where no point
 };
 
+/// The target point nearest to p (target camera frame) among the pixels within window_px of
+/// where p projects, with squared distance <= max_dist_sq [m^2]: its index, or -1. Writes the
+/// squared distance to *dist_sq. @pre target.has_pixels().
+int ProjectiveNearest(const IcpTarget& target,
+                      const Eigen::Vector3d& p,
+                      int window_px,
+                      double max_dist_sq,
+                      double* dist_sq);
+
 /// Unit surface normals by PCA of the k nearest neighbours (including the point itself); zero
 /// vectors where fewer than 3 neighbours exist. Orientation is arbitrary. Parallel, deterministic.
 std::vector<Eigen::Vector3d> EstimateNormals(const PointCloud& points, const KdTree& tree, int k);

@@ -55,12 +55,12 @@ void CheckFrame(const SensorFrame& frame, const char* which) {
 int CountInliers(const std::vector<Eigen::Vector3d>& p,
                  const std::vector<Eigen::Vector3d>& q,
                  const Pose& T,
-                 double threshold_sq,
+                 const std::vector<double>& threshold_sq,
                  std::vector<int>* inliers) {
   if (inliers != nullptr) inliers->clear();
   int count = 0;
   for (size_t i = 0; i < p.size(); ++i) {
-    if ((T * p[i] - q[i]).squaredNorm() < threshold_sq) {
+    if ((T * p[i] - q[i]).squaredNorm() < threshold_sq[i]) {
       ++count;
       if (inliers != nullptr) inliers->push_back(static_cast<int>(i));
     }
@@ -79,6 +79,9 @@ std::optional<std::string> FeatureAlignmentConfig::Validate() const {
   }
   if (ransac_iterations < 1) return "FeatureAlignmentConfig::ransac_iterations must be >= 1";
   if (!(inlier_threshold_m > 0.0)) return "FeatureAlignmentConfig::inlier_threshold_m must be > 0";
+  if (!(inlier_reference_depth_m >= 0.0)) {
+    return "FeatureAlignmentConfig::inlier_reference_depth_m must be >= 0";
+  }
   if (min_inliers < 3) return "FeatureAlignmentConfig::min_inliers must be >= 3";
   return std::nullopt;
 }
@@ -166,7 +169,17 @@ FeatureAlignmentResult AlignFeatures(const FeatureSet& source_set,
   }
 
   // ransac: rigid fit to 3 random matches, scored by inlier count
-  const double threshold_sq = config.inlier_threshold_m * config.inlier_threshold_m;
+  // each match's inlier distance, grown with the square of its farther end's depth beyond
+  // inlier_reference_depth_m as the Kinect's depth error grows
+  std::vector<double> threshold_sq(p.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    double threshold = config.inlier_threshold_m;
+    if (config.inlier_reference_depth_m > 0.0) {
+      const double ratio = std::max(p[i].z(), q[i].z()) / config.inlier_reference_depth_m;
+      threshold *= std::max(1.0, ratio * ratio);
+    }
+    threshold_sq[i] = threshold * threshold;
+  }
   Rng rng(config.seed);
   Pose best = Pose::Identity();
   int best_count = -1;

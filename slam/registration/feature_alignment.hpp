@@ -15,19 +15,25 @@ namespace rgbdlab::slam {
 /// Parameters of AlignFeatures(): ORB matching on RGB, lifted to 3D, with a RANSAC rigid fit
 /// (the RGBDSLAM front end that papers 000 and 003 build on).
 struct FeatureAlignmentConfig {
-  int num_features =
-      1000;  ///< ORB keypoints per image [1] (ours; OpenCV's default is 500). @pre >= 10.
+  /// ORB keypoints per image [1] (ours; OpenCV's default is 500: on the papers' rooms, whose
+  /// textures are posters, bricks and wood, 3000 keep 50-200 inliers per frame pair). @pre >= 10.
+  int num_features = 3000;
   /// Lowe's ratio test: keep a match when best < ratio * second best [1] (ours). @pre in (0, 1].
   /// Ignored when cross_check is set.
   double ratio = 0.8;
   bool cross_check = false;  ///< Use mutual best matches instead of the ratio test.
-  double min_depth_m =
-      0.3;  ///< Keypoints with depth outside [min, max] are dropped [m]. @pre >= 0.
-  double max_depth_m = 6.0;  ///< Upper depth limit [m] (3DLM's pass-through). @pre > min_depth_m.
+  /// Keypoints with depth outside [min, max] are dropped [m] (ours: the Kinect's range, as the
+  /// back-projection's; far keypoints still fix the rotation). @pre >= 0.
+  double min_depth_m = 0.3;
+  double max_depth_m = 8.0;      ///< Upper depth limit [m]. @pre > min_depth_m.
   int ransac_iterations = 1000;  ///< Hypotheses of 3 matches each [1] (ours). @pre >= 1.
   /// A match is an inlier when |T p_source - p_target| < this [m] (ours, as RGBDSLAM's 3 cm).
   /// @pre > 0.
   double inlier_threshold_m = 0.03;
+  /// Beyond this depth the inlier distance grows with the square of the match's farther depth,
+  /// as the Kinect's depth error does (ours: 2 m; the 3 cm then become 12 cm at 4 m, where one
+  /// disparity step is 4.6 cm); 0 keeps the distance fixed [m]. @pre >= 0.
+  double inlier_reference_depth_m = 2.0;
   int min_inliers = 12;    ///< Fewer inliers than this is a failure [1] (ours). @pre >= 3.
   std::uint64_t seed = 0;  ///< Seed of the RANSAC sampling (DESIGN.md determinism rule).
 
@@ -42,6 +48,7 @@ struct FeatureAlignmentConfig {
     a->Visit(RGBDLAB_NVP(max_depth_m));
     a->Visit(RGBDLAB_NVP(ransac_iterations));
     a->Visit(RGBDLAB_NVP(inlier_threshold_m));
+    a->Visit(RGBDLAB_NVP(inlier_reference_depth_m));
     a->Visit(RGBDLAB_NVP(min_inliers));
     a->Visit(RGBDLAB_NVP(seed));
   }

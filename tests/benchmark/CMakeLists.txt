@@ -5,3 +5,4 @@ rgbdlab_add_benchmark(registration_benchmark
   DEPS rgbdlab::slam_pipeline rgbdlab::slam_registration rgbdlab::slam_filters rgbdlab::sim GTest::gtest)
 rgbdlab_add_benchmark(robot_benchmark DEPS rgbdlab::sim_robot)
 rgbdlab_add_benchmark(pipeline_benchmark DEPS rgbdlab::slam_mapping)
+rgbdlab_add_benchmark(backend_benchmark DEPS rgbdlab::slam_backend)

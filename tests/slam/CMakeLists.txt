@@ -6,4 +6,5 @@ rgbdlab_add_test(filters_test DEPS rgbdlab::slam_filters rgbdlab::slam_search rg
 rgbdlab_add_test(icp_test DEPS rgbdlab::slam_registration rgbdlab::sim_sensors rgbdlab::scenes TBB::tbb)
 rgbdlab_add_test(sac_ia_test DEPS rgbdlab::slam_registration rgbdlab::slam_mapping)
 rgbdlab_add_test(feature_alignment_test DEPS rgbdlab::slam_registration)
+rgbdlab_add_test(pose_graph_test DEPS rgbdlab::slam_backend)
 add_subdirectory(pipeline)
