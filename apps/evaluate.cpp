@@ -46,6 +46,9 @@ constexpr const char* kDescription =
     "points in the world frame with their distance to scene.ply (float x y z distance, at most\n"
     "200000 points). A dataset without scene.ply (a real TUM sequence) gets trajectory\n"
     "metrics only; the map fields and integrity are null, and without truth/ overlap is too.\n"
+    "loop_closures (from RESULT/loops.csv, null without it): accepted and rejected rows, and\n"
+    "false = accepted ones whose estimate is more than 10 cm or 5 deg from the relative pose of\n"
+    "groundtruth.txt at the two keyframes' stamps (null when the truth has no pose there).\n"
     "Any value that cannot be computed is null.";
 
 // "0.05 m" or "null" for the summary line

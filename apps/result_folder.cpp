@@ -14,6 +14,7 @@
 #include "core/io/ply_io.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "evaluation/evaluate/frames_csv.hpp"
+#include "evaluation/evaluate/loops_csv.hpp"
 
 namespace rgbdlab::apps {
 namespace {
@@ -78,9 +79,7 @@ std::string FramesCsv(const std::vector<slam::FrameStats>& frames) {
 }
 
 std::string LoopsCsv(const std::vector<slam::LoopRecord>& loops) {
-  std::string text =
-      "from_timestamp,to_timestamp,from_frame,to_frame,tx,ty,tz,qx,qy,qz,qw,feature_inliers,"
-      "overlap,rmse_m,verdict,reason\n";
+  std::string text = std::string(eval::kLoopsCsvHeader) + "\n";
   char line[512];
   for (const slam::LoopRecord& r : loops) {
     const Eigen::Vector3d t = r.loop.T_from_to.translation();
@@ -144,6 +143,9 @@ void WriteResultFiles(const StagedFolder& folder,
   io::WritePlyPoints(folder.File("map.ply"), estimate.map.points, estimate.map.colors);
   io::WriteFileAtomic(folder.File("frames.csv"), FramesCsv(frames));
   if (estimate.has_backend) io::WriteFileAtomic(folder.File("loops.csv"), LoopsCsv(estimate.loops));
+  if (!estimate.occupancy_bt.empty()) {
+    io::WriteFileAtomic(folder.File("map.bt"), estimate.occupancy_bt);
+  }
   io::WriteFileAtomic(folder.File("pipeline.yaml"),
                       "# " + config_path + " with every default filled in\n" + SaveYaml(config));
 }

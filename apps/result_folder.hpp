@@ -1,8 +1,8 @@
 #pragma once
 
-/// The result folder of INTERFACE.md (trajectory.txt, map.ply, frames.csv, pipeline.yaml), written
-/// beside its destination and moved into place at the end. Shared by `rgbdlab slam` and
-/// `rgbdlab run`.
+/// The result folder of INTERFACE.md (trajectory.txt, map.ply, frames.csv, pipeline.yaml; loops.csv
+/// and map.bt with a back end), written beside its destination and moved into place at the end.
+/// Shared by `rgbdlab slam` and `rgbdlab run`.
 
 #include <string>
 #include <vector>
@@ -48,8 +48,9 @@ std::string LoopsCsv(const std::vector<slam::LoopRecord>& loops);
 /// One line: how many frames got which decision, and the mean time per frame.
 std::string FramesSummary(const std::vector<slam::FrameStats>& frames);
 
-/// Writes trajectory.txt, map.ply, frames.csv, pipeline.yaml (and loops.csv with a back end) into
-/// `folder` (not committed). `config_path` names the config file in pipeline.yaml's header comment.
+/// Writes trajectory.txt, map.ply, frames.csv, pipeline.yaml (and with a back end loops.csv and
+/// map.bt, OctoMap's binary occupancy octree) into `folder` (not committed). `config_path` names
+/// the config file in pipeline.yaml's header comment.
 void WriteResultFiles(const StagedFolder& folder,
                       const slam::Estimate& estimate,
                       const std::vector<slam::FrameStats>& frames,

@@ -46,6 +46,8 @@ int SlamMain(const CommandArgs& argv) {
                    "  frames.csv      timestamp,decision,fitness,iterations,points_in,\n"
                    "                  points_used,time_ms: one row per input frame\n"
                    "  pipeline.yaml   the config with every default filled in\n"
+                   "  loops.csv       the loop closures tried (back-end pipelines)\n"
+                   "  map.bt          OctoMap occupancy octree, map frame (back-end pipelines)\n"
                    "Configs: slam/configs/{rgbd_icp_raw,rgbd_icp_random,rgbd_icp_bionic,\n"
                    "3dlm_icp,3dlm_sacia_icp}.yaml. Unknown keys are errors.",
                    kOptions)

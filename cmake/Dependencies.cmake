@@ -9,6 +9,7 @@ find_package(TBB REQUIRED)                                                    # 
 find_package(PNG REQUIRED)                                                    # PNG::PNG
 find_package(SQLite3 REQUIRED)                                                # SQLite::SQLite3
 find_package(Ceres REQUIRED)                                                  # Ceres::ceres (slam/backend only)
+find_package(octomap REQUIRED)                                                # octomap (slam/mapping/occupancy_map.cpp only)
 if(RGBDLAB_BUILD_TESTS)
   find_package(GTest REQUIRED)                                                # GTest::gtest_main
 endif()

@@ -37,7 +37,8 @@ set_source_files_properties(registration/icp_pcl.cpp registration/sac_ia.cpp fil
   filters/fpfh.cpp
   PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 
-# mapping (voxel map, 3DLM mapper), odometry (RGB-D ICP) and the pipeline that composes them
+# mapping (voxel map, 3DLM mapper, OctoMap occupancy map; OctoMap stays private), odometry (RGB-D
+# ICP) and the pipeline that composes them
 rgbdlab_add_library(slam_mapping
   SOURCES
     mapping/frame_stats.cpp
@@ -48,7 +49,9 @@ rgbdlab_add_library(slam_mapping
     mapping/icp_stage.cpp
     mapping/sac_ia_stage.cpp
     mapping/mapper_3dlm.cpp
-  DEPS rgbdlab::core rgbdlab::slam_preprocess rgbdlab::slam_filters rgbdlab::slam_registration)
+    mapping/occupancy_map.cpp
+  DEPS rgbdlab::core rgbdlab::slam_preprocess rgbdlab::slam_filters rgbdlab::slam_registration
+  PRIVATE_DEPS octomap)
 
 rgbdlab_add_library(slam_odometry
   SOURCES odometry/rgbd_icp.cpp

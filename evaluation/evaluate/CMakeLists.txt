@@ -1,6 +1,8 @@
 # evaluate a result folder against a dataset folder: metrics.json (INTERFACE.md)
 rgbdlab_add_library(evaluation_evaluate
   SOURCES
+    csv_fields.cpp
     frames_csv.cpp
+    loops_csv.cpp
     evaluate.cpp
   DEPS rgbdlab::core rgbdlab::evaluation_metrics nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -255,6 +256,7 @@ std::optional<std::string> EvaluateConfig::Validate() const {
   if (max_truth_frames < 1) return "EvaluateConfig::max_truth_frames must be >= 1";
   if (auto e = observation.Validate()) return "EvaluateConfig::observation: " + *e;
   if (auto e = overlap.Validate()) return "EvaluateConfig::overlap: " + *e;
+  if (auto e = loop_closures.Validate()) return "EvaluateConfig::loop_closures: " + *e;
   if (map_frame != "auto" && map_frame != "world" && map_frame != "map") {
     return "EvaluateConfig::map_frame must be \"auto\", \"world\" or \"map\", got \"" + map_frame +
            "\"";
@@ -383,6 +385,9 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
   const Trajectory estimate =
       io::ReadTumTrajectory(RequireFile(PathIn(result_dir, "trajectory.txt")));
   const std::vector<FrameRow> rows = ReadFramesCsv(PathIn(result_dir, "frames.csv"));
+  const std::string loops_path = PathIn(result_dir, "loops.csv");
+  std::optional<std::vector<LoopRow>> loops;
+  if (fs::exists(loops_path)) loops = ReadLoopsCsv(loops_path);
 
   // trajectory metrics, decisions and timing
   Evaluation evaluation;
@@ -392,6 +397,10 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
   evaluation.decisions = ComputeDecisionStats(rows);
   evaluation.timing = ComputeTimingStats(rows);
   MeasureOverlap(dataset_dir, truth, rows, config.overlap, &evaluation);
+  if (loops) {
+    evaluation.loop_closures =
+        ComputeLoopClosureStats(*loops, truth, config.ate, config.loop_closures);
+  }
 
   // the map frame: a result may say it in result.json
   std::string map_frame = config.map_frame;
@@ -502,6 +511,18 @@ nlohmann::ordered_json EvaluationToJson(const Evaluation& e) {
                  {"frame_ms_max", NumberOrNull(t.frame_ms_max)},
                  {"realtime_factor", NumberOrNull(t.realtime_factor)}};
   j["overlap"] = Ordered(OverlapToJson(e.overlap), {"mean", "min", "median", "max", "pairs"});
+
+  // loop closures: null without loops.csv, "false" null without truth for them
+  if (e.loop_closures) {
+    const LoopClosureStats& l = *e.loop_closures;
+    nlohmann::ordered_json loops;
+    loops["accepted"] = l.accepted;
+    loops["rejected"] = l.rejected;
+    loops["false"] = l.false_closures ? nlohmann::json(*l.false_closures) : nlohmann::json(nullptr);
+    j["loop_closures"] = loops;
+  } else {
+    j["loop_closures"] = nullptr;
+  }
   return j;
 }
 

@@ -38,6 +38,7 @@
 #include "core/nvp.hpp"
 #include "core/types.hpp"
 #include "evaluation/evaluate/frames_csv.hpp"
+#include "evaluation/evaluate/loops_csv.hpp"
 #include "evaluation/metrics/ate.hpp"
 #include "evaluation/metrics/map_score.hpp"
 #include "evaluation/metrics/overlap.hpp"
@@ -62,6 +63,9 @@ struct EvaluateConfig {
   /// e.g. 3dlm on the localizer), otherwise "map". @pre one of these.
   std::string map_frame = "auto";
   OverlapConfig overlap;  ///< Overlap of consecutive processed truth frames.
+  /// When an accepted loop closure of RESULT/loops.csv is false; its keyframes' truth poses are
+  /// associated with `ate`'s max_difference_s and offset_s.
+  LoopClosureCheckConfig loop_closures;
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -75,6 +79,7 @@ struct EvaluateConfig {
     a->Visit(RGBDLAB_NVP(observation));
     a->Visit(RGBDLAB_NVP(map_frame));
     a->Visit(RGBDLAB_NVP(overlap));
+    a->Visit(RGBDLAB_NVP(loop_closures));
   }
 };
 
@@ -94,6 +99,9 @@ struct Evaluation {
   /// dataset has no truth depth).
   OverlapStats overlap;
   std::string overlap_message;  ///< Why there are no overlap pairs, or "".
+  /// The loop closures of RESULT/loops.csv; empty when the result has no loops.csv (a pipeline
+  /// without a back end).
+  std::optional<LoopClosureStats> loop_closures;
   /// The scored map in the world frame, one point per map->distances_m; empty without `map`.
   PointCloud map_points_world;
 };
@@ -132,9 +140,10 @@ int CountGhostPoints(const PointCloud& map_points_world,
                      double tau_m);
 
 /// Evaluates `result_dir` against `dataset_dir`.
-/// Needs DATASET/groundtruth.txt, RESULT/trajectory.txt and RESULT/frames.csv; when the dataset
-/// has scene.ply, also DATASET/depth.txt, objects.yaml, the truth/depth PNGs (truth/labels when
-/// an object is dynamic) and RESULT/map.ply.
+/// Needs DATASET/groundtruth.txt, RESULT/trajectory.txt and RESULT/frames.csv; reads
+/// RESULT/loops.csv when it exists (ComputeLoopClosureStats); when the dataset has scene.ply, also
+/// DATASET/depth.txt, objects.yaml, the truth/depth PNGs (truth/labels when an object is dynamic)
+/// and RESULT/map.ply.
 /// @throws std::exception naming the file when one of these is missing or malformed, or for an
 ///         invalid config.
 Evaluation EvaluateFolders(const std::string& dataset_dir,
@@ -143,7 +152,9 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
 
 /// The metrics.json document of INTERFACE.md: ate, rpe, map, integrity, decisions, timing, with
 /// INTERFACE.md's fields first (then the documented extras of metrics_json.hpp), then overlap
-/// (OverlapToJson); null for values that could not be computed.
+/// (OverlapToJson), then loop_closures {"accepted", "rejected", "false"} (null without
+/// loops.csv; "false" null without truth for the accepted closures); null for values that could
+/// not be computed.
 nlohmann::ordered_json EvaluationToJson(const Evaluation& evaluation);
 
 /// Writes EvaluationToJson() to `path` atomically. @throws std::exception naming the path.

@@ -1,7 +1,6 @@
 #include "evaluation/evaluate/frames_csv.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -9,48 +8,18 @@
 
 #include "core/io/file_io.hpp"
 #include "core/io/trajectory_io.hpp"
+#include "evaluation/evaluate/csv_fields.hpp"
 
 namespace rgbdlab::eval {
 namespace {
 
+using csv::Fail;
+using csv::ParseDouble;
+using csv::ParseInt;
+using csv::SplitFields;
+
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kDecisions[] = {"accepted", "rejected", "forced", "skipped", "dropped"};
-
-std::vector<std::string> SplitFields(const std::string& line) {
-  std::vector<std::string> fields;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma - start));
-    if (comma == std::string::npos) return fields;
-    start = comma + 1;
-  }
-}
-
-[[noreturn]] void Fail(const std::string& where, int line, const std::string& what) {
-  throw std::invalid_argument(where + ":" + std::to_string(line) + ": " + what);
-}
-
-double ParseDouble(const std::string& text,
-                   const char* column,
-                   const std::string& where,
-                   int line) {
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) {
-    Fail(where, line, std::string(column) + " \"" + text + "\" is not a number");
-  }
-  return value;
-}
-
-int ParseInt(const std::string& text, const char* column, const std::string& where, int line) {
-  int value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) {
-    Fail(where, line, std::string(column) + " \"" + text + "\" is not an integer");
-  }
-  return value;
-}
 
 double Percent(int count, int total) {
   return total > 0 ? 100.0 * count / total : kNan;

@@ -14,10 +14,20 @@ namespace {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
-// an ICP information scaled for the graph, kept positive definite where the fit left a
-// direction free (a sigma of 1 m and 1 rad there)
-Matrix6d GraphInformation(const Matrix6d& fit, double scale) {
-  Matrix6d information = scale * fit + Matrix6d::Identity();
+// the information of a fit of T_from_to for a left perturbation (omega, v), scaled, in the pose
+// graph's residual (e_t, e_r) = (v - [t]x omega, R^T omega) to first order, so that
+// (omega, v) = A (e_t, e_r) with A = [0 R; I [t]x R]; kept positive definite where the fit left
+// a direction free (a sigma of 1 m and 1 rad there)
+Matrix6d GraphInformation(const Matrix6d& fit, const Pose& T_from_to, double scale) {
+  const Eigen::Matrix3d R = T_from_to.linear();
+  const Eigen::Vector3d t = T_from_to.translation();
+  Eigen::Matrix3d t_cross;
+  t_cross << 0.0, -t.z(), t.y(), t.z(), 0.0, -t.x(), -t.y(), t.x(), 0.0;
+  Matrix6d A = Matrix6d::Zero();
+  A.topRightCorner<3, 3>() = R;
+  A.bottomLeftCorner<3, 3>() = Eigen::Matrix3d::Identity();
+  A.bottomRightCorner<3, 3>() = t_cross * R;
+  Matrix6d information = scale * A.transpose() * fit * A + Matrix6d::Identity();
   return 0.5 * (information + information.transpose());
 }
 
@@ -33,6 +43,7 @@ std::optional<std::string> BackendConfig::Validate() const {
   if (!(wheel_sigma_deg_per_m > 0.0)) return "BackendConfig::wheel_sigma_deg_per_m must be > 0";
   if (!(max_loop_chi2 > 0.0)) return "BackendConfig::max_loop_chi2 must be > 0";
   if (apply_after_keyframes < 0) return "BackendConfig::apply_after_keyframes must be >= 0";
+  if (auto e = occupancy.Validate()) return "BackendConfig::occupancy: " + *e;
   return std::nullopt;
 }
 
@@ -61,7 +72,8 @@ void GraphBackend::AddKeyframe(const std::vector<Keyframe>& keyframes) {
     odometry.from = id - 1;
     odometry.to = id;
     odometry.T_from_to = keyframe.T_previous_keyframe;
-    odometry.information = GraphInformation(keyframe.information, config_.information_scale);
+    odometry.information = GraphInformation(
+        keyframe.information, keyframe.T_previous_keyframe, config_.information_scale);
     odometry.kind = EdgeKind::kOdometry;
     edges_.push_back({odometry, -1});
     const Keyframe& previous = keyframes[keyframes.size() - 2];
@@ -80,8 +92,12 @@ void GraphBackend::AddKeyframe(const std::vector<Keyframe>& keyframes) {
     }
   }
 
-  // an optimisation that has run its keyframes joins the graph
-  if (running_.valid() && id >= running_since_ + config_.apply_after_keyframes) JoinOptimisation();
+  // an optimisation that has run its keyframes joins the graph; one that a closure asked for
+  // meanwhile starts
+  if (running_.valid() && id >= running_since_ + config_.apply_after_keyframes) {
+    JoinOptimisation();
+    if (pending_) StartOptimisation();
+  }
 
   // loop closures: the candidates near the current estimate and a random few, verified
   bool closed = false;
@@ -99,7 +115,8 @@ void GraphBackend::AddKeyframe(const std::vector<Keyframe>& keyframes) {
       edge.from = candidate;
       edge.to = id;
       edge.T_from_to = loop.T_from_to;
-      edge.information = GraphInformation(loop.information, config_.information_scale);
+      edge.information =
+          GraphInformation(loop.information, loop.T_from_to, config_.information_scale);
       edge.kind = EdgeKind::kLoop;
       edges_.push_back({edge, static_cast<int>(loops_.size())});
       closed = true;

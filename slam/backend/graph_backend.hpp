@@ -16,15 +16,16 @@
 #include "core/types.hpp"
 #include "slam/backend/loop_closure.hpp"
 #include "slam/backend/pose_graph.hpp"
+#include "slam/mapping/occupancy_map.hpp"
 #include "slam/odometry/rgbd_icp.hpp"
 
 namespace rgbdlab::slam {
 
 /// Parameters of GraphBackend.
 struct BackendConfig {
-  bool enabled = false;     ///< Run the back end (the rgbd_slam pipelines) or not (rgbd_icp).
-  LoopClosureConfig loops;  ///< Candidates and their verification.
-  PoseGraphConfig graph;    ///< The optimiser.
+  bool enabled = false;       ///< Run the back end (the rgbd_slam pipelines) or not (rgbd_icp).
+  LoopClosureConfig loops{};  ///< Candidates and their verification.
+  PoseGraphConfig graph{};    ///< The optimiser.
   /// The ICP fits' informations are scaled by this before they enter the graph [1]: the dense
   /// pairs' errors are correlated (the same surface, the same disparity terraces), so tens of
   /// thousands of pairs are worth far fewer independent ones (ours). @pre > 0.
@@ -43,6 +44,9 @@ struct BackendConfig {
   /// The optimisation a closure starts joins the graph this many keyframes later (or at the
   /// end), meanwhile the front end goes on [1] (ours). @pre >= 0.
   int apply_after_keyframes = 5;
+  /// The occupancy map of RESULT/map.bt, built at the end from the keyframes' map points at their
+  /// optimised poses (Pipeline::Finish).
+  OccupancyMapConfig occupancy;
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -57,6 +61,7 @@ struct BackendConfig {
     a->Visit(RGBDLAB_NVP(wheel_sigma_deg_per_m));
     a->Visit(RGBDLAB_NVP(max_loop_chi2));
     a->Visit(RGBDLAB_NVP(apply_after_keyframes));
+    a->Visit(RGBDLAB_NVP(occupancy));
   }
 };
 

@@ -30,8 +30,8 @@ PointCloud EveryNth(const PointCloud& points, int stride) {
 
 // what the ICP's pairs say at its solution: the share of source points with a target point
 // within the gate, the RMS point-to-plane distance of those pairs, and the information of
-// T_target_source (each pair's residual whitened by the source point's depth noise), in
-// translation-then-rotation order
+// T_target_source (each pair's residual whitened by the source point's depth noise) for a left
+// perturbation, rotation first
 struct IcpFit {
   double overlap = 0.0;
   double rmse_m = 0.0;
@@ -44,7 +44,7 @@ IcpFit FitOf(const PointCloud& source,
              double gate_m,
              const DepthNoiseModel& noise) {
   IcpFit fit;
-  Matrix6d H = Matrix6d::Zero();  // rotation first, as the linearised residual
+  Matrix6d H = Matrix6d::Zero();
   double sum_r2 = 0.0;
   int count = 0;
   for (const Eigen::Vector3d& p_source : source) {
@@ -65,10 +65,7 @@ IcpFit FitOf(const PointCloud& source,
   if (count == 0) return fit;
   fit.overlap = static_cast<double>(count) / static_cast<double>(source.size());
   fit.rmse_m = std::sqrt(sum_r2 / count);
-  fit.information.topLeftCorner<3, 3>() = H.bottomRightCorner<3, 3>();
-  fit.information.bottomRightCorner<3, 3>() = H.topLeftCorner<3, 3>();
-  fit.information.topRightCorner<3, 3>() = H.bottomLeftCorner<3, 3>();
-  fit.information.bottomLeftCorner<3, 3>() = H.topRightCorner<3, 3>();
+  fit.information = H;
   return fit;
 }
 

@@ -62,7 +62,7 @@ struct LoopClosureConfig {
   /// ... and its rotation by at most this plus drift_deg_per_m per metre [deg] (ours).
   double max_correction_deg = 10.0;
   double drift_deg_per_m = 1.0;  ///< [deg/m]. @pre >= 0.
-  DepthNoiseModel noise;         ///< The sigmas of the ICP's information.
+  DepthNoiseModel noise{};       ///< The sigmas of the ICP's information.
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -97,7 +97,8 @@ struct LoopClosure {
   int from = -1;                      ///< The older keyframe (index into the keyframes).
   int to = -1;                        ///< The newer keyframe.
   Pose T_from_to = Pose::Identity();  ///< The newer keyframe's camera in the older's.
-  /// Information of T_from_to from the ICP fit (translation x y z [m], rotation x y z [rad]).
+  /// Information of T_from_to from the ICP fit, for a left perturbation (rotation x y z [rad],
+  /// then translation x y z [m]).
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
   int feature_inliers = -1;  ///< RANSAC inliers of the feature match.
   double overlap = -1;       ///< Share of the ICP's points with a pair [1].

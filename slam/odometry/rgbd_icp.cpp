@@ -125,16 +125,6 @@ void RgbdIcpOdometry::AddKeyframe(const SensorFrame& frame,
 
 namespace {
 
-// the information of a pose in rotation-then-translation order, in translation-then-rotation
-Eigen::Matrix<double, 6, 6> TranslationFirst(const Eigen::Matrix<double, 6, 6>& information) {
-  Eigen::Matrix<double, 6, 6> out;
-  out.topLeftCorner<3, 3>() = information.bottomRightCorner<3, 3>();
-  out.bottomRightCorner<3, 3>() = information.topLeftCorner<3, 3>();
-  out.topRightCorner<3, 3>() = information.bottomLeftCorner<3, 3>();
-  out.bottomLeftCorner<3, 3>() = information.topRightCorner<3, 3>();
-  return out;
-}
-
 // the motion T continued at the same velocity for `factor` times as long (its rotation angle
 // and translation scaled): the constant-velocity prediction across frames that were skipped or
 // rejected
@@ -176,7 +166,17 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
       });
   stats.points_in = static_cast<int>(points.size());
   stats.points_used = static_cast<int>(cloud.size());
-  if (cloud.empty()) return stats;  // skipped: nothing to align
+  // skipped: nothing to align (the wall too near for the stadia range); the features still
+  // carry the motion model across, so that the frame after the gap is predicted well
+  if (cloud.empty()) {
+    if (features && features->success) {
+      T_last_delta_ = T_keyframe_last_.inverse() * features->T_target_source;
+      T_keyframe_last_ = features->T_target_source;
+      last_delta_ns_ = frame.stamp_ns - last_stamp_ns_;
+      last_stamp_ns_ = frame.stamp_ns;
+    }
+    return stats;
+  }
 
   // the first frame is the map origin and the first keyframe
   if (keyframe == nullptr) {
@@ -235,7 +235,7 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
     stats.iterations = dense.iterations;
     if (aligned) {
       T_keyframe_camera = dense.T_target_source;
-      information = TranslationFirst(dense.information);
+      information = dense.information;
       inlier_ratio = dense.inlier_ratio;
     }
   } else {

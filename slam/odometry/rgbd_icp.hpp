@@ -101,8 +101,9 @@ struct Keyframe {
   Pose T_map_camera = Pose::Identity();  ///< Its pose as the odometry chained it.
   /// Its pose relative to the keyframe before it (identity for the first) ...
   Pose T_previous_keyframe = Pose::Identity();
-  /// ... and the information of that relative pose from its alignment (translation x y z [m],
-  /// then rotation x y z [rad]; zero for the first, or where the ICP gives none).
+  /// ... and the information of that relative pose from its alignment, for a left perturbation
+  /// (rotation x y z [rad], then translation x y z [m]; zero for the first, or where the ICP
+  /// gives none).
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
   std::optional<FeatureSet> features;  ///< Its ORB features (none without RGB or features).
   std::optional<Pose> T_odom_camera;   ///< Wheel odometry of its camera, when a robot drives.

@@ -2,6 +2,9 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <vector>
+
+#include "slam/mapping/occupancy_map.hpp"
 
 namespace rgbdlab::slam {
 
@@ -70,6 +73,16 @@ Estimate Pipeline::Finish() {
     map.Insert(keyframes[k].map_points, keyframes[k].map_colors, T_map_keyframes[k]);
   }
   estimate.map = map.Export();
+
+  // the occupancy map: each keyframe's map points cast from its optimised camera pose
+  std::vector<OccupancyScan> scans;
+  scans.reserve(keyframes.size());
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    scans.push_back({keyframes[k].map_points, T_map_keyframes[k]});
+  }
+  estimate.occupancy_bt = BuildOccupancyMapBt(scans, config_.backend.occupancy);
+
+  // the closures tried, between the frames their keyframes were
   for (const LoopClosure& loop : backend_->loops()) {
     const Keyframe& from = keyframes[static_cast<size_t>(loop.from)];
     const Keyframe& to = keyframes[static_cast<size_t>(loop.to)];

@@ -59,6 +59,10 @@ struct Estimate {
   /// The closures tried, with a back end (RESULT/loops.csv); empty without one.
   std::vector<LoopRecord> loops;
   bool has_backend = false;  ///< The pipeline ran a back end (loops.csv is written).
+  /// With a back end: the occupancy map of the keyframes at their optimised poses, in OctoMap's
+  /// binary .bt format (BuildOccupancyMapBt with BackendConfig::occupancy; RESULT/map.bt);
+  /// empty without one.
+  std::string occupancy_bt;
 };
 
 /// Runs the pipeline that a PipelineConfig names, one frame at a time.
@@ -76,8 +80,8 @@ class Pipeline {
 
   /// The trajectory and map so far. With a back end it first waits for a running optimisation
   /// and runs the last one (so the pipeline can go on afterwards, its graph optimised), then
-  /// places every frame at its keyframe's optimised pose and rebuilds the map from the
-  /// keyframes there.
+  /// places every frame at its keyframe's optimised pose and rebuilds the map, and builds the
+  /// occupancy map, from the keyframes there.
   Estimate Finish();
 
   const PipelineConfig& config() const { return config_; }

@@ -241,8 +241,9 @@ RgbdAlignmentResult AlignRgbd(const PointCloud& source,
       if (with_features) {
         AddFeatureTerms(*feature_source, *feature_target, target.intrinsics(), T, config, &eq);
       }
-      if (prior != nullptr) AddPriorTerm(*prior, T, &eq);
+      // the data's information, before the prior joins
       last = eq;
+      if (prior != nullptr) AddPriorTerm(*prior, T, &eq);
 
       // the step: minimum-norm where the terms leave a direction free
       Eigen::CompleteOrthogonalDecomposition<Matrix6d> solver;

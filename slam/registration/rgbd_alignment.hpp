@@ -59,7 +59,7 @@ struct RgbdAlignmentConfig {
   /// The feature pairs count with their information (weight 1) or not at all (weight 0); in
   /// between scales them [1]. @pre >= 0.
   double feature_weight = 1.0;
-  DepthNoiseModel noise;  ///< The sigmas that weight every residual.
+  DepthNoiseModel noise{};  ///< The sigmas that weight every residual.
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -84,8 +84,9 @@ struct RgbdAlignmentResult {
   int correspondences = -1;  ///< Dense pairs of the last step.
   double inlier_ratio = -1;  ///< Source points with a dense pair at the last step [1].
   double rmse_m = -1;        ///< RMS point-to-plane distance of those pairs [m].
-  /// Information of T_target_source (the whitened normal equations at the solution), in the
-  /// tangent order (rotation x y z [rad], translation x y z [m]) of a left perturbation.
+  /// Information of T_target_source from the data (the whitened normal equations of the dense
+  /// and feature terms at the solution, without the prior), in the tangent order (rotation
+  /// x y z [rad], translation x y z [m]) of a left perturbation.
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
   std::string message;  ///< Why it failed; empty otherwise.
 };

@@ -18,9 +18,11 @@
 // kdtree (KdTree, the baseline) against table (CellTable, which AlignIcpFast uses for them);
 // the same distances (checked before timing). items/s = searches/s.
 //
-// BM_FrameToFrame/raw|random|bionic: one whole frame of the RGB-D ICP pipeline
-// (slam/configs/rgbd_icp_*.yaml: features, clouds, ICP, keyframes into the map) over the walk's
-// consecutive frames. items/s = frames/s. Goal: bionic under 33 ms per frame on 2 cores.
+// BM_FrameToFrame/icp_raw|icp_random|icp_bionic: one whole frame of the RGB-D front end
+// (slam/configs/rgbd_icp_*.yaml: features, clouds, alignment to the keyframe, keyframes into the
+// map) over the walk's consecutive frames; slam_bionic adds the back end (rgbd_slam_bionic.yaml:
+// loop candidates and their verification at each keyframe; the walk closes no loop).
+// items/s = frames/s. Goal: under 33 ms per frame (30 frames/s) on 2 cores.
 
 #include <cstdint>
 #include <filesystem>
@@ -199,7 +201,7 @@ BENCHMARK_TEMPLATE(BM_IcpNearest, CellTable)->Name("BM_IcpNearest/table")->UseRe
 void BM_FrameToFrame(benchmark::State& state, const std::string& name) {
   if (SkipWithoutScenario(state)) return;
   const std::vector<Frame>& walk = Walk();
-  const auto config = LoadYaml<PipelineConfig>("slam/configs/rgbd_icp_" + name + ".yaml");
+  const auto config = LoadYaml<PipelineConfig>("slam/configs/rgbd_" + name + ".yaml");
   auto pipeline = std::make_unique<Pipeline>(config);
   pipeline->Process(walk[0].sensors);
   size_t next = 1;
@@ -220,13 +222,16 @@ void BM_FrameToFrame(benchmark::State& state, const std::string& name) {
   state.SetItemsProcessed(state.iterations());
   state.counters["accepted_pct"] = 100.0 * accepted / std::max(1, processed);
 }
-BENCHMARK_CAPTURE(BM_FrameToFrame, raw, std::string("raw"))
+BENCHMARK_CAPTURE(BM_FrameToFrame, icp_raw, std::string("icp_raw"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_FrameToFrame, random, std::string("random"))
+BENCHMARK_CAPTURE(BM_FrameToFrame, icp_random, std::string("icp_random"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_FrameToFrame, bionic, std::string("bionic"))
+BENCHMARK_CAPTURE(BM_FrameToFrame, icp_bionic, std::string("icp_bionic"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_FrameToFrame, slam_bionic, std::string("slam_bionic"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -179,6 +179,52 @@ TEST(FramesCsv, MalformedFilesNameTheFileAndLine) {
               HasSubstr("/nonexistent/frames.csv: no such file"));
 }
 
+TEST(FramesCsv, ReadsTheEightColumnHeaderAndTheSevenColumnOne) {
+  // the current header: loop_closures in the 8th column
+  const std::string eight = std::string(kFramesCsvHeader) +
+                            "\n"
+                            "0.000000,accepted,0.001,10,300000,20000,12.5,0\n"
+                            "0.033333,accepted,0.002,11,300000,20000,13.5,2\n"
+                            "0.066667,rejected,0.04,30,300000,20000,20,1\n";
+  const std::vector<FrameRow> rows = ParseFramesCsv(eight, "R/frames.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].loop_closures, 0);
+  EXPECT_EQ(rows[1].loop_closures, 2);
+  EXPECT_EQ(rows[2].loop_closures, 1);
+  EXPECT_EQ(rows[2].decision, "rejected");
+  EXPECT_EQ(rows[2].time_ms, 20.0);
+
+  // results written before it: 7 columns, no closures
+  const std::string seven = std::string(kFramesCsvHeaderWithoutLoops) +
+                            "\n"
+                            "0.000000,accepted,0.001,10,300000,20000,12.5\n"
+                            "0.033333,rejected,0.002,11,300000,20000,13.5\n";
+  const std::vector<FrameRow> old_rows = ParseFramesCsv(seven, "R/frames.csv");
+  ASSERT_EQ(old_rows.size(), 2u);
+  EXPECT_EQ(old_rows[0].loop_closures, 0);
+  EXPECT_EQ(old_rows[1].loop_closures, 0);
+  EXPECT_EQ(old_rows[1].decision, "rejected");
+  EXPECT_EQ(old_rows[1].time_ms, 13.5);
+
+  // each header holds its rows to its own field count
+  EXPECT_THAT(ErrorOf([] {
+                ParseFramesCsv(std::string(kFramesCsvHeader) + "\n0.1,accepted,0,1,1,1,1\n",
+                               "R/frames.csv");
+              }),
+              HasSubstr("R/frames.csv:2: expected 8 comma-separated fields, got 7"));
+  EXPECT_THAT(ErrorOf([] {
+                ParseFramesCsv(
+                    std::string(kFramesCsvHeaderWithoutLoops) + "\n0.1,accepted,0,1,1,1,1,0\n",
+                    "R/frames.csv");
+              }),
+              HasSubstr("R/frames.csv:2: expected 7 comma-separated fields, got 8"));
+  EXPECT_THAT(ErrorOf([] {
+                ParseFramesCsv(std::string(kFramesCsvHeader) + "\n0.1,accepted,0,1,1,1,1,x\n",
+                               "R/frames.csv");
+              }),
+              HasSubstr("R/frames.csv:2: loop_closures \"x\" is not an integer"));
+}
+
 TEST(CountGhostPoints, CountsPointsOffTheStaticSurfaceNearADynamicObject) {
   const PointCloud map = {{0, 0, 0}, {1, 0, 0}, {1.02, 0, 0}, {5, 5, 5}};
   const std::vector<float> static_distances = {0.0f, 0.3f, 0.01f, 0.4f};
@@ -277,10 +323,13 @@ TEST(EvaluateFolders, TumLikeDatasetGetsTrajectoryMetricsAndNullMapFields) {
   EXPECT_THAT(e.map_message, HasSubstr("scene.ply"));
 
   const nlohmann::json j = nlohmann::json::parse(EvaluationToJson(e).dump());
-  for (const char* key : {"ate", "rpe", "map", "integrity", "decisions", "timing", "overlap"}) {
+  for (const char* key :
+       {"ate", "rpe", "map", "integrity", "decisions", "timing", "overlap", "loop_closures"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  EXPECT_EQ(j.size(), 7u);
+  EXPECT_EQ(j.size(), 8u);
+  // no loops.csv: no back end, no loop closures
+  EXPECT_TRUE(j["loop_closures"].is_null());
   // no truth depth: no overlap
   EXPECT_THAT(e.overlap_message, HasSubstr("truth/depth"));
   EXPECT_EQ(j["overlap"]["pairs"], 0);

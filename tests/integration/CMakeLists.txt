@@ -7,3 +7,10 @@ add_dependencies(run_test rgbdlab)
 # Corridor regression (ci/regression.yaml thresholds; ci/regression.sh runs one short 3DLM run).
 add_test(NAME corridor_regression COMMAND bash ${PROJECT_SOURCE_DIR}/ci/regression.sh $<TARGET_FILE:rgbdlab>)
 set_tests_properties(corridor_regression PROPERTIES TIMEOUT 900)
+# The rgbd_slam front end and back end end to end: the demo's corridor walk and a quarter of the
+# omni loop (ci/regression_corridor_walk.yaml, ci/regression_omni_loop.yaml).
+foreach(check corridor_walk omni_loop)
+  add_test(NAME ${check}_regression COMMAND bash ${PROJECT_SOURCE_DIR}/ci/regression.sh
+    $<TARGET_FILE:rgbdlab> ${PROJECT_SOURCE_DIR}/ci/regression_${check}.yaml)
+  set_tests_properties(${check}_regression PROPERTIES TIMEOUT 900)
+endforeach()

@@ -41,7 +41,7 @@ std::string RunCommand(const fs::path& out, const std::string& extra = "") {
          " --frames " + std::to_string(kFrames) + " " + extra;
 }
 
-// frames.csv without its last column (time_ms), which is measured and so differs between runs
+// frames.csv without its seventh column (time_ms), which is measured and so differs between runs
 std::string WithoutTimes(const std::string& csv) {
   std::string out;
   size_t start = 0;
@@ -49,7 +49,17 @@ std::string WithoutTimes(const std::string& csv) {
     size_t end = csv.find('\n', start);
     if (end == std::string::npos) end = csv.size();
     const std::string line = csv.substr(start, end - start);
-    out += line.substr(0, line.rfind(',')) + "\n";
+    size_t time_start = 0;
+    for (int comma = 0; comma < 6 && time_start != std::string::npos; ++comma) {
+      time_start = line.find(',', time_start == 0 ? 0 : time_start + 1);
+    }
+    const size_t time_end =
+        time_start == std::string::npos ? time_start : line.find(',', time_start + 1);
+    out += (time_start == std::string::npos
+                ? line
+                : line.substr(0, time_start) +
+                      (time_end == std::string::npos ? "" : line.substr(time_end))) +
+           "\n";
     start = end + 1;
   }
   return out;
@@ -102,7 +112,8 @@ TEST_F(Run, WritesDatasetAndResultWithMetricsDeterministically) {
 
   const nlohmann::json j =
       nlohmann::json::parse(io::ReadTextFile((out / "result" / "metrics.json").string()));
-  EXPECT_EQ(j.size(), 7u);  // INTERFACE.md's six, then overlap
+  EXPECT_EQ(j.size(), 8u);                    // INTERFACE.md's six, overlap, loop_closures
+  EXPECT_TRUE(j["loop_closures"].is_null());  // no back end
   EXPECT_EQ(j["overlap"]["pairs"], kFrames - 1);
   EXPECT_TRUE(fs::exists(out / "result" / "map_error.ply"));
   EXPECT_EQ(j["decisions"]["frames"], kFrames);

@@ -1,5 +1,6 @@
 #include "slam/registration/feature_alignment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -94,6 +95,8 @@ TEST(FeatureAlignmentConfig, RejectsInvalid) {
                             "FeatureAlignmentConfig::ransac_iterations"));
   EXPECT_TRUE(RejectsNaming(FeatureAlignmentConfig{.inlier_threshold_m = 0},
                             "FeatureAlignmentConfig::inlier_threshold_m"));
+  EXPECT_TRUE(RejectsNaming(FeatureAlignmentConfig{.inlier_reference_depth_m = -1},
+                            "FeatureAlignmentConfig::inlier_reference_depth_m"));
   EXPECT_TRUE(RejectsNaming(FeatureAlignmentConfig{.min_inliers = 2},
                             "FeatureAlignmentConfig::min_inliers"));
 }
@@ -142,11 +145,16 @@ TEST(AlignFeatures, FeatureSetsGiveTheFrameResultAndItsInliers) {
   ASSERT_TRUE(from_sets.success) << from_sets.message;
   EXPECT_TRUE(from_sets.T_target_source.matrix() == from_frames.T_target_source.matrix());
   EXPECT_EQ(from_sets.inliers, from_frames.inliers);
-  // the inlier pairs are matches of the true transform (3 cm threshold)
+  // the inlier pairs are matches of the true transform (3 cm, grown with the square of the
+  // farther depth beyond 2 m)
   ASSERT_EQ(from_sets.inlier_source.size(), static_cast<size_t>(from_sets.inliers));
   ASSERT_EQ(from_sets.inlier_target.size(), from_sets.inlier_source.size());
+  const FeatureAlignmentConfig defaults;
   for (size_t i = 0; i < from_sets.inlier_source.size(); ++i) {
-    EXPECT_LT((truth * from_sets.inlier_source[i] - from_sets.inlier_target[i]).norm(), 0.03);
+    const double z = std::max(from_sets.inlier_source[i].z(), from_sets.inlier_target[i].z());
+    const double ratio = z / defaults.inlier_reference_depth_m;
+    EXPECT_LT((truth * from_sets.inlier_source[i] - from_sets.inlier_target[i]).norm(),
+              defaults.inlier_threshold_m * std::max(1.0, ratio * ratio));
   }
   // a set whose descriptors do not match its points is refused
   FeatureSet broken = source_set;

@@ -53,7 +53,10 @@ TEST(PipelineConfig, DefaultsAreValid) {
   EXPECT_EQ(r.input_filter, "bionic");
   EXPECT_EQ(r.bionic.beta_m, 4.096);  // paper 000 eq. (4)
   EXPECT_TRUE(r.features_enabled);
-  EXPECT_EQ(r.icp.icp.max_correspondence_m, 0.05);
+  EXPECT_EQ(r.icp.association, "projective");
+  EXPECT_EQ(r.alignment.gate_m, 0.05);
+  EXPECT_EQ(r.alignment.noise.disparity_step_per_m, 2.894e-3);  // the Kinect's 1/8 px step
+  EXPECT_FALSE(config.backend.enabled);
   EXPECT_NO_THROW(Pipeline{config});
 }
 
@@ -66,6 +69,20 @@ TEST(PipelineConfig, RejectsInvalid) {
   EXPECT_THAT(ErrorAfter("rgbd_icp.icp.backend=gicp"), HasSubstr("IcpStageConfig::backend"));
   EXPECT_THAT(ErrorAfter("rgbd_icp.icp.metric=plane"), HasSubstr("metric"));
   EXPECT_THAT(ErrorAfter("rgbd_icp.random.ratio=2"), HasSubstr("RgbdIcpConfig::random"));
+  EXPECT_THAT(ErrorAfter("rgbd_icp.keyframe_min_inlier_ratio=2"),
+              HasSubstr("keyframe_min_inlier_ratio"));
+  EXPECT_THAT(ErrorAfter("rgbd_icp.motion_prior_translation_m=0"),
+              HasSubstr("motion_prior_translation_m"));
+  EXPECT_THAT(ErrorAfter("rgbd_icp.motion_prior_rotation_deg=-1"),
+              HasSubstr("motion_prior_rotation_deg"));
+  EXPECT_THAT(ErrorAfter("rgbd_icp.alignment.levels=0"), HasSubstr("RgbdIcpConfig::alignment"));
+  EXPECT_THAT(ErrorAfter("backend.information_scale=0"), HasSubstr("PipelineConfig::backend"));
+  EXPECT_THAT(ErrorAfter("backend.loops.min_keyframe_gap=0"), HasSubstr("min_keyframe_gap"));
+  PipelineConfig backend_under_3dlm;
+  backend_under_3dlm.type = "3dlm";
+  backend_under_3dlm.backend.enabled = true;
+  ASSERT_TRUE(backend_under_3dlm.Validate().has_value());
+  EXPECT_THAT(*backend_under_3dlm.Validate(), HasSubstr("PipelineConfig::backend"));
   EXPECT_THAT(ErrorAfter("mapper_3dlm.registration=ndt"),
               HasSubstr("Mapper3dlmConfig::registration"));
   EXPECT_THAT(ErrorAfter("mapper_3dlm.decision.max_fitness=0"), HasSubstr("max_fitness"));
@@ -108,11 +125,16 @@ TEST(PipelineConfig, LoadsEveryShippedConfig) {
       {"slam/configs/rgbd_icp_raw.yaml", "none"},
       {"slam/configs/rgbd_icp_random.yaml", "random"},
       {"slam/configs/rgbd_icp_bionic.yaml", "bionic"},
+      {"slam/configs/rgbd_slam_raw.yaml", "none"},
+      {"slam/configs/rgbd_slam_random.yaml", "random"},
+      {"slam/configs/rgbd_slam_bionic.yaml", "bionic"},
   };
   for (const auto& [path, filter] : shipped) {
     const auto config = LoadYaml<PipelineConfig>(path);
     EXPECT_EQ(config.type, "rgbd_icp") << path;
     EXPECT_EQ(config.rgbd_icp.input_filter, filter) << path;
+    EXPECT_EQ(config.backend.enabled, std::string(path).find("rgbd_slam") != std::string::npos)
+        << path;
   }
   const auto icp = LoadYaml<PipelineConfig>("slam/configs/3dlm_icp.yaml");
   EXPECT_EQ(icp.type, "3dlm");

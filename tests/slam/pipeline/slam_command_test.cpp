@@ -118,9 +118,10 @@ TEST(SlamCommand, RecoversTheDeskPairWithEachRgbdIcpConfig) {
                                         "iterations",
                                         "points_in",
                                         "points_used",
-                                        "time_ms"}));
+                                        "time_ms",
+                                        "loop_closures"}));
     for (size_t i = 1; i < rows.size(); ++i) {
-      ASSERT_EQ(rows[i].size(), 7u);
+      ASSERT_EQ(rows[i].size(), 8u);
       EXPECT_EQ(rows[i][1], "accepted");
       EXPECT_GT(std::stoi(rows[i][4]), 100000);  // a 640 x 480 frame
       std::printf("[ measured ] %s: frame %zu time %s ms, %s of %s points, %s iterations\n",
