@@ -8,6 +8,6 @@ run:
   pipeline: slam/configs/rgbd_slam_bionic.yaml
   frames: 900
 thresholds:                          # metrics.json fields, dotted
-  ate.rmse_m:             {max: 0.030, measured: MEASURED_ATE}
-  map.fscore:             {min: 0.0, measured: MEASURED_F}
-  decisions.accepted_pct: {min: 95, measured: MEASURED_ACC}
+  ate.rmse_m:             {max: 0.021, measured: 0.0141653}   # +50 %
+  map.fscore:             {min: 0.68, measured: 0.75521}   # -10 %
+  decisions.accepted_pct: {min: 95, measured: 100.0}
