@@ -61,4 +61,18 @@ std::uint64_t ParseIndex(const std::string& text,
   return value;
 }
 
+std::vector<std::string> SplitRecord(const std::string& line,
+                                     size_t columns,
+                                     const std::string& where,
+                                     int line_number) {
+  std::vector<std::string> fields = SplitFields(line);
+  if (fields.size() != columns) {
+    Fail(where,
+         line_number,
+         "expected " + std::to_string(columns) + " comma-separated fields, got " +
+             std::to_string(fields.size()));
+  }
+  return fields;
+}
+
 }  // namespace rgbdlab::eval::csv

@@ -38,19 +38,9 @@ double Percentile(std::vector<double> values, double q) {
 
 std::vector<FrameRow> ParseFramesCsv(const std::string& text, const std::string& where) {
   std::vector<FrameRow> rows;
-  size_t start = 0;
-  int line_number = 0;
   bool header_seen = false;
   size_t columns = 8;
-  while (start < text.size()) {
-    size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(start, end - start);
-    start = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-
+  csv::ForEachLine(text, [&](int line_number, const std::string& line) {
     // the header names the columns in INTERFACE.md's order
     if (!header_seen) {
       if (line == kFramesCsvHeaderWithoutLoops) {
@@ -59,17 +49,11 @@ std::vector<FrameRow> ParseFramesCsv(const std::string& text, const std::string&
         Fail(where, line_number, std::string("expected the header \"") + kFramesCsvHeader + "\"");
       }
       header_seen = true;
-      continue;
+      return;
     }
 
     // one frame per row
-    const std::vector<std::string> fields = SplitFields(line);
-    if (fields.size() != columns) {
-      Fail(where,
-           line_number,
-           "expected " + std::to_string(columns) + " comma-separated fields, got " +
-               std::to_string(fields.size()));
-    }
+    const std::vector<std::string> fields = csv::SplitRecord(line, columns, where, line_number);
     FrameRow row;
     if (!io::ParseSecondsToNs(fields[0], &row.stamp_ns)) {
       Fail(
@@ -95,7 +79,7 @@ std::vector<FrameRow> ParseFramesCsv(const std::string& text, const std::string&
       Fail(where, line_number, "timestamp goes backwards");
     }
     rows.push_back(std::move(row));
-  }
+  });
   if (!header_seen) throw std::invalid_argument(where + ": empty file, expected a header line");
   return rows;
 }

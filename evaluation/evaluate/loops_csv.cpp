@@ -64,35 +64,19 @@ const Pose* TruthPoseNear(const Trajectory& truth, TimestampNs stamp_ns, const A
 
 std::vector<LoopRow> ParseLoopsCsv(const std::string& text, const std::string& where) {
   std::vector<LoopRow> rows;
-  size_t start = 0;
-  int line_number = 0;
   bool header_seen = false;
-  while (start < text.size()) {
-    size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(start, end - start);
-    start = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-
+  csv::ForEachLine(text, [&](int line_number, const std::string& line) {
     // the header names the columns in INTERFACE.md's order
     if (!header_seen) {
       if (line != kLoopsCsvHeader) {
         Fail(where, line_number, std::string("expected the header \"") + kLoopsCsvHeader + "\"");
       }
       header_seen = true;
-      continue;
+      return;
     }
 
     // one closure per row
-    const std::vector<std::string> fields = SplitFields(line);
-    if (fields.size() != kColumns) {
-      Fail(where,
-           line_number,
-           "expected " + std::to_string(kColumns) + " comma-separated fields, got " +
-               std::to_string(fields.size()));
-    }
+    const std::vector<std::string> fields = csv::SplitRecord(line, kColumns, where, line_number);
     LoopRow row;
     row.from_stamp_ns = ParseStamp(fields[0], "from_timestamp", where, line_number);
     row.to_stamp_ns = ParseStamp(fields[1], "to_timestamp", where, line_number);
@@ -125,7 +109,7 @@ std::vector<LoopRow> ParseLoopsCsv(const std::string& text, const std::string& w
     row.accepted = fields[14] == "accepted";
     row.reason = fields[15];
     rows.push_back(std::move(row));
-  }
+  });
   if (!header_seen) throw std::invalid_argument(where + ": empty file, expected a header line");
   return rows;
 }

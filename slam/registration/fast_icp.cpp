@@ -76,13 +76,6 @@ class ConvergenceCriteria {
   double prev_mse_ = std::numeric_limits<double>::max();
 };
 
-// [v]x, so that [v]x w = v x w
-Eigen::Matrix3d SkewSymmetric(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
-
 // exp of a rotation vector
 Eigen::Matrix3d ExpSo3(const Eigen::Vector3d& omega) {
   const double angle = omega.norm();
@@ -343,23 +336,8 @@ double ProjectiveFitness(const PointCloud& source,
 IcpResult AlignIcpFast(const PointCloud& source,
                        const IcpTarget& target,
                        const Pose& guess,
-                       const FastIcpConfig& config,
-                       const FixedPairs* fixed) {
+                       const FastIcpConfig& config) {
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
-  if (fixed != nullptr) {
-    if (fixed->source.size() != fixed->target.size()) {
-      throw std::invalid_argument("AlignIcpFast: FixedPairs has " +
-                                  std::to_string(fixed->source.size()) + " source and " +
-                                  std::to_string(fixed->target.size()) + " target points");
-    }
-    if (!(fixed->weight >= 0.0 && fixed->weight < 1.0)) {
-      throw std::invalid_argument("AlignIcpFast: FixedPairs::weight must be in [0, 1)");
-    }
-    if (config.metric != "point_to_plane") {
-      throw std::invalid_argument("AlignIcpFast: FixedPairs need metric point_to_plane");
-    }
-    if (fixed->source.empty()) fixed = nullptr;
-  }
   const bool point_to_plane = config.metric == "point_to_plane";
   if (point_to_plane && target.normals().size() != target.points().size()) {
     throw std::invalid_argument(
@@ -462,22 +440,6 @@ IcpResult AlignIcpFast(const PointCloud& source,
     if (point_to_plane) {
       Matrix6d JTJ = total.JTJ.selfadjointView<Eigen::Upper>();
       Vector6d JTr = total.JTr;
-      if (fixed != nullptr) {
-        // the feature pairs' point-to-point rows, each term normalised by its count
-        Matrix6d JTJ_f = Matrix6d::Zero();
-        Vector6d JTr_f = Vector6d::Zero();
-        for (size_t k = 0; k < fixed->source.size(); ++k) {
-          const Eigen::Vector3d p = T * fixed->source[k];
-          Eigen::Matrix<double, 3, 6> J;
-          J << -SkewSymmetric(p), Eigen::Matrix3d::Identity();
-          JTJ_f += J.transpose() * J;
-          JTr_f += J.transpose() * (p - fixed->target[k]);
-        }
-        const double w_dense = (1.0 - fixed->weight) / total.count;
-        const double w_fixed = fixed->weight / static_cast<double>(fixed->source.size());
-        JTJ = w_dense * JTJ + w_fixed * JTJ_f;
-        JTr = w_dense * JTr + w_fixed * JTr_f;
-      }
       // minimum-norm step: directions the geometry does not constrain (a single wall, a
       // corridor's axis) are left alone instead of taking a huge step along them
       Eigen::CompleteOrthogonalDecomposition<Matrix6d> solver;

@@ -116,18 +116,6 @@ int ProjectiveNearest(const IcpTarget& target,
 /// vectors where fewer than 3 neighbours exist. Orientation is arbitrary. Parallel, deterministic.
 std::vector<Eigen::Vector3d> EstimateNormals(const PointCloud& points, const KdTree& tree, int k);
 
-/// Point pairs that do not change during an ICP: RGBD-ICP's feature term (Henry et al. 2012, the
-/// base of paper 000). With them, AlignIcpFast (point_to_plane) minimises
-///   weight * mean |T p - q|^2 over these pairs + (1 - weight) * mean (n . (T p - q))^2 over the
-/// dense correspondences,
-/// so that directions the surfaces do not constrain (a corridor's axis, a floor seen edge-on)
-/// are held by the features.
-struct FixedPairs {
-  PointCloud source;    ///< Source-frame points.
-  PointCloud target;    ///< Their matches in the target frame; same length.
-  double weight = 0.5;  ///< alpha of the objective above [1]. @pre in [0, 1).
-};
-
 /// rgbdlab's fast ICP: the same correspondences, gates and stopping rules as AlignIcpPcl() (the
 /// PCL reference), in double precision, with the correspondence search and the normal equations
 /// computed in parallel (TBB) and reduced in a fixed chunk order, so the result does not depend
@@ -135,14 +123,12 @@ struct FixedPairs {
 /// With projective association the fitness is ProjectiveFitness(), not PCL's.
 /// @param guess initial T_target_source.
 /// @throws std::exception if the config is invalid, or the target lacks what the config's
-/// metric (normals) or association (pixels, or a k-d tree) needs.
-/// @param fixed optional fixed pairs (point_to_plane only; the stopping rules and the fitness
-/// look at the dense correspondences alone).
+/// metric (normals) or association (pixels, or a k-d tree) needs. RGB-D frames with features
+/// are aligned by AlignRgbd() (slam/registration/rgbd_alignment.hpp) instead.
 IcpResult AlignIcpFast(const PointCloud& source,
                        const IcpTarget& target,
                        const Pose& guess,
-                       const FastIcpConfig& config = {},
-                       const FixedPairs* fixed = nullptr);
+                       const FastIcpConfig& config = {});
 
 /// Convenience overload that builds the IcpTarget inside the call.
 IcpResult AlignIcpFast(const PointCloud& source,

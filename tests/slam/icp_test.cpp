@@ -321,34 +321,6 @@ INSTANTIATE_TEST_SUITE_P(OffsetsAndPresets,
                          EmulatorIcp,
                          ::testing::Combine(::testing::Values(0, 1, 2), ::testing::Bool()));
 
-TEST(AlignIcpFast, FixedPairsHoldTheDirectionThePlaneLeavesFree) {
-  // one wall: alone, point-to-plane recovers only the offset along its normal (z); three fixed
-  // pairs moved by the true offset give the rest
-  std::vector<testing::Patch> wall = {{{0, 0, 2}, {1.5, 0, 0}, {0, 1.0, 0}}};
-  const Pose truth(Eigen::Translation3d(0.03, -0.02, 0.05));
-  const PointCloud target = testing::SamplePatches(wall, 1e4, 0.0, 0.02, 1);
-  const PointCloud source =
-      testing::Transformed(testing::SamplePatches(wall, 1e4, 0.0, 0.02, 2), truth.inverse());
-  const PointCloud anchors_source = {{0.1, 0.2, 2.0}, {-0.4, 0.1, 1.5}, {0.3, -0.3, 2.5}};
-  FixedPairs fixed{anchors_source, testing::Transformed(anchors_source, truth), 0.05};
-  const FastIcpConfig config;
-  const IcpTarget icp_target(target, config);
-  const IcpResult r = AlignIcpFast(source, icp_target, Pose::Identity(), config, &fixed);
-  EXPECT_TRUE(r.converged);
-  EXPECT_TRUE(PoseNear(r.T_target_source, truth, 1e-3, 0.05))
-      << r.T_target_source.translation().transpose();
-  const IcpResult alone = AlignIcpFast(source, target, Pose::Identity());
-  EXPECT_GT((alone.T_target_source.translation() - truth.translation()).norm(), 0.03);
-
-  fixed.weight = 1.0;
-  EXPECT_THROW(AlignIcpFast(source, icp_target, Pose::Identity(), config, &fixed),
-               std::invalid_argument);
-  fixed.weight = 0.05;
-  fixed.target.pop_back();
-  EXPECT_THROW(AlignIcpFast(source, icp_target, Pose::Identity(), config, &fixed),
-               std::invalid_argument);
-}
-
 TEST(AlignIcpFast, PointToPlaneTakesNoHugeStepOnASinglePlane) {
   // one wall: only the offset along its normal is observable
   std::vector<testing::Patch> wall = {{{0, 0, 2}, {1.5, 0, 0}, {0, 1.0, 0}}};
