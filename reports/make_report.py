@@ -12,8 +12,10 @@ report.md holds: what was run and what failed, findings computed from the number
 plots for each swept numeric key, the per-frame registration time of each run (result/frames.csv)
 and top-view trajectories (dataset/groundtruth.txt, result/trajectory.txt aligned to it as ATE does,
 dataset/odometry.txt), and top-view pictures of a few runs' maps coloured by the distance of each
-point to the true surface (result/map_error.ply). Needs Python 3, numpy and matplotlib (Agg
-backend); nothing else.
+point to the true surface (result/map_error.ply). Where runs have a back end (loop closure), a
+section puts their loop closures (metrics.json loop_closures, result/loops.csv) beside the same
+front end alone: a table, sentences, and top views of both trajectories with the accepted closures.
+Needs Python 3, numpy and matplotlib (Agg backend); nothing else.
 """
 
 import argparse
@@ -1048,7 +1050,8 @@ def backend_sentences(pairs, keys):
             parts.append("mean frame time %s" % change(fa, fb, " ms"))
         if fa and fb is not None:
             time_rel.append((fb - fa) / fa)
-        s += ". Against `%s` (front end only): %s" % (short(front.get("pipeline")), ", ".join(parts))
+        s += ". Against `%s` (front end only): %s" % (short(front.get("pipeline")),
+                                                      ", ".join(parts))
         d = direction(a_ate, b_ate, True)
         if d is not None:
             deltas.append((b_ate - a_ate, label, a_ate, b_ate))
@@ -1106,6 +1109,13 @@ def backend_sentences(pairs, keys):
                                                100 * max(time_rel)) if len(time_rel) > 1 else
                        "The back end changes the mean frame time by %+.1f %%." % (
                            100 * time_rel[0]))
+        faster = sum(1 for x in time_rel if x < 0)
+        if faster:
+            summary.append("%s faster per frame although it does its front end's work and "
+                           "more: these frame times vary more with the machine's load than with "
+                           "the back end's cost." % (
+                               "The back-end run is" if len(time_rel) == 1 else
+                               "In %d of %d pairs the back-end run is" % (faster, len(time_rel))))
     # which input is best with the back end, when there are several
     with_be = [(number(b.get("ate_rmse_m")), pair_label(f, b, pairs, keys)) for f, b in pairs
                if number(b.get("ate_rmse_m")) is not None]
@@ -1118,7 +1128,7 @@ def backend_sentences(pairs, keys):
 
 def backend_table(rep, rows):
     header = ["run", "pipeline", "closures accepted", "rejected", "false", "ATE RMSE [m]",
-              "map precision", "map recall", "frame time, mean [ms]"]
+              "map precision", "map recall", "frame time [ms] (processed, mean)"]
     body = []
     for r in rows[:MAX_TABLE_ROWS]:
         if r.get("status") != "ok":
@@ -1130,7 +1140,8 @@ def backend_table(rep, rows):
             cells = ["missing"] * 3  # a back end, but neither loops.csv nor metrics counts
         else:
             cells = ["n/a"] * 3
-        body.append([r["run_id"], short(r.get("pipeline"))] + cells + [ fmt(number(r.get("ate_rmse_m"))),
+        body.append([r["run_id"], short(r.get("pipeline"))] + cells + [
+                     fmt(number(r.get("ate_rmse_m"))),
                      fmt(number(r.get("map_precision"))), fmt(number(r.get("map_recall"))),
                      fmt(frame_time_mean(r))])
     rep.table(header, body)
@@ -1242,7 +1253,7 @@ def loop_trajectory_plot(rep, pairs, keys):
                 color = "magenta" if bad else "tab:green"
                 first = not (drawn_false if bad else drawn_true)
                 curves.append((p_al[[a, b], 0], p_al[[a, b], 1], dict(
-                    color=color, ls="-", lw=2.0, marker="o", ms=3.5, zorder=5,
+                    color=color, ls="-", lw=2.0, marker="o", ms=3.5, zorder=6 if bad else 5,
                     label=("accepted closure, false by the truth" if bad else "accepted closure")
                     if first else None)))
                 ends += [p_al[a, :2], p_al[b, :2]]
@@ -1291,7 +1302,8 @@ def loop_trajectory_plot(rep, pairs, keys):
         eax.set_xlabel("time [s]")
         eax.set_ylabel("position error [m]")
         eax.grid(alpha=0.3)
-        eax.legend(fontsize=6, loc="upper left")
+        if eax.get_legend_handles_labels()[0]:
+            eax.legend(fontsize=6, loc="upper left")
     rep.figure(fig, "loop_closures.png", "trajectories before and after loop closure, top view")
     rep.add("Position error of each aligned trajectory against the truth over time; the vertical "
             "lines are the times of the newer keyframes of the accepted closures (green, magenta "

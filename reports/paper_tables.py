@@ -4,8 +4,8 @@
     python3 reports/paper_tables.py SWEEP_DIR [-o TABLES.md]
 
 prints (or writes) markdown tables that put a sweep's results beside the numbers typed in from
-the paper texts in /work/shared/papers/ (paper000 Table I and II, paper001 Tables 5.2, 5.3, 5.4,
-5.5, 5.10, 5.13, 5.14).
+the paper texts in /work/shared/papers/ (paper000 Table I and II, the experiment III claims;
+paper001 Tables 5.2, 5.3, 5.4, 5.5, 5.10, 5.13, 5.14).
 make_report.py may import it and call `sections(name, ok_rows)` (rows as make_report.load_sweep
 returns them: dicts of the runs table with "_dir" = the run folder); it returns a list of
 markdown lines, empty for a study it does not know. Only the standard library is used.
@@ -34,6 +34,13 @@ P000_TABLE_II = {
     "rgbd_icp_random": {45: ("> 50 %", "good"), 30: ("80 %", "good"), 15: ("> 95 %", "good")},
     "rgbd_icp_bionic": {45: ("> 50 %", "distinction"), 30: ("90 %", "distinction"),
                         15: ("> 95 %", "distinction")},
+}
+# Paper 000, experiment III (section III.D, Fig. 13; no table): how RGBD SLAM ran round the lab
+# with each ICP input.
+P000_GLOBAL = {
+    "raw": ("original point cloud", "often jumps out and interrupts mapping"),
+    "random": ("after random filter", "often jumps out and interrupts mapping"),
+    "bionic": ("after bionic filter", "runs smoothly"),
 }
 # Paper 001, Table 5.1: T -> (v_Rovmax m/s, v_Rotmax deg/s, f_Acq fps).
 P001_TESTS = {"T1": (0.1, 20, 1), "T2": (0.2, 20, 1), "T3": (0.1, 40, 1), "T4": (0.2, 40, 1),
@@ -263,6 +270,58 @@ def paper000_turntable(rows):
     return out
 
 
+def loop_counts(row):
+    """(accepted, rejected, false) loop closures of a run: results.sqlite's loop_closures_*
+    columns, else metrics.json's "loop_closures"; None without a back end (null there)."""
+    if num(row.get("loop_closures_accepted")) is not None:
+        return tuple(num(row.get("loop_closures_" + k)) for k in ("accepted", "rejected", "false"))
+    for rel in ("result/metrics.json", "metrics.json"):
+        path = os.path.join(row.get("_dir", ""), rel)
+        if os.path.isfile(path):
+            try:
+                with open(path) as f:
+                    lc = json.load(f).get("loop_closures")
+            except (OSError, ValueError, AttributeError):
+                return None
+            if isinstance(lc, dict) and num(lc.get("accepted")) is not None:
+                return tuple(num(lc.get(k)) for k in ("accepted", "rejected", "false"))
+            return None
+    return None
+
+
+def paper000_global(rows):
+    out = ["## Paper 000, experiment III (Fig. 13) beside this study", "",
+           "Paper: the robot circles the 10.5 m x 6 m lab at about 0.2 m/s; with the original and "
+           "the randomly sampled cloud RGBD SLAM \"often jumps out and interrupts mapping\", with "
+           "the bionic filter it \"runs smoothly\" (no numbers given). Here, for each ICP input, "
+           "the front end alone (`rgbd_icp_*`) and with the back end (`rgbd_slam_*`): the frames "
+           "the front end rejected, forced or dropped (tracking trouble: the nearest measure of "
+           "\"jumps out\"), the ATE, the integrity and, with the back end, the loop closures "
+           "accepted (false by the truth). Mean ± std over seeds.", ""]
+    body = []
+    for filt, (label, claim) in P000_GLOBAL.items():
+        for pipe, back in (("rgbd_icp_" + filt, "no"), ("rgbd_slam_" + filt, "yes")):
+            sel = [r for r in rows if stem(r.get("pipeline")) == pipe]
+            if not sel:
+                continue
+            counts = [loop_counts(r) for r in sel]
+            closures = "n/a"
+            if any(c is not None for c in counts):
+                acc = [c[0] for c in counts if c is not None]
+                false = [c[2] for c in counts if c is not None]
+                closures = "%s (%s)" % (ms(acc), ms(false))
+            body.append(["%s (`%s`)" % (label, pipe), claim, back, len(sel)] +
+                        [ms([num(r.get("decisions_%s_pct" % k)) for r in sel])
+                         for k in ("rejected", "forced", "dropped")] +
+                        [ms([num(r.get("ate_rmse_m")) for r in sel]),
+                         ms([num(r.get("integrity")) for r in sel]), closures])
+    if not body:
+        return []
+    out += table(["ICP input", "paper", "back end", "n", "rejected [%]", "forced [%]",
+                  "dropped [%]", "ATE RMSE [m]", "integrity", "closures accepted (false)"], body)
+    return out
+
+
 def paper001_3dlm(rows):
     out = ["## Paper 001, Tables 5.4, 5.5 and 5.14 beside this study", "",
            "Accepted / rejected / forced clouds [%] and mean ± std registration time per test "
@@ -330,7 +389,8 @@ def paper001_3dlm(rows):
 
 
 STUDIES = {"paper000_static": paper000_static, "lab_desk_pair_filters": paper000_static,
-           "paper000_turntable": paper000_turntable, "paper001_3dlm": paper001_3dlm}
+           "paper000_turntable": paper000_turntable, "paper001_3dlm": paper001_3dlm,
+           "paper000_global": paper000_global}
 
 
 def sections(name, ok_rows):
