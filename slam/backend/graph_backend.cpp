@@ -39,6 +39,8 @@ std::optional<std::string> BackendConfig::Validate() const {
   if (!(information_scale > 0.0) || !std::isfinite(information_scale)) {
     return "BackendConfig::information_scale must be > 0";
   }
+  if (!(odometry_sigma_m > 0.0)) return "BackendConfig::odometry_sigma_m must be > 0";
+  if (!(odometry_sigma_deg > 0.0)) return "BackendConfig::odometry_sigma_deg must be > 0";
   if (!(wheel_sigma_per_m > 0.0)) return "BackendConfig::wheel_sigma_per_m must be > 0";
   if (!(wheel_sigma_deg_per_m > 0.0)) return "BackendConfig::wheel_sigma_deg_per_m must be > 0";
   if (!(max_loop_chi2 > 0.0)) return "BackendConfig::max_loop_chi2 must be > 0";
@@ -72,8 +74,12 @@ void GraphBackend::AddKeyframe(const std::vector<Keyframe>& keyframes) {
     odometry.from = id - 1;
     odometry.to = id;
     odometry.T_from_to = keyframe.T_previous_keyframe;
-    odometry.information = GraphInformation(
-        keyframe.information, keyframe.T_previous_keyframe, config_.information_scale);
+    odometry.information =
+        keyframe.information.isZero()
+            ? IsotropicInformation(config_.odometry_sigma_m,
+                                   config_.odometry_sigma_deg * std::numbers::pi / 180.0)
+            : GraphInformation(
+                  keyframe.information, keyframe.T_previous_keyframe, config_.information_scale);
     odometry.kind = EdgeKind::kOdometry;
     edges_.push_back({odometry, -1});
     const Keyframe& previous = keyframes[keyframes.size() - 2];

@@ -30,6 +30,11 @@ struct BackendConfig {
   /// pairs' errors are correlated (the same surface, the same disparity terraces), so tens of
   /// thousands of pairs are worth far fewer independent ones (ours). @pre > 0.
   double information_scale = 0.01;
+  /// The odometry edges of a front end whose fit gives no information (icp.association
+  /// kdtree): a standard deviation in translation [m] ... (ours: a few millimetres per keyframe
+  /// step). @pre > 0.
+  double odometry_sigma_m = 0.005;
+  double odometry_sigma_deg = 0.2;  ///< ... and in rotation [deg] (ours). @pre > 0.
   /// Add wheel-odometry edges between consecutive keyframes where the frames carry it
   /// (odometry.txt; off by default, the papers' rgbd pipelines are vision only).
   bool wheel_odometry = false;
@@ -56,6 +61,8 @@ struct BackendConfig {
     a->Visit(RGBDLAB_NVP(loops));
     a->Visit(RGBDLAB_NVP(graph));
     a->Visit(RGBDLAB_NVP(information_scale));
+    a->Visit(RGBDLAB_NVP(odometry_sigma_m));
+    a->Visit(RGBDLAB_NVP(odometry_sigma_deg));
     a->Visit(RGBDLAB_NVP(wheel_odometry));
     a->Visit(RGBDLAB_NVP(wheel_sigma_per_m));
     a->Visit(RGBDLAB_NVP(wheel_sigma_deg_per_m));

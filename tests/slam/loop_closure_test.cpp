@@ -159,6 +159,10 @@ TEST(BackendConfig, RejectsInvalid) {
   EXPECT_TRUE(rejects([](C& c) { c.information_scale = 0; }, "BackendConfig::information_scale"));
   EXPECT_TRUE(rejects([](C& c) { c.information_scale = std::numeric_limits<double>::infinity(); },
                       "BackendConfig::information_scale"));
+  EXPECT_TRUE(rejects([](C& c) { c.odometry_sigma_m = 0; }, "BackendConfig::odometry_sigma_m"));
+  EXPECT_TRUE(
+      rejects([](C& c) { c.odometry_sigma_deg = -1; }, "BackendConfig::odometry_sigma_deg"));
+  EXPECT_TRUE(rejects([](C& c) { c.occupancy.resolution_m = 0; }, "BackendConfig::occupancy"));
   EXPECT_TRUE(rejects([](C& c) { c.wheel_sigma_per_m = 0; }, "BackendConfig::wheel_sigma_per_m"));
   EXPECT_TRUE(
       rejects([](C& c) { c.wheel_sigma_deg_per_m = -1; }, "BackendConfig::wheel_sigma_deg_per_m"));
