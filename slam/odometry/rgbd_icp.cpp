@@ -138,6 +138,70 @@ Pose ScaledMotion(const Pose& T, double factor) {
 
 }  // namespace
 
+Pose RgbdIcpOdometry::Predict(TimestampNs stamp_ns) const {
+  // the last motion, continued over the time since the last accepted frame
+  const double factor = last_delta_ns_ > 0 ? static_cast<double>(stamp_ns - last_stamp_ns_) /
+                                                 static_cast<double>(last_delta_ns_)
+                                           : 1.0;
+  return T_keyframe_last_ * ScaledMotion(T_last_delta_, factor);
+}
+
+void RgbdIcpOdometry::UpdateMotion(const Pose& T_keyframe_camera, TimestampNs stamp_ns) {
+  T_last_delta_ = T_keyframe_last_.inverse() * T_keyframe_camera;
+  T_keyframe_last_ = T_keyframe_camera;
+  last_delta_ns_ = stamp_ns - last_stamp_ns_;
+  last_stamp_ns_ = stamp_ns;
+}
+
+RgbdIcpOdometry::Alignment RgbdIcpOdometry::AlignToKeyframe(
+    const PointCloud& cloud,
+    const std::optional<FeatureAlignmentResult>& features,
+    const Pose& predicted) const {
+  const bool features_hold = features && features->success;
+  const Pose guess = features_hold ? features->T_target_source : predicted;
+  Alignment out;
+  if (!projective()) {
+    const IcpResult icp = AlignIcp(cloud, keyframes_.back().cloud, guess, config_.icp);
+    out.aligned = icp.termination != IcpTermination::kNotRun &&
+                  icp.termination != IcpTermination::kTooFewCorrespondences;
+    out.fitness = icp.fitness;
+    out.iterations = icp.iterations;
+    out.T_keyframe_camera = out.aligned ? icp.T_target_source : predicted;
+    return out;
+  }
+
+  // the feature inliers join the objective (RGBD-ICP), weighted by their noise, beside the
+  // prediction as a weak prior
+  PosePrior prior;
+  prior.T_target_source = predicted;
+  const double sigma_rotation_rad = config_.motion_prior_rotation_deg * std::numbers::pi / 180.0;
+  prior.information.diagonal() << Eigen::Vector3d::Constant(
+      1.0 / (sigma_rotation_rad * sigma_rotation_rad)),
+      Eigen::Vector3d::Constant(
+          1.0 / (config_.motion_prior_translation_m * config_.motion_prior_translation_m));
+  RgbdAlignmentResult dense = AlignRgbd(cloud,
+                                        *target_,
+                                        guess,
+                                        config_.alignment,
+                                        features_hold ? &features->inlier_source : nullptr,
+                                        features_hold ? &features->inlier_target : nullptr,
+                                        &prior);
+  // a feature guess that leaves the cloud without pairs was a wrong consensus: the prediction
+  // alone, then
+  if (!dense.message.empty() && features_hold) {
+    dense = AlignRgbd(cloud, *target_, predicted, config_.alignment, nullptr, nullptr, &prior);
+  }
+  out.aligned = dense.iterations > 0 && dense.message.empty();
+  out.fitness = dense.rmse_m >= 0.0 ? dense.rmse_m * dense.rmse_m : -1.0;
+  out.iterations = dense.iterations;
+  out.T_keyframe_camera = out.aligned ? dense.T_target_source : predicted;
+  if (out.aligned) {
+    out.information = dense.information;
+    out.inlier_ratio = dense.inlier_ratio;
+  }
+  return out;
+}
+
 FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
   FrameStats stats;
   stats.index = frame.index;
@@ -169,12 +233,7 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
   // skipped: nothing to align (the wall too near for the stadia range); the features still
   // carry the motion model across, so that the frame after the gap is predicted well
   if (cloud.empty()) {
-    if (features && features->success) {
-      T_last_delta_ = T_keyframe_last_.inverse() * features->T_target_source;
-      T_keyframe_last_ = features->T_target_source;
-      last_delta_ns_ = frame.stamp_ns - last_stamp_ns_;
-      last_stamp_ns_ = frame.stamp_ns;
-    }
+    if (features && features->success) UpdateMotion(features->T_target_source, frame.stamp_ns);
     return stats;
   }
 
@@ -193,76 +252,28 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
     return stats;
   }
 
-  // initial guess: ORB features + RANSAC (paper 000 II.A steps 1-2), else the constant-velocity
-  // prediction
-  const Pose predicted =
-      T_keyframe_last_ * ScaledMotion(T_last_delta_,
-                                      last_delta_ns_ > 0
-                                          ? static_cast<double>(frame.stamp_ns - last_stamp_ns_) /
-                                                static_cast<double>(last_delta_ns_)
-                                          : 1.0);
-  const bool features_hold = features && features->success;
-  const Pose guess = features_hold ? features->T_target_source : predicted;
-
-  // ICP against the keyframe from the guess (paper 000 II.A step 3): with projective association
-  // the feature inliers join its objective (RGBD-ICP), weighted by their noise
-  Pose T_keyframe_camera = guess;
-  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
-  double inlier_ratio = 1.0;
-  bool aligned = false;
-  if (projective()) {
-    PosePrior prior;
-    prior.T_target_source = predicted;
-    const double sigma_rotation_rad = config_.motion_prior_rotation_deg * std::numbers::pi / 180.0;
-    prior.information.diagonal() << Eigen::Vector3d::Constant(
-        1.0 / (sigma_rotation_rad * sigma_rotation_rad)),
-        Eigen::Vector3d::Constant(
-            1.0 / (config_.motion_prior_translation_m * config_.motion_prior_translation_m));
-    RgbdAlignmentResult dense = AlignRgbd(cloud,
-                                          *target_,
-                                          guess,
-                                          config_.alignment,
-                                          features_hold ? &features->inlier_source : nullptr,
-                                          features_hold ? &features->inlier_target : nullptr,
-                                          &prior);
-    // a feature guess that leaves the cloud without pairs was a wrong consensus: the
-    // prediction alone, then
-    if (!dense.message.empty() && features_hold) {
-      dense = AlignRgbd(cloud, *target_, predicted, config_.alignment, nullptr, nullptr, &prior);
-    }
-    aligned = dense.iterations > 0 && dense.message.empty();
-    stats.fitness = dense.rmse_m >= 0.0 ? dense.rmse_m * dense.rmse_m : -1.0;
-    stats.iterations = dense.iterations;
-    if (aligned) {
-      T_keyframe_camera = dense.T_target_source;
-      information = dense.information;
-      inlier_ratio = dense.inlier_ratio;
-    }
-  } else {
-    const IcpResult icp = AlignIcp(cloud, keyframes_.back().cloud, guess, config_.icp);
-    aligned = icp.termination != IcpTermination::kNotRun &&
-              icp.termination != IcpTermination::kTooFewCorrespondences;
-    stats.fitness = icp.fitness;
-    stats.iterations = icp.iterations;
-    if (aligned) T_keyframe_camera = icp.T_target_source;
-  }
-  stats.decision = aligned ? FrameDecision::kAccepted : FrameDecision::kRejected;
+  // ICP against the keyframe (paper 000 II.A step 3) from the ORB + RANSAC guess (steps 1-2),
+  // else from the constant-velocity prediction
+  const Alignment alignment = AlignToKeyframe(cloud, features, Predict(frame.stamp_ns));
+  stats.fitness = alignment.fitness;
+  stats.iterations = alignment.iterations;
+  stats.decision = alignment.aligned ? FrameDecision::kAccepted : FrameDecision::kRejected;
 
   // the pose in its keyframe; a rejected frame keeps the prediction and the keyframe stays
-  if (!aligned) T_keyframe_camera = predicted;
   const int keyframe_id = static_cast<int>(keyframes_.size()) - 1;
-  frames_.push_back({frame.stamp_ns, keyframe_id, T_keyframe_camera});
-  trajectory_.Append(frame.stamp_ns, keyframes_.back().T_map_camera * T_keyframe_camera);
-  if (!aligned) return stats;
-  T_last_delta_ = T_keyframe_last_.inverse() * T_keyframe_camera;
-  T_keyframe_last_ = T_keyframe_camera;
-  last_delta_ns_ = frame.stamp_ns - last_stamp_ns_;
-  last_stamp_ns_ = frame.stamp_ns;
+  frames_.push_back({frame.stamp_ns, keyframe_id, alignment.T_keyframe_camera});
+  trajectory_.Append(frame.stamp_ns, keyframes_.back().T_map_camera * alignment.T_keyframe_camera);
+  if (!alignment.aligned) return stats;
+  UpdateMotion(alignment.T_keyframe_camera, frame.stamp_ns);
 
   // far enough, or overlapping too little: the next keyframe (paper 000 II.A step 5)
-  if (NeedsKeyframe(T_keyframe_camera, inlier_ratio)) {
-    AddKeyframe(
-        frame, points, std::move(cloud), std::move(frame_features), T_keyframe_camera, information);
+  if (NeedsKeyframe(alignment.T_keyframe_camera, alignment.inlier_ratio)) {
+    AddKeyframe(frame,
+                points,
+                std::move(cloud),
+                std::move(frame_features),
+                alignment.T_keyframe_camera,
+                alignment.information);
     frames_.back() = {frame.stamp_ns, keyframe_id + 1, Pose::Identity()};
   }
   return stats;

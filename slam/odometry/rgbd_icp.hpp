@@ -161,6 +161,23 @@ class RgbdIcpOdometry {
                    const Pose& T_previous_keyframe,
                    const Eigen::Matrix<double, 6, 6>& information);
   bool projective() const { return config_.icp.association == "projective"; }
+  // the constant-velocity prediction of the pose in the keyframe at stamp_ns
+  Pose Predict(TimestampNs stamp_ns) const;
+  // what aligning a frame to the keyframe gave
+  struct Alignment {
+    bool aligned = false;
+    Pose T_keyframe_camera = Pose::Identity();
+    Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
+    double inlier_ratio = 1.0;
+    double fitness = -1.0;
+    int iterations = -1;
+  };
+  // the filtered cloud aligned to the keyframe from the feature guess (or the prediction)
+  Alignment AlignToKeyframe(const PointCloud& cloud,
+                            const std::optional<FeatureAlignmentResult>& features,
+                            const Pose& predicted) const;
+  // the motion model after an accepted (or feature-tracked) frame at T_keyframe_camera
+  void UpdateMotion(const Pose& T_keyframe_camera, TimestampNs stamp_ns);
 
   RgbdIcpConfig config_;
   VoxelMap map_;
