@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/check.hpp"
+#include "core/lie.hpp"
 
 namespace rgbdlab::slam {
 
@@ -21,12 +22,10 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 Matrix6d GraphInformation(const Matrix6d& fit, const Pose& T_from_to, double scale) {
   const Eigen::Matrix3d R = T_from_to.linear();
   const Eigen::Vector3d t = T_from_to.translation();
-  Eigen::Matrix3d t_cross;
-  t_cross << 0.0, -t.z(), t.y(), t.z(), 0.0, -t.x(), -t.y(), t.x(), 0.0;
   Matrix6d A = Matrix6d::Zero();
   A.topRightCorner<3, 3>() = R;
   A.bottomLeftCorner<3, 3>() = Eigen::Matrix3d::Identity();
-  A.bottomRightCorner<3, 3>() = t_cross * R;
+  A.bottomRightCorner<3, 3>() = SkewSymmetric(t) * R;
   Matrix6d information = scale * A.transpose() * fit * A + Matrix6d::Identity();
   return 0.5 * (information + information.transpose());
 }

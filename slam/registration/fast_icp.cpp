@@ -11,6 +11,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/lie.hpp"
 #include "core/vector_clones.hpp"
 #include "slam/registration/rigid_fit.hpp"
 
@@ -75,13 +76,6 @@ class ConvergenceCriteria {
   const IcpConfig& config_;
   double prev_mse_ = std::numeric_limits<double>::max();
 };
-
-// exp of a rotation vector
-Eigen::Matrix3d ExpSo3(const Eigen::Vector3d& omega) {
-  const double angle = omega.norm();
-  if (angle < 1e-12) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();
-}
 
 }  // namespace
 

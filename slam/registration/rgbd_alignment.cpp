@@ -12,6 +12,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/lie.hpp"
+
 namespace rgbdlab::slam {
 
 namespace {
@@ -36,18 +38,11 @@ double HuberWeight(double e, double k) {
   return std::abs(e) <= k ? 1.0 : k / std::abs(e);
 }
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
-
 // the pose increment exp([omega, v]) of a left perturbation (rotation and translation apart,
 // as the point-to-plane ICPs of rgbdlab: exact to first order)
 Pose Increment(const Vector6d& x) {
   Pose delta = Pose::Identity();
-  const double angle = x.head<3>().norm();
-  if (angle > 1e-12) delta.linear() = Eigen::AngleAxisd(angle, x.head<3>() / angle).matrix();
+  delta.linear() = ExpSo3(x.head<3>());
   delta.translation() = x.tail<3>();
   return delta;
 }
@@ -143,7 +138,7 @@ void AddFeatureTerms(const PointCloud& source,
     const double mahalanobis = std::sqrt(r.dot(information * r));
     const double w = config.feature_weight * HuberWeight(mahalanobis, config.huber_k);
     Eigen::Matrix<double, 3, 6> J_p;
-    J_p << -Skew(p), Eigen::Matrix3d::Identity();
+    J_p << -SkewSymmetric(p), Eigen::Matrix3d::Identity();
     const Eigen::Matrix<double, 2, 6> J = J_pi * J_p;
     eq->H += w * J.transpose() * information * J;
     eq->g += w * J.transpose() * information * r;
@@ -159,7 +154,7 @@ void AddPriorTerm(const PosePrior& prior, const Pose& T, NormalEquations* eq) {
   r.head<3>() = angle_axis.angle() * angle_axis.axis();
   r.tail<3>() = T.translation() - R_error * prior.T_target_source.translation();
   Matrix6d J = Matrix6d::Identity();
-  J.bottomLeftCorner<3, 3>() = -Skew(r.tail<3>());
+  J.bottomLeftCorner<3, 3>() = -SkewSymmetric(r.tail<3>());
   eq->H += J.transpose() * prior.information * J;
   eq->g += J.transpose() * prior.information * r;
 }
