@@ -64,6 +64,11 @@ rgbdlab_add_library(slam_backend
   DEPS rgbdlab::core rgbdlab::slam_odometry rgbdlab::slam_registration
   PRIVATE_DEPS Ceres::ceres)
 
+# fusion: the EKF of paper 003 (coordinated-turn motion model, odometry, visual pose, accelerometer)
+rgbdlab_add_library(slam_fusion
+  SOURCES fusion/coordinated_turn.cpp fusion/ekf.cpp fusion/consistency.cpp
+  DEPS rgbdlab::core)
+
 rgbdlab_add_library(slam_pipeline
   SOURCES pipeline/pipeline.cpp
   DEPS rgbdlab::slam_mapping rgbdlab::slam_odometry rgbdlab::slam_backend)

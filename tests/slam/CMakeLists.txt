@@ -14,3 +14,4 @@ rgbdlab_add_test(graph_backend_test
   DEPS rgbdlab::slam_backend rgbdlab::sim_sensors rgbdlab::scenes TBB::tbb)
 rgbdlab_add_test(occupancy_map_test DEPS rgbdlab::slam_pipeline octomap)
 add_subdirectory(pipeline)
+add_subdirectory(fusion)

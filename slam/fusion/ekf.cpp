@@ -1,0 +1,241 @@
+#include "slam/fusion/ekf.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include "core/check.hpp"
+
+namespace rgbdlab::slam {
+
+namespace {
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+double Square(double x) {
+  return x * x;
+}
+
+}  // namespace
+
+std::optional<std::string> EkfConfig::Validate() const {
+  if (!(position_sigma_m_per_sqrt_s >= 0.0))
+    return "EkfConfig::position_sigma_m_per_sqrt_s must be >= 0";
+  if (!(z_sigma_m_per_sqrt_s >= 0.0)) return "EkfConfig::z_sigma_m_per_sqrt_s must be >= 0";
+  if (!(tilt_sigma_deg_per_sqrt_s >= 0.0))
+    return "EkfConfig::tilt_sigma_deg_per_sqrt_s must be >= 0";
+  if (!(yaw_sigma_deg_per_sqrt_s >= 0.0)) return "EkfConfig::yaw_sigma_deg_per_sqrt_s must be >= 0";
+  if (!(v_sigma_mps_per_sqrt_s > 0.0)) return "EkfConfig::v_sigma_mps_per_sqrt_s must be > 0";
+  if (!(omega_sigma_dps_per_sqrt_s > 0.0))
+    return "EkfConfig::omega_sigma_dps_per_sqrt_s must be > 0";
+  if (!(odometry_wheel_noise_m_per_sqrt_m >= 0.0))
+    return "EkfConfig::odometry_wheel_noise_m_per_sqrt_m must be >= 0";
+  if (!(odometry_wheel_separation_m > 0.0))
+    return "EkfConfig::odometry_wheel_separation_m must be > 0";
+  if (!(odometry_v_floor_sigma_mps > 0.0))
+    return "EkfConfig::odometry_v_floor_sigma_mps must be > 0";
+  if (!(odometry_omega_floor_sigma_dps > 0.0))
+    return "EkfConfig::odometry_omega_floor_sigma_dps must be > 0";
+  if (!(visual_position_sigma_m > 0.0)) return "EkfConfig::visual_position_sigma_m must be > 0";
+  if (!(visual_angle_sigma_deg > 0.0)) return "EkfConfig::visual_angle_sigma_deg must be > 0";
+  if (!(accel_tilt_sigma_deg > 0.0)) return "EkfConfig::accel_tilt_sigma_deg must be > 0";
+  if (!(gravity_mps2 > 0.0)) return "EkfConfig::gravity_mps2 must be > 0";
+  if (!(accel_gate_mps2 > 0.0)) return "EkfConfig::accel_gate_mps2 must be > 0";
+  if (!(initial_position_sigma_m > 0.0)) return "EkfConfig::initial_position_sigma_m must be > 0";
+  if (!(initial_angle_sigma_deg > 0.0)) return "EkfConfig::initial_angle_sigma_deg must be > 0";
+  if (!(initial_v_sigma_mps > 0.0)) return "EkfConfig::initial_v_sigma_mps must be > 0";
+  if (!(initial_omega_sigma_dps > 0.0)) return "EkfConfig::initial_omega_sigma_dps must be > 0";
+  return std::nullopt;
+}
+
+EkfMatrix ProcessNoise(const EkfConfig& c, double T_s) {
+  EkfState q;
+  q[kEkfX] = q[kEkfY] = Square(c.position_sigma_m_per_sqrt_s);
+  q[kEkfZ] = Square(c.z_sigma_m_per_sqrt_s);
+  q[kEkfRoll] = q[kEkfPitch] = Square(c.tilt_sigma_deg_per_sqrt_s * kRadPerDeg);
+  q[kEkfYaw] = Square(c.yaw_sigma_deg_per_sqrt_s * kRadPerDeg);
+  q[kEkfV] = Square(c.v_sigma_mps_per_sqrt_s);
+  q[kEkfOmega] = Square(c.omega_sigma_dps_per_sqrt_s * kRadPerDeg);
+  return (q * T_s).asDiagonal();
+}
+
+Eigen::Matrix2d OdometryNoise(const EkfConfig& c, const Eigen::Vector2d& v_omega, double T_s) {
+  RGBDLAB_CHECK(T_s > 0.0, "OdometryNoise needs a sample time > 0");
+  // the wheel distances that give this (v, omega) over T
+  const double b = c.odometry_wheel_separation_m;
+  const double d_left = std::abs((v_omega[0] - 0.5 * b * v_omega[1]) * T_s);
+  const double d_right = std::abs((v_omega[0] + 0.5 * b * v_omega[1]) * T_s);
+  const double n2 = Square(c.odometry_wheel_noise_m_per_sqrt_m);
+  // v = (d_l + d_r) / 2T, omega = (d_r - d_l) / bT with Var(d_i) = n^2 |d_i|
+  Eigen::Matrix2d R;
+  R(0, 0) = n2 * (d_left + d_right) / (4.0 * T_s * T_s) + Square(c.odometry_v_floor_sigma_mps);
+  R(1, 1) = n2 * (d_left + d_right) / Square(b * T_s) +
+            Square(c.odometry_omega_floor_sigma_dps * kRadPerDeg);
+  R(0, 1) = R(1, 0) = n2 * (d_right - d_left) / (2.0 * b * T_s * T_s);
+  return R;
+}
+
+EkfMatrix InitialCovariance(const EkfConfig& c) {
+  EkfState sigma;
+  sigma.head<3>().setConstant(c.initial_position_sigma_m);
+  sigma.segment<3>(kEkfRoll).setConstant(c.initial_angle_sigma_deg * kRadPerDeg);
+  sigma[kEkfV] = c.initial_v_sigma_mps;
+  sigma[kEkfOmega] = c.initial_omega_sigma_dps * kRadPerDeg;
+  return sigma.cwiseAbs2().asDiagonal();
+}
+
+Ekf::Ekf(const EkfConfig& config) : config_(config) {
+  if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
+}
+
+void Ekf::Initialize(TimestampNs stamp_ns, const EkfState& x0, const EkfMatrix& P0) {
+  stamp_ns_ = stamp_ns;
+  x_ = x0;
+  x_[kEkfYaw] = WrapAngle(x_[kEkfYaw]);
+  P_ = P0;
+  initialized_ = true;
+}
+
+void Ekf::Initialize(TimestampNs stamp_ns, const Pose& T_map_body) {
+  EkfState x0 = EkfState::Zero();
+  x0.head<3>() = T_map_body.translation();
+  x0.segment<3>(kEkfRoll) = RollPitchYaw(T_map_body.linear());
+  Initialize(stamp_ns, x0, InitialCovariance(config_));
+}
+
+EkfStepSummary Ekf::Step(TimestampNs stamp_ns, const EkfMeasurements& m) {
+  RGBDLAB_CHECK(initialized_, "Ekf::Step before Initialize");
+  RGBDLAB_CHECK(stamp_ns >= stamp_ns_, "Ekf::Step: time went backwards");
+  EkfStepSummary summary;
+  summary.T_s = NsToSeconds(stamp_ns - stamp_ns_);
+  stamp_ns_ = stamp_ns;
+
+  // predict over the non-uniform sample time T_k
+  Predict(summary.T_s);
+
+  // update with each measurement that was made (odometry needs an interval to be a speed)
+  if (m.odometry_v_omega && summary.T_s > 0.0) {
+    summary.odometry = UpdateOdometry(*m.odometry_v_omega, summary.T_s);
+  }
+  if (m.T_map_body_visual) summary.visual = UpdateVisualPose(*m.T_map_body_visual);
+  if (m.accel_body_mps2) summary.accelerometer = UpdateAccelerometer(*m.accel_body_mps2);
+  return summary;
+}
+
+void Ekf::Predict(double T_s) {
+  RGBDLAB_CHECK(T_s >= 0.0, "Ekf::Predict needs a sample time >= 0");
+  // linearise at the prior estimate, then move it (paper 003 eq. (3))
+  const EkfMatrix F = CoordinatedTurnJacobian(x_, T_s);
+  x_ = CoordinatedTurnStep(x_, T_s);
+  P_ = F * P_ * F.transpose() + ProcessNoise(config_, T_s);
+}
+
+template <int M>
+EkfUpdateSummary Ekf::LinearUpdate(const Eigen::Matrix<double, M, 1>& innovation,
+                                   const Eigen::Matrix<double, M, kEkfStateDim>& C,
+                                   const Eigen::Matrix<double, M, M>& R) {
+  // S = C P C^T + R, K = P C^T S^-1 (paper 003 eq. (7): a linear measurement)
+  const Eigen::Matrix<double, kEkfStateDim, M> PCt = P_ * C.transpose();
+  const Eigen::Matrix<double, M, M> S = C * PCt + R;
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
+  EkfUpdateSummary summary;
+  if (llt.info() != Eigen::Success) return summary;
+  const Eigen::Matrix<double, kEkfStateDim, M> K = llt.solve(PCt.transpose()).transpose();
+
+  x_ += K * innovation;
+  x_[kEkfYaw] = WrapAngle(x_[kEkfYaw]);
+  // Joseph form: stays symmetric and positive definite under rounding
+  const EkfMatrix I_KC = EkfMatrix::Identity() - K * C;
+  P_ = I_KC * P_ * I_KC.transpose() + K * R * K.transpose();
+
+  summary.applied = true;
+  summary.dof = M;
+  summary.nis = innovation.dot(llt.solve(innovation));
+  return summary;
+}
+
+EkfUpdateSummary Ekf::UpdateOdometry(const Eigen::Vector2d& v_omega, double T_s) {
+  Eigen::Matrix<double, 2, kEkfStateDim> C = Eigen::Matrix<double, 2, kEkfStateDim>::Zero();
+  C(0, kEkfV) = 1.0;
+  C(1, kEkfOmega) = 1.0;
+  const Eigen::Vector2d innovation = v_omega - C * x_;
+  return LinearUpdate<2>(innovation, C, OdometryNoise(config_, v_omega, T_s));
+}
+
+EkfUpdateSummary Ekf::UpdateVisualPose(const Pose& T_map_body) {
+  Eigen::Matrix<double, 6, kEkfStateDim> C = Eigen::Matrix<double, 6, kEkfStateDim>::Zero();
+  C.leftCols<6>().setIdentity();
+  Eigen::Matrix<double, 6, 1> y;
+  y.head<3>() = T_map_body.translation();
+  y.tail<3>() = RollPitchYaw(T_map_body.linear());
+  Eigen::Matrix<double, 6, 1> innovation = y - C * x_;
+  for (int i = 3; i < 6; ++i) innovation[i] = WrapAngle(innovation[i]);
+  Eigen::Matrix<double, 6, 1> sigma;
+  sigma.head<3>().setConstant(config_.visual_position_sigma_m);
+  sigma.tail<3>().setConstant(config_.visual_angle_sigma_deg * kRadPerDeg);
+  const Eigen::Matrix<double, 6, 6> R = sigma.cwiseAbs2().asDiagonal();
+  return LinearUpdate<6>(innovation, C, R);
+}
+
+EkfUpdateSummary Ekf::UpdateAccelerometer(const Eigen::Vector3d& accel_body_mps2) {
+  // only a reading of about 1 g points along the vertical
+  if (!(std::abs(accel_body_mps2.norm() - config_.gravity_mps2) <= config_.accel_gate_mps2)) {
+    return {};
+  }
+  Eigen::Matrix<double, 2, kEkfStateDim> C = Eigen::Matrix<double, 2, kEkfStateDim>::Zero();
+  C(0, kEkfRoll) = 1.0;
+  C(1, kEkfPitch) = 1.0;
+  Eigen::Vector2d innovation = RollPitchFromAccelerometer(accel_body_mps2) - C * x_;
+  for (int i = 0; i < 2; ++i) innovation[i] = WrapAngle(innovation[i]);
+  const Eigen::Matrix2d R =
+      Eigen::Matrix2d::Identity() * Square(config_.accel_tilt_sigma_deg * kRadPerDeg);
+  return LinearUpdate<2>(innovation, C, R);
+}
+
+Pose Ekf::T_map_body() const {
+  return PoseOfState(x_);
+}
+
+Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+}
+
+Eigen::Matrix3d RotationFromRollPitchYaw(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Pose PoseOfState(const EkfState& x) {
+  Pose T = Pose::Identity();
+  T.linear() = RotationFromRollPitchYaw(x.segment<3>(kEkfRoll));
+  T.translation() = x.head<3>();
+  return T;
+}
+
+Eigen::Vector2d RollPitchFromAccelerometer(const Eigen::Vector3d& a) {
+  return {std::atan2(a.y(), a.z()), std::atan2(-a.x(), std::hypot(a.y(), a.z()))};
+}
+
+Eigen::Vector2d VelocityFromOdometry(const Pose& T_odom_body_before,
+                                     const Pose& T_odom_body_after,
+                                     double T_s) {
+  RGBDLAB_CHECK(T_s > 0.0, "VelocityFromOdometry needs a sample time > 0");
+  // the planar increment: the change of yaw, and the chord in the earlier heading's axes
+  const double yaw_before = RollPitchYaw(T_odom_body_before.linear())[2];
+  const double delta_yaw = WrapAngle(RollPitchYaw(T_odom_body_after.linear())[2] - yaw_before);
+  const Eigen::Vector3d chord = T_odom_body_after.translation() - T_odom_body_before.translation();
+  // the chord points along the mean heading, yaw_before + delta_yaw / 2
+  const double half = 0.5 * delta_yaw;
+  const double along =
+      chord.x() * std::cos(yaw_before + half) + chord.y() * std::sin(yaw_before + half);
+  return {along / (T_s * Sinc(half)), delta_yaw / T_s};
+}
+
+}  // namespace rgbdlab::slam
