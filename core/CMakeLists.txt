@@ -4,6 +4,7 @@ rgbdlab_add_library(core
     config_io.cpp
     io/file_io.cpp
     io/trajectory_io.cpp
+    io/accelerometer_io.cpp
     io/ply_io.cpp
     io/image_io.cpp
     io/dataset.cpp

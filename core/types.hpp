@@ -90,6 +90,11 @@ struct SensorFrame {
   Pose T_body_camera = Pose::Identity();     ///< Known extrinsic calibration.
   std::optional<Pose> T_odom_body;           ///< Wheel odometry, when a robot drives.
   std::optional<Pose> T_map_body_localizer;  ///< Localizer pose prior, when enabled.
+  /// What the Kinect's accelerometer read at `stamp_ns` [m/s^2]: the specific force (a resting
+  /// sensor reads +1 g upwards), in the optical frame of the camera that `depth` is expressed in
+  /// (x right, y down, z forward), so a level Kinect at rest reads about (0, -9.81, 0). Empty
+  /// when the dataset has no accelerometer.txt or no sample near this frame.
+  std::optional<Eigen::Vector3d> accel_camera_mps2;
 };
 
 /// What only the evaluator may see.

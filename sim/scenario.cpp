@@ -11,6 +11,7 @@ namespace fs = std::filesystem;
 
 std::optional<std::string> SensorSetup::Validate() const {
   if (auto e = kinect.Validate()) return e;
+  if (auto e = accelerometer.Validate()) return "sensor.accelerometer: " + *e;
   if (!(acquisition_hz > 0.0)) return "sensor.acquisition_hz must be > 0";
   const double ratio = kinect.frame_rate_hz / acquisition_hz;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {

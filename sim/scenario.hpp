@@ -9,14 +9,16 @@
 
 #include "sim/rigs.hpp"
 #include "sim/robot/robot_rig.hpp"
+#include "sim/sensors/accelerometer.hpp"
 #include "sim/sensors/kinect.hpp"
 
 namespace rgbdlab::sim {
 
-/// The `sensor:` block: the Kinect's own settings (KinectConfig's keys, flattened) plus how many of
-/// its 30 Hz frames the dataset keeps.
+/// The `sensor:` block: the Kinect's own settings (KinectConfig's keys, flattened), its
+/// accelerometer (`sensor.accelerometer`) and how many of its 30 Hz frames the dataset keeps.
 struct SensorSetup {
   KinectConfig kinect;
+  AccelerometerConfig accelerometer;
   /// Frames kept per second [Hz] (paper 001 saved 1 or 2 clouds/s). @pre divides the frame rate.
   double acquisition_hz = 30.0;
 
@@ -24,6 +26,7 @@ struct SensorSetup {
   template <typename Archive>
   void Serialize(Archive* a) {
     kinect.Serialize(a);
+    a->Visit(RGBDLAB_NVP(accelerometer));
     a->Visit(RGBDLAB_NVP(acquisition_hz));
   }
 };

@@ -4,7 +4,9 @@
 #include <stdexcept>
 
 #include "core/io/trajectory_io.hpp"
+#include "core/random.hpp"
 #include "sim/robot/robot_rig.hpp"
+#include "sim/sensors/accelerometer.hpp"
 #include "sim/sensors/kinect.hpp"
 #include "sim/world/world_model.hpp"
 
@@ -131,6 +133,15 @@ std::optional<Frame> Simulator::Next() {
   frame.truth.T_world_camera = T_world_ir * capture.T_ir_camera;
   frame.truth.depth = std::move(capture.truth_depth);
   frame.truth.labels = std::move(capture.labels);
+
+  // accelerometer: the Kinect's own, read at the same instant, in the depth camera's axes
+  const AccelerometerConfig& accelerometer = config_.sensor.accelerometer;
+  if (accelerometer.enabled) {
+    const std::uint64_t seed = DeriveSeed(config_.seed,
+                                          static_cast<std::uint64_t>(accelerometer.seed_stream),
+                                          static_cast<std::uint64_t>(next_ * stride_));
+    s.accel_camera_mps2 = AccelerometerReading(frame.truth.T_world_camera, accelerometer, seed);
+  }
   ++next_;
   return frame;
 }

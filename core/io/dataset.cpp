@@ -107,6 +107,9 @@ void DatasetWriter::Write(const Frame& frame) {
   if (frame.sensors.T_map_body_localizer) {
     localizer_.Append(frame.sensors.stamp_ns, *frame.sensors.T_map_body_localizer);
   }
+  if (frame.sensors.accel_camera_mps2) {
+    accelerometer_.Append(frame.sensors.stamp_ns, *frame.sensors.accel_camera_mps2);
+  }
 }
 
 SensorFrame DatasetWriter::Recorded(SensorFrame frame) const {
@@ -116,6 +119,9 @@ SensorFrame DatasetWriter::Recorded(SensorFrame frame) const {
   if (frame.T_odom_body) frame.T_odom_body = RecordedTumPose(*frame.T_odom_body);
   if (frame.T_map_body_localizer) {
     frame.T_map_body_localizer = RecordedTumPose(*frame.T_map_body_localizer);
+  }
+  if (frame.accel_camera_mps2) {
+    frame.accel_camera_mps2 = RecordedAccelerometer(*frame.accel_camera_mps2);
   }
   return frame;
 }
@@ -137,6 +143,12 @@ void DatasetWriter::Finish() {
   }
   if (!localizer_.empty()) {
     WriteFile("localizer.txt", FormatTumTrajectory(localizer_, "robot base from the localizer"));
+  }
+  if (!accelerometer_.empty()) {
+    WriteFile("accelerometer.txt",
+              FormatAccelerometer(accelerometer_,
+                                  "Kinect accelerometer [m/s^2], axes of the depth camera "
+                                  "(x right, y down, z forward)"));
   }
   WriteFile("calibration.yaml", CalibrationYaml(calibration_));
 
@@ -225,6 +237,9 @@ DatasetReader::DatasetReader(std::string folder) : folder_(std::move(folder)) {
   if (fs::exists(root / "localizer.txt")) {
     localizer_ = ReadTumTrajectory((root / "localizer.txt").string());
   }
+  if (fs::exists(root / "accelerometer.txt")) {
+    accelerometer_ = ReadAccelerometer((root / "accelerometer.txt").string());
+  }
 }
 
 std::optional<SensorFrame> DatasetReader::Next() {
@@ -251,6 +266,9 @@ std::optional<SensorFrame> DatasetReader::Next() {
   }
   if (const long i = Nearest(localizer_.stamps_ns, d.stamp_ns, kMaxAssociationNs); i >= 0) {
     frame.T_map_body_localizer = localizer_.T_parent_body[i];
+  }
+  if (const long i = Nearest(accelerometer_.stamps_ns, d.stamp_ns, kMaxAssociationNs); i >= 0) {
+    frame.accel_camera_mps2 = accelerometer_.accel_mps2[i];
   }
   return frame;
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/accelerometer_io.hpp"
 #include "core/io/frame_source.hpp"
 #include "core/types.hpp"
 
@@ -58,7 +59,8 @@ class DatasetWriter {
   void WriteFile(const std::string& relative_path, const std::string& bytes);
   void WriteFile(const std::string& relative_path, const std::vector<unsigned char>& bytes);
   /// The frame as DatasetReader reads it back from this folder once written: depth on the PNG's
-  /// grid, odometry and localizer poses as the TUM files hold them, intrinsics and T_body_camera
+  /// grid, odometry and localizer poses as the TUM files hold them, the accelerometer sample as
+  /// accelerometer.txt holds it, intrinsics and T_body_camera
   /// as calibration.yaml holds them. `rgbdlab run` gives its pipeline these, so that it sees
   /// exactly what `rgbdlab slam` on the dataset sees. (The reader pairs each depth image with
   /// the poses nearest in time: a frame's own, as long as a frame without a pose has no
@@ -84,6 +86,7 @@ class DatasetWriter {
   Trajectory truth_base_;
   Trajectory odometry_;
   Trajectory localizer_;
+  AccelerometerSamples accelerometer_;
 };
 
 /// One entry of rgb.txt / depth.txt.
@@ -97,7 +100,8 @@ std::vector<ImageEntry> ReadImageList(const std::string& path);
 
 /// Reads a dataset folder (simulated, or a real TUM RGB-D sequence) as a stream of SensorFrames:
 /// one per depth image, paired with the RGB image nearest in time (within 0.02 s, TUM's
-/// associate.py) and the odometry and localizer poses nearest in time when those files exist.
+/// associate.py) and the odometry and localizer poses and the accelerometer sample nearest in time
+/// (within 0.02 s) when those files exist.
 class DatasetReader final : public FrameSource {
  public:
   /// @throws std::exception naming the file if rgb.txt / depth.txt are missing or malformed.
@@ -117,6 +121,7 @@ class DatasetReader final : public FrameSource {
   std::vector<TimestampNs> rgb_stamps_;  ///< Of rgb_, for association.
   Trajectory odometry_;
   Trajectory localizer_;
+  AccelerometerSamples accelerometer_;
   std::size_t next_ = 0;
 };
 
