@@ -6,3 +6,4 @@ rgbdlab_add_benchmark(registration_benchmark
 rgbdlab_add_benchmark(robot_benchmark DEPS rgbdlab::sim_robot)
 rgbdlab_add_benchmark(pipeline_benchmark DEPS rgbdlab::slam_mapping)
 rgbdlab_add_benchmark(backend_benchmark DEPS rgbdlab::slam_backend)
+rgbdlab_add_benchmark(fusion_benchmark DEPS rgbdlab::slam_fusion)
