@@ -57,7 +57,8 @@ TEST(Simulate, WritesTheDatasetLayoutOfTheInterface) {
                         "objects.yaml",
                         "scenario.yaml",
                         "meta.json",
-                        "preview.png"}) {
+                        "preview.png",
+                        "accelerometer.txt"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   // the dataset reads back as two registered 640x480 frames with their truth

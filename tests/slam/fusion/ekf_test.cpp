@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -263,6 +264,10 @@ TEST(Ekf, NeesOfASimulatedRunAveragesTheStateDimension) {
     inside += average > bounds.lower && average < bounds.upper;
     mean_of_means += average / kSteps;
   }
+  RecordProperty("nees_last_step", std::to_string(nees_sum.back() / kRuns));
+  RecordProperty("nees_mean_over_steps", std::to_string(mean_of_means));
+  RecordProperty("steps_inside_bounds", inside);
+  RecordProperty("nis_visual_mean", std::to_string(nis_visual_sum / nis_visual_count));
   // the last step in the 95 % bounds, nearly every step, and the average over steps close to 8
   EXPECT_GT(nees_sum.back() / kRuns, bounds.lower);
   EXPECT_LT(nees_sum.back() / kRuns, bounds.upper);
