@@ -46,10 +46,12 @@ int SlamMain(const CommandArgs& argv) {
                    "  frames.csv      timestamp,decision,fitness,iterations,points_in,\n"
                    "                  points_used,time_ms: one row per input frame\n"
                    "  pipeline.yaml   the config with every default filled in\n"
-                   "  loops.csv       the loop closures tried (back-end pipelines)\n"
-                   "  map.bt          OctoMap occupancy octree, map frame (back-end pipelines)\n"
-                   "Configs: slam/configs/{rgbd_icp_raw,rgbd_icp_random,rgbd_icp_bionic,\n"
-                   "3dlm_icp,3dlm_sacia_icp}.yaml. Unknown keys are errors.",
+                   "  loops.csv       the loop closures tried (with a back end)\n"
+                   "  map.bt          OctoMap occupancy octree, map frame (with a back end)\n"
+                   "Configs: slam/configs/{rgbd_icp,rgbd_slam}_{raw,random,bionic}.yaml\n"
+                   "(paper 000 without and with the pose-graph back end), 3dlm_icp.yaml and\n"
+                   "3dlm_sacia_icp.yaml (paper 001); --set backend.enabled=true puts the back\n"
+                   "end over 3DLM's clouds too. Unknown keys are errors.",
                    kOptions)
             .c_str());
     return 0;

@@ -48,9 +48,18 @@ std::optional<std::string> Mapper3dlmConfig::Validate() const {
   return std::nullopt;
 }
 
-Mapper3dlm::Mapper3dlm(const Mapper3dlmConfig& config)
-    : config_(config), decision_rule_(config.decision), map_(config.map) {
+Mapper3dlm::Mapper3dlm(const Mapper3dlmConfig& config,
+                       std::optional<FeatureAlignmentConfig> keyframe_features)
+    : config_(config),
+      decision_rule_(config.decision),
+      map_(config.map),
+      keyframe_features_(std::move(keyframe_features)) {
   if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
+  if (keyframe_features_) {
+    if (const auto error = keyframe_features_->Validate()) {
+      throw std::invalid_argument("Mapper3dlm keyframe features: " + *error);
+    }
+  }
   trajectory_.parent_frame = "map";
 }
 
@@ -111,6 +120,25 @@ IcpResult Mapper3dlm::Register(const PointCloud& cloud_map) {
       .icp;
 }
 
+void Mapper3dlm::AddKeyframe(const SensorFrame& frame,
+                             const PointCloud& filtered,
+                             std::vector<Rgb8> colors,
+                             const Pose& T_map_camera) {
+  Keyframe keyframe;
+  keyframe.frame_index = frame.index;
+  keyframe.stamp_ns = frame.stamp_ns;
+  keyframe.T_map_camera = T_map_camera;
+  if (!keyframes_.empty()) {
+    keyframe.T_previous_keyframe = keyframes_.back().T_map_camera.inverse() * T_map_camera;
+  }
+  if (!frame.rgb.empty()) keyframe.features = DetectFeatures(frame, *keyframe_features_);
+  if (frame.T_odom_body) keyframe.T_odom_camera = *frame.T_odom_body * frame.T_body_camera;
+  keyframe.cloud = filtered;
+  keyframe.map_points = filtered;
+  keyframe.map_colors = std::move(colors);
+  keyframes_.push_back(std::move(keyframe));
+}
+
 FrameStats Mapper3dlm::Process(const SensorFrame& frame) {
   FrameStats stats;
   stats.index = frame.index;
@@ -144,14 +172,23 @@ FrameStats Mapper3dlm::Process(const SensorFrame& frame) {
   }
   const Pose T_map_camera = T_corrected_prior * T_map_camera_prior;
   trajectory_.Append(frame.stamp_ns, T_map_camera);
-  if (stats.decision == FrameDecision::kRejected) return stats;
-
-  // insert (forced clouds at their prior pose); the map stays voxelized (3DLM "Final Process")
-  map_.Insert(filtered, ColorsFromImage(filtered, frame), T_map_camera);
-  // the included cloud is the next target (3DLM "Prepare next iteration")
-  last_included_map_ = TransformCloud(filtered, T_map_camera);
-  target_features_.reset();
-  target_icp_.reset();
+  if (stats.decision != FrameDecision::kRejected) {
+    // insert (forced clouds at their prior pose); the map stays voxelized (3DLM "Final Process")
+    std::vector<Rgb8> colors = ColorsFromImage(filtered, frame);
+    map_.Insert(filtered, colors, T_map_camera);
+    if (keyframe_features_) AddKeyframe(frame, filtered, std::move(colors), T_map_camera);
+    // the included cloud is the next target (3DLM "Prepare next iteration")
+    last_included_map_ = TransformCloud(filtered, T_map_camera);
+    target_features_.reset();
+    target_icp_.reset();
+  }
+  // for a back end: the frame relative to the last cloud that entered the map
+  if (keyframe_features_) {
+    const Keyframe& keyframe = keyframes_.back();
+    frames_.push_back({frame.stamp_ns,
+                       static_cast<int>(keyframes_.size()) - 1,
+                       keyframe.T_map_camera.inverse() * T_map_camera});
+  }
   return stats;
 }
 

@@ -14,6 +14,7 @@
 #include "slam/mapping/filter_chain.hpp"
 #include "slam/mapping/frame_stats.hpp"
 #include "slam/mapping/icp_stage.hpp"
+#include "slam/mapping/keyframe.hpp"
 #include "slam/mapping/sac_ia_stage.hpp"
 #include "slam/mapping/voxel_map.hpp"
 #include "slam/preprocess/depth_to_cloud.hpp"
@@ -68,10 +69,17 @@ struct Mapper3dlmConfig {
 /// The prior is the localizer pose (T_map_body_localizer). A run whose first frame has none uses
 /// wheel odometry (T_odom_body, so map = odom) for all its frames instead. The trajectory holds
 /// the registered pose of accepted frames and the prior of forced and rejected ones.
+///
+/// For a back end, every cloud that enters the map can also be kept as a Keyframe (its pose
+/// relative to the cloud before it, no fit information: 3DLM's point-to-point ICP gives none)
+/// and every processed frame placed relative to the last of them.
 class Mapper3dlm {
  public:
+  /// With keyframe_features, keyframes() and frames() are kept, each keyframe with its ORB
+  /// features detected with those settings (none where the frame has no RGB).
   /// @throws std::exception if the config is invalid.
-  explicit Mapper3dlm(const Mapper3dlmConfig& config);
+  explicit Mapper3dlm(const Mapper3dlmConfig& config,
+                      std::optional<FeatureAlignmentConfig> keyframe_features = std::nullopt);
 
   /// Processes one frame (time_ms is left to the caller).
   /// @throws std::exception if the frame has no pose of the prior's source.
@@ -80,6 +88,10 @@ class Mapper3dlm {
   /// Camera poses in the map frame, one per processed (not skipped) frame.
   const Trajectory& trajectory() const { return trajectory_; }
   const VoxelMap& map() const { return map_; }
+  /// The clouds that entered the map, in order (with keyframe_features only, else empty) ...
+  const std::vector<Keyframe>& keyframes() const { return keyframes_; }
+  /// ... and the processed frames relative to them; same length as trajectory() then.
+  const std::vector<FramePose>& frames() const { return frames_; }
   const Mapper3dlmConfig& config() const { return config_; }
 
  private:
@@ -89,6 +101,11 @@ class Mapper3dlm {
   Pose PriorPose(const SensorFrame& frame);
   // ICP, then SAC-IA + ICP when configured and ICP alone is not acceptable (3DLM 4.2.3-4.2.4)
   IcpResult Register(const PointCloud& cloud_map);
+  // keeps the frame's cloud, which entered the map at T_map_camera, as the next keyframe
+  void AddKeyframe(const SensorFrame& frame,
+                   const PointCloud& filtered,
+                   std::vector<Rgb8> colors,
+                   const Pose& T_map_camera);
 
   Mapper3dlmConfig config_;
   DecisionRule decision_rule_;
@@ -98,6 +115,9 @@ class Mapper3dlm {
   std::optional<IcpTarget> target_icp_;       // its search structures (fast ICP), once built
   PriorSource prior_source_ = PriorSource::kUnknown;
   Trajectory trajectory_;
+  std::optional<FeatureAlignmentConfig> keyframe_features_;
+  std::vector<Keyframe> keyframes_;
+  std::vector<FramePose> frames_;
 };
 
 }  // namespace rgbdlab::slam

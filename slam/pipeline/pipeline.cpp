@@ -15,20 +15,28 @@ std::optional<std::string> PipelineConfig::Validate() const {
   if (auto e = rgbd_icp.Validate()) return "PipelineConfig::rgbd_icp: " + *e;
   if (auto e = mapper_3dlm.Validate()) return "PipelineConfig::mapper_3dlm: " + *e;
   if (auto e = backend.Validate()) return "PipelineConfig::backend: " + *e;
-  if (backend.enabled && type != "rgbd_icp") {
-    return "PipelineConfig::backend: enabled needs type \"rgbd_icp\"";
-  }
   return std::nullopt;
 }
 
 Pipeline::Pipeline(const PipelineConfig& config) : config_(config) {
   if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
   if (config_.type == "3dlm") {
-    mapper_3dlm_ = std::make_unique<Mapper3dlm>(config_.mapper_3dlm);
+    // with a back end, 3DLM keeps its clouds as keyframes, with the loop detector's features
+    std::optional<FeatureAlignmentConfig> keyframe_features;
+    if (config_.backend.enabled) keyframe_features = config_.backend.loops.features;
+    mapper_3dlm_ = std::make_unique<Mapper3dlm>(config_.mapper_3dlm, keyframe_features);
   } else {
     rgbd_icp_ = std::make_unique<RgbdIcpOdometry>(config_.rgbd_icp);
-    if (config_.backend.enabled) backend_ = std::make_unique<GraphBackend>(config_.backend);
   }
+  if (config_.backend.enabled) backend_ = std::make_unique<GraphBackend>(config_.backend);
+}
+
+const std::vector<Keyframe>& Pipeline::keyframes() const {
+  return mapper_3dlm_ ? mapper_3dlm_->keyframes() : rgbd_icp_->keyframes();
+}
+
+const std::vector<FramePose>& Pipeline::frames() const {
+  return mapper_3dlm_ ? mapper_3dlm_->frames() : rgbd_icp_->frames();
 }
 
 Pipeline::~Pipeline() = default;
@@ -37,9 +45,9 @@ FrameStats Pipeline::Process(const SensorFrame& frame) {
   const auto start = std::chrono::steady_clock::now();
   FrameStats stats = mapper_3dlm_ ? mapper_3dlm_->Process(frame) : rgbd_icp_->Process(frame);
   // a new keyframe goes to the back end
-  if (backend_ && rgbd_icp_->keyframes().size() > backend_->poses().size()) {
+  if (backend_ && keyframes().size() > backend_->poses().size()) {
     const size_t tried = backend_->loops().size();
-    backend_->AddKeyframe(rgbd_icp_->keyframes());
+    backend_->AddKeyframe(keyframes());
     for (size_t i = tried; i < backend_->loops().size(); ++i) {
       stats.loop_closures += backend_->loops()[i].accepted ? 1 : 0;
     }
@@ -60,15 +68,15 @@ Estimate Pipeline::Finish() {
   // every frame at its keyframe's optimised pose, the map rebuilt from the keyframes there
   backend_->Finish();
   const std::vector<Pose>& T_map_keyframes = backend_->poses();
-  const std::vector<Keyframe>& keyframes = rgbd_icp_->keyframes();
+  const std::vector<Keyframe>& keyframes = this->keyframes();
   estimate.has_backend = true;
   estimate.trajectory.parent_frame = "map";
-  for (const FramePose& frame : rgbd_icp_->frames()) {
+  for (const FramePose& frame : frames()) {
     estimate.trajectory.Append(
         frame.stamp_ns,
         T_map_keyframes[static_cast<size_t>(frame.keyframe)] * frame.T_keyframe_camera);
   }
-  VoxelMap map(config_.rgbd_icp.map);
+  VoxelMap map(mapper_3dlm_ ? config_.mapper_3dlm.map : config_.rgbd_icp.map);
   for (size_t k = 0; k < keyframes.size(); ++k) {
     map.Insert(keyframes[k].map_points, keyframes[k].map_colors, T_map_keyframes[k]);
   }

@@ -26,8 +26,8 @@ struct PipelineConfig {
   std::string type = "rgbd_icp";
   RgbdIcpConfig rgbd_icp;        ///< Used when type is "rgbd_icp".
   Mapper3dlmConfig mapper_3dlm;  ///< Used when type is "3dlm".
-  /// The pose graph with loop closure over rgbd_icp's keyframes, when enabled (the rgbd_slam
-  /// pipelines); rgbd_icp only.
+  /// The pose graph with loop closure, when enabled: over rgbd_icp's keyframes (the rgbd_slam
+  /// pipelines), or over the clouds that 3DLM puts into its map.
   BackendConfig backend;
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
@@ -88,6 +88,10 @@ class Pipeline {
 
  private:
   PipelineConfig config_;
+  // the front end's keyframes and frames (a back end's input)
+  const std::vector<Keyframe>& keyframes() const;
+  const std::vector<FramePose>& frames() const;
+
   std::unique_ptr<RgbdIcpOdometry> rgbd_icp_;  // set when type is "rgbd_icp"
   std::unique_ptr<Mapper3dlm> mapper_3dlm_;    // set when type is "3dlm"
   std::unique_ptr<GraphBackend> backend_;      // set when backend.enabled

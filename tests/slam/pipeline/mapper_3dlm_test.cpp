@@ -232,6 +232,56 @@ TEST(Mapper3dlm, ForcesTheFourthUnacceptableCloudAtItsPriorPose) {
   EXPECT_TRUE(mapper.trajectory().T_parent_body[4].isApprox(prior4, 1e-12));
 }
 
+TEST(Mapper3dlm, KeepsTheCloudsOfTheMapAsKeyframesForABackEnd) {
+  // every second cloud unacceptable: accepted, rejected x3, forced, accepted ...
+  Mapper3dlmConfig config = FastConfig();
+  config.decision.max_fitness = 1e-12;
+  Mapper3dlm mapper(config, FeatureAlignmentConfig{});
+  Mapper3dlm without(config);
+  const std::vector<Pose> truth = Drive(6);
+  std::vector<FrameDecision> decisions;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    SensorFrame frame = Render(i, truth[i]);
+    frame.T_map_body_localizer = truth[i] * Planar(0.01, 0.0, 0.0);
+    frame.T_odom_body = truth[i];
+    decisions.push_back(mapper.Process(frame).decision);
+    without.Process(frame);
+  }
+  EXPECT_TRUE(without.keyframes().empty());
+  EXPECT_TRUE(without.frames().empty());
+
+  // the keyframes are the clouds that entered the map (accepted and forced), chained
+  const std::vector<Keyframe>& keyframes = mapper.keyframes();
+  ASSERT_EQ(keyframes.size(), 2u);  // frames 0 (accepted) and 4 (forced)
+  EXPECT_EQ(keyframes[0].frame_index, 0u);
+  EXPECT_EQ(keyframes[1].frame_index, 4u);
+  const Trajectory& trajectory = mapper.trajectory();
+  EXPECT_TRUE(keyframes[1].T_map_camera.isApprox(trajectory.T_parent_body[4], 1e-12));
+  EXPECT_TRUE((keyframes[0].T_map_camera * keyframes[1].T_previous_keyframe)
+                  .isApprox(keyframes[1].T_map_camera, 1e-12));
+  EXPECT_TRUE(keyframes[1].information.isZero());  // 3DLM's fit gives none
+  for (const Keyframe& keyframe : keyframes) {
+    ASSERT_TRUE(keyframe.features.has_value());
+    EXPECT_FALSE(keyframe.cloud.empty());
+    EXPECT_EQ(keyframe.map_points.size(), keyframe.map_colors.size());
+    ASSERT_TRUE(keyframe.T_odom_camera.has_value());
+  }
+  EXPECT_TRUE(keyframes[1].T_odom_camera->isApprox(truth[4] * BodyCamera(), 1e-12));
+
+  // every frame placed relative to the last keyframe at or before it, at its trajectory pose
+  ASSERT_EQ(mapper.frames().size(), trajectory.size());
+  const std::vector<int> keyframe_of = {0, 0, 0, 0, 1, 1};
+  for (size_t i = 0; i < trajectory.size(); ++i) {
+    const FramePose& frame = mapper.frames()[i];
+    EXPECT_EQ(frame.keyframe, keyframe_of[i]) << i;
+    EXPECT_EQ(frame.stamp_ns, trajectory.stamps_ns[i]);
+    EXPECT_TRUE((keyframes[static_cast<size_t>(frame.keyframe)].T_map_camera *
+                 frame.T_keyframe_camera)
+                    .isApprox(trajectory.T_parent_body[i], 1e-9))
+        << i;
+  }
+}
+
 TEST(Mapper3dlm, FallsBackToOdometryAndOtherwiseSaysWhatIsMissing) {
   const std::vector<Pose> truth = Drive(2);
   Mapper3dlm odometry_only(FastConfig());

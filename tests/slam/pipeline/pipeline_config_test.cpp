@@ -78,11 +78,10 @@ TEST(PipelineConfig, RejectsInvalid) {
   EXPECT_THAT(ErrorAfter("rgbd_icp.alignment.levels=0"), HasSubstr("RgbdIcpConfig::alignment"));
   EXPECT_THAT(ErrorAfter("backend.information_scale=0"), HasSubstr("PipelineConfig::backend"));
   EXPECT_THAT(ErrorAfter("backend.loops.min_keyframe_gap=0"), HasSubstr("min_keyframe_gap"));
-  PipelineConfig backend_under_3dlm;
+  PipelineConfig backend_under_3dlm;  // the back end over 3DLM's clouds is an option
   backend_under_3dlm.type = "3dlm";
   backend_under_3dlm.backend.enabled = true;
-  ASSERT_TRUE(backend_under_3dlm.Validate().has_value());
-  EXPECT_THAT(*backend_under_3dlm.Validate(), HasSubstr("PipelineConfig::backend"));
+  EXPECT_EQ(backend_under_3dlm.Validate(), std::nullopt);
   EXPECT_THAT(ErrorAfter("mapper_3dlm.registration=ndt"),
               HasSubstr("Mapper3dlmConfig::registration"));
   EXPECT_THAT(ErrorAfter("mapper_3dlm.decision.max_fitness=0"), HasSubstr("max_fitness"));

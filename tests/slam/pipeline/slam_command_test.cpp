@@ -262,6 +262,23 @@ TEST(SlamCommand, Runs3dlmOnAWalkWithAPerturbedLocalizer) {
               1000.0 * worst_prior_m);
   EXPECT_LT(worst_m, kWalkPositionTolM);
   EXPECT_GT(io::ReadPly((result / "map.ply").string()).vertices.size(), 10000u);
+
+  // with the back end over 3DLM's clouds: no loop in 8 frames, so the same poses, and the back
+  // end's files
+  const fs::path with_backend = dir / "with_backend";
+  const CommandResult b = RunRgbdlab("slam " + dataset.string() +
+                                     " -c slam/configs/3dlm_icp.yaml --set backend.enabled=true -o " +
+                                     with_backend.string());
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const Trajectory chained = io::ReadTumTrajectory((with_backend / "trajectory.txt").string());
+  ASSERT_EQ(chained.size(), estimate.size());
+  for (size_t i = 0; i < chained.size(); ++i) {
+    EXPECT_EQ(chained.stamps_ns[i], estimate.stamps_ns[i]);
+    EXPECT_LT(Difference(chained.T_parent_body[i], estimate.T_parent_body[i]).trans_m, 1e-6) << i;
+  }
+  EXPECT_TRUE(fs::exists(with_backend / "loops.csv"));
+  EXPECT_GT(fs::file_size(with_backend / "map.bt"), 1000u);
+  EXPECT_EQ(ReadCsv(with_backend / "frames.csv").size(), rows.size());
 }
 
 TEST(SlamCommand, Runs3dlmSacIaOnTheRobotScenario) {
