@@ -66,7 +66,7 @@ rgbdlab_add_library(slam_backend
 
 # fusion: the EKF of paper 003 (coordinated-turn motion model, odometry, visual pose, accelerometer)
 rgbdlab_add_library(slam_fusion
-  SOURCES fusion/coordinated_turn.cpp fusion/ekf.cpp fusion/consistency.cpp
+  SOURCES fusion/coordinated_turn.cpp fusion/ekf.cpp fusion/ekf_fusion.cpp
   DEPS rgbdlab::core)
 
 rgbdlab_add_library(slam_pipeline

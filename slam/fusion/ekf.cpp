@@ -200,16 +200,10 @@ Pose Ekf::T_map_body() const {
   return PoseOfState(x_);
 }
 
-Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) {
-  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
-}
-
-Eigen::Matrix3d RotationFromRollPitchYaw(const Eigen::Vector3d& rpy) {
-  return (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
+EkfState EkfStateError(const EkfState& estimate, const EkfState& truth) {
+  EkfState error = estimate - truth;
+  for (const int i : {kEkfRoll, kEkfPitch, kEkfYaw}) error[i] = WrapAngle(error[i]);
+  return error;
 }
 
 Pose PoseOfState(const EkfState& x) {

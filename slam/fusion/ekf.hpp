@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "core/lie.hpp"
 #include "core/nvp.hpp"
 #include "core/types.hpp"
 #include "slam/fusion/coordinated_turn.hpp"
@@ -185,11 +186,9 @@ class Ekf {
   EkfMatrix P_ = EkfMatrix::Identity();
 };
 
-/// (roll, pitch, yaw) of a rotation R = Rz(yaw) Ry(pitch) Rx(roll) [rad]; pitch in [-pi/2, pi/2].
-Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R);
-
-/// Rz(yaw) Ry(pitch) Rx(roll) of (roll, pitch, yaw) [rad].
-Eigen::Matrix3d RotationFromRollPitchYaw(const Eigen::Vector3d& roll_pitch_yaw);
+/// The estimation error of an EKF state against the truth, estimate - truth, with the angle
+/// differences (roll, pitch, yaw) wrapped to [-pi, pi).
+EkfState EkfStateError(const EkfState& estimate, const EkfState& truth);
 
 /// The pose of state `x`: rotation from its roll, pitch, yaw, translation (X, Y, Z).
 Pose PoseOfState(const EkfState& x);

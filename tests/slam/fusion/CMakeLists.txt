@@ -1,3 +1,2 @@
 rgbdlab_add_test(coordinated_turn_test DEPS rgbdlab::slam_fusion)
 rgbdlab_add_test(ekf_test DEPS rgbdlab::slam_fusion)
-rgbdlab_add_test(consistency_test DEPS rgbdlab::slam_fusion)

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "core/random.hpp"
-#include "slam/fusion/consistency.hpp"
+#include "core/consistency.hpp"
 #include "tests/slam/config_testing.hpp"
 
 namespace rgbdlab::slam {
@@ -277,6 +277,17 @@ TEST(Ekf, NeesOfASimulatedRunAveragesTheStateDimension) {
   const double nis_mean = nis_visual_sum / nis_visual_count;
   // consecutive NIS of one run are not quite independent: the bound is a guide, 3 % is the check
   EXPECT_NEAR(nis_mean, 6.0, 0.18) << "bounds " << nis_bounds.lower << " " << nis_bounds.upper;
+}
+
+TEST(EkfStateError, WrapsTheAngles) {
+  EkfState estimate = EkfState::Zero();
+  EkfState truth = EkfState::Zero();
+  estimate[kEkfYaw] = 3.1;
+  truth[kEkfYaw] = -3.1;
+  estimate[kEkfX] = 1.0;
+  const EkfState error = EkfStateError(estimate, truth);
+  EXPECT_NEAR(error[kEkfYaw], 6.2 - 2.0 * std::numbers::pi, 1e-12);
+  EXPECT_EQ(error[kEkfX], 1.0);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "slam/fusion/consistency.hpp"
+#include "core/consistency.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -9,7 +9,7 @@
 
 #include "core/random.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab {
 namespace {
 
 TEST(ChiSquareQuantile, MatchesTables) {
@@ -67,16 +67,5 @@ TEST(Nees, OfLinearGaussianErrorsAveragesTheDimension) {
   EXPECT_LT(sum / kSamples, bounds.upper);
 }
 
-TEST(EkfStateError, WrapsTheAngles) {
-  EkfState estimate = EkfState::Zero();
-  EkfState truth = EkfState::Zero();
-  estimate[kEkfYaw] = 3.1;
-  truth[kEkfYaw] = -3.1;
-  estimate[kEkfX] = 1.0;
-  const EkfState error = EkfStateError(estimate, truth);
-  EXPECT_NEAR(error[kEkfYaw], 6.2 - 2.0 * std::numbers::pi, 1e-12);
-  EXPECT_EQ(error[kEkfX], 1.0);
-}
-
 }  // namespace
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab

@@ -1,4 +1,4 @@
-#include "slam/fusion/consistency.hpp"
+#include "core/consistency.hpp"
 
 #include <cmath>
 #include <limits>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Cholesky>
 
-namespace rgbdlab::slam {
+namespace rgbdlab {
 
 namespace {
 
@@ -69,12 +69,6 @@ double Nis(const Eigen::VectorXd& innovation, const Eigen::MatrixXd& innovation_
   return QuadraticForm(innovation, innovation_covariance);
 }
 
-EkfState EkfStateError(const EkfState& estimate, const EkfState& truth) {
-  EkfState error = estimate - truth;
-  for (const int i : {kEkfRoll, kEkfPitch, kEkfYaw}) error[i] = WrapAngle(error[i]);
-  return error;
-}
-
 double ChiSquareQuantile(double probability, int dof) {
   if (!(probability > 0.0 && probability < 1.0)) {
     throw std::invalid_argument("ChiSquareQuantile: probability must be in (0, 1)");
@@ -104,4 +98,4 @@ ChiSquareBounds AverageChiSquareBounds(int dof, int samples, double confidence) 
           ChiSquareQuantile(1.0 - tail, total_dof) / samples};
 }
 
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab

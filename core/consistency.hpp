@@ -6,9 +6,8 @@
 
 #include <Eigen/Core>
 
-#include "slam/fusion/coordinated_turn.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab {
 
 /// NEES = e^T P^-1 e of an estimation error `error` (estimate - truth) with the filter's
 /// covariance `covariance`; chi-square with dim(e) degrees of freedom when the filter is
@@ -18,10 +17,6 @@ double Nees(const Eigen::VectorXd& error, const Eigen::MatrixXd& covariance);
 /// NIS = nu^T S^-1 nu of an innovation `innovation` with its covariance S = C P C^T + R;
 /// chi-square with dim(nu) degrees of freedom. The same formula as Nees, on the innovation.
 double Nis(const Eigen::VectorXd& innovation, const Eigen::MatrixXd& innovation_covariance);
-
-/// The estimation error of an EKF state against the truth, estimate - truth, with the angle
-/// differences (roll, pitch, yaw) wrapped to [-pi, pi).
-EkfState EkfStateError(const EkfState& estimate, const EkfState& truth);
 
 /// The chi-square quantile: the x with P(chi2_dof <= x) = `probability`.
 /// @pre 0 < probability < 1 and dof >= 1, else throws std::invalid_argument.
@@ -40,4 +35,4 @@ struct ChiSquareBounds {
 /// time-averaged NIS stays inside them. @pre dof >= 1, samples >= 1, 0 < confidence < 1.
 ChiSquareBounds AverageChiSquareBounds(int dof, int samples, double confidence = 0.95);
 
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab
