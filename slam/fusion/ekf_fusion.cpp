@@ -1,0 +1,46 @@
+#include "slam/fusion/ekf_fusion.hpp"
+
+#include <stdexcept>
+
+namespace rgbdlab::slam {
+
+std::optional<std::string> FusionConfig::Validate() const {
+  if (auto e = ekf.Validate()) return "FusionConfig::ekf: " + *e;
+  return std::nullopt;
+}
+
+EkfFusion::EkfFusion(const FusionConfig& config) : config_(config), ekf_(config.ekf) {
+  if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
+}
+
+Pose EkfFusion::Process(const SensorFrame& frame, const std::optional<Pose>& T_vomap_camera) {
+  const Pose& T_body_camera = frame.T_body_camera;
+  EkfStepSummary step;
+  if (!ekf_.initialized()) {
+    // the first frame: at rest at the origin of the fusion map
+    ekf_.Initialize(frame.stamp_ns, Pose::Identity());
+  } else {
+    EkfMeasurements measurements;
+    const double T_s = NsToSeconds(frame.stamp_ns - stamp_last_ns_);
+    // wheel odometry over the interval, where both ends have it
+    if (config_.wheel_odometry && frame.T_odom_body && T_odom_body_last_ && T_s > 0.0) {
+      measurements.odometry_v_omega =
+          VelocityFromOdometry(*T_odom_body_last_, *frame.T_odom_body, T_s);
+    }
+    // the front end's pose, moved from its map (the first camera) to the fusion map
+    if (config_.visual && T_vomap_camera) {
+      measurements.T_map_body_visual = T_body_camera * *T_vomap_camera * T_body_camera.inverse();
+    }
+    // the accelerometer in body axes
+    if (config_.accelerometer && frame.accel_camera_mps2) {
+      measurements.accel_body_mps2 = T_body_camera.linear() * *frame.accel_camera_mps2;
+    }
+    step = ekf_.Step(frame.stamp_ns, measurements);
+  }
+  T_odom_body_last_ = frame.T_odom_body;
+  stamp_last_ns_ = frame.stamp_ns;
+  records_.push_back({frame.stamp_ns, ekf_.state(), ekf_.covariance(), step});
+  return ekf_.T_map_body() * T_body_camera;
+}
+
+}  // namespace rgbdlab::slam
