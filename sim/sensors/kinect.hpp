@@ -4,16 +4,19 @@
 /// shadow, the device's disparity quantisation and noise, an RGB camera with textures and diffuse
 /// light, depth-to-RGB registration, and per-pixel truth.
 ///
-/// A capture, in order (KinectSensor::Capture):
-///  1. IR rays (Embree 16-ray packets over 8x2 pixel tiles): depth, incidence angle, object id;
-///     the projector's (+x, `projector_baseline_m`) shadow found in image space, one scan per row
-///     (the pair is rectified; only surfaces the IR camera sees cast shadows).
-///  2. Depth formation in the IR camera: range and grazing-angle dropout, correlation-window edge
-///     effects, lateral noise (the pixel reports a neighbour's disparity), axial noise in 1/Z,
-///     quantisation to 11-bit raw disparity and whole millimetres.
-///  3. RGB rays: texture or colour times diffuse light, plus sensor noise; with registration, the
-///     noise-free depth and object ids of the RGB camera.
-///  4. Registration: measured IR depth re-projected into the RGB camera, nearest surface wins.
+/// A capture, in order (KinectSensor::Capture), one file per stage:
+///  1. IR rays (kinect_ir_rays; Embree 16-ray packets over 8x2 pixel tiles, kinect_ray_packets):
+///     depth, incidence angle, object id; the projector's (+x, `projector_baseline_m`) shadow found
+///     in image space, one scan per row (kinect_projector_shadow; the pair is rectified: only
+///     surfaces the IR camera sees cast shadows).
+///  2. Depth formation in the IR camera: range and grazing-angle dropout (step 1), correlation-
+///     window edge effects (kinect_edge_effects), lateral noise (the pixel reports a neighbour's
+///     disparity), axial noise in 1/Z, quantisation to 11-bit raw disparity and whole millimetres
+///     (kinect_depth_formation, with the formulas of kinect_noise).
+///  3. RGB rays (kinect_rgb_camera): texture or colour times diffuse light, plus sensor noise; with
+///     registration, the noise-free depth and object ids of the RGB camera.
+///  4. Registration (kinect_registration): measured IR depth re-projected into the RGB camera,
+///     nearest surface wins.
 ///
 /// Determinism: every random number comes from a per-row generator seeded by DeriveSeed of (seed,
 /// stream, frame_index) and the image row, so the bytes do not depend on the thread count.

@@ -1,13 +1,15 @@
 #pragma once
 
-/// The Kinect v1 depth error model as plain functions, each tested against its source's numbers
-/// (tests/sim/kinect_noise_test.cpp). Inline: they run once per pixel.
+/// The Kinect v1 depth error model as plain functions, each tested against its source's numbers,
+/// and the emulator's random draws: a counter-based generator per image row and normal draws by
+/// table (tests/sim/sensors/kinect_noise_test.cpp). Inline: they run once per pixel.
 
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 
+#include "core/vector_clones.hpp"
 #include "sim/sensors/kinect_config.hpp"
 
 namespace rgbdlab::sim {
@@ -123,5 +125,95 @@ inline double QuantiseInverseDepth(const KinectQuantisationConfig& q, double inv
   if (raw < 0 || raw >= q.raw_invalid) return 0.0;
   return DepthOfRawDisparity(q, raw);
 }
+
+/// The random numbers of one image row: splitmix64 from a seed (DeriveSeed(stream seed, row)), so
+/// rows draw the same numbers whichever thread runs them; seeding is free, unlike mt19937_64's 312
+/// words.
+class RowRng {
+ public:
+  explicit RowRng(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t Bits() { return Mix(state_ += kGamma); }
+  /// Uniform in [0, 1) with 53 random bits.
+  double Uniform() { return static_cast<double>(Bits() >> 11) * 0x1.0p-53; }
+  /// The word that the k-th next call of Bits() (from 0) will return: words depend on their index
+  /// only, so that a loop over a row's pixels draws them all at once (vectorised).
+  std::uint64_t Ahead(std::uint64_t k) const { return Mix(state_ + (k + 1) * kGamma); }
+  /// Moves on by `n` words, as n calls of Bits() would.
+  void Skip(std::uint64_t n) { state_ += n * kGamma; }
+
+ private:
+  static constexpr std::uint64_t kGamma = 0x9E3779B97F4A7C15ull;
+  static std::uint64_t Mix(std::uint64_t z) {  // splitmix64's finaliser
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  std::uint64_t state_;
+};
+
+/// Standard normal draws by inverse-CDF lookup: a uniform 32-bit draw picks a point of the
+/// normal's quantile function, tabulated at 4096 probabilities and linearly interpolated. Five
+/// times cheaper than Box-Muller; the table is scaled to exactly unit variance and its tails end
+/// at about +-3.8 sigma (the quantile of 1/16384).
+class NormalQuantiles {
+ public:
+  /// The one table (built on first use).
+  static const NormalQuantiles& Get();
+  /// The standard normal of a uniform 32-bit value.
+  RGBDLAB_INLINE_IN_CLONES double operator()(std::uint32_t bits) const {
+    const std::uint32_t i = bits >> (32 - kBits);
+    const double frac = static_cast<double>(bits & ((1u << (32 - kBits)) - 1)) * kFracScale;
+    return x_[i] + frac * (x_[i + 1] - x_[i]);
+  }
+
+ private:
+  static constexpr int kBits = 12;
+  static constexpr int kN = 1 << kBits;
+  static constexpr double kFracScale = 1.0 / static_cast<double>(1u << (32 - kBits));
+
+  NormalQuantiles();
+
+  double x_[kN + 1];
+};
+
+/// Two standard normal draws per 64-bit word of a RowRng, its low half first.
+class NormalDraws {
+ public:
+  explicit NormalDraws(std::uint64_t seed) : rng_(seed), table_(NormalQuantiles::Get()) {}
+  RGBDLAB_INLINE_IN_CLONES double operator()() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return table_(static_cast<std::uint32_t>(spare_bits_));
+    }
+    const std::uint64_t bits = rng_.Bits();
+    spare_bits_ = bits >> 32;
+    has_spare_ = true;
+    return table_(static_cast<std::uint32_t>(bits));
+  }
+  /// The next `n` draws as floats, as n calls would give them, in passes over arrays: the words
+  /// (vectorised), then their halves' lookups. `halves`: n + 1 of scratch.
+  RGBDLAB_INLINE_IN_CLONES void Floats(int n,
+                                       std::uint32_t* __restrict halves,
+                                       float* __restrict out) {
+    int done = 0;
+    if (has_spare_ && n > 0) out[done++] = static_cast<float>((*this)());
+    const int words = (n - done) / 2;
+    for (int j = 0; j < words; ++j) {
+      const std::uint64_t bits = rng_.Ahead(static_cast<std::uint64_t>(j));
+      halves[2 * j] = static_cast<std::uint32_t>(bits);
+      halves[2 * j + 1] = static_cast<std::uint32_t>(bits >> 32);
+    }
+    rng_.Skip(static_cast<std::uint64_t>(words));
+    for (int i = 0; i < 2 * words; ++i) out[done + i] = static_cast<float>(table_(halves[i]));
+    done += 2 * words;
+    if (done < n) out[done] = static_cast<float>((*this)());  // the last, odd one: keeps a spare
+  }
+
+ private:
+  RowRng rng_;
+  const NormalQuantiles& table_;
+  std::uint64_t spare_bits_ = 0;
+  bool has_spare_ = false;
+};
 
 }  // namespace rgbdlab::sim
