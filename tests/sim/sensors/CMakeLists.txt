@@ -1,4 +1,10 @@
 # the Kinect v1 emulator: its config, each stage of a capture, and the whole sensor
 rgbdlab_add_test(kinect_config_test DEPS rgbdlab::sim_sensors)
 rgbdlab_add_test(kinect_noise_test DEPS rgbdlab::sim_sensors)
+rgbdlab_add_test(kinect_projector_shadow_test DEPS rgbdlab::sim_sensors)
+rgbdlab_add_test(kinect_ir_rays_test DEPS rgbdlab::sim_sensors TBB::tbb)
+rgbdlab_add_test(kinect_edge_effects_test DEPS rgbdlab::sim_sensors TBB::tbb)
+rgbdlab_add_test(kinect_depth_formation_test DEPS rgbdlab::sim_sensors TBB::tbb)
+rgbdlab_add_test(kinect_registration_test DEPS rgbdlab::sim_sensors TBB::tbb)
+rgbdlab_add_test(kinect_rgb_camera_test DEPS rgbdlab::sim_sensors TBB::tbb)
 rgbdlab_add_test(kinect_test DEPS rgbdlab::sim_sensors opencv_imgproc opencv_calib3d)

@@ -1,5 +1,6 @@
 #include "sim/sensors/kinect_noise.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -107,6 +108,57 @@ TEST(RawDisparityOrInvalid, IsRawDisparityOnTheGridElseRawInvalid) {
     const long raw = RawDisparity(q, inv);
     const long expected = raw >= 0 && raw < q.raw_invalid ? raw : q.raw_invalid;
     EXPECT_EQ(RawDisparityOrInvalid(q, inv), expected) << inv;
+  }
+}
+
+TEST(RowRng, AheadAndSkipAreTheCallsOfBits) {
+  RowRng a(123), b(123);
+  for (std::uint64_t k = 0; k < 5; ++k) EXPECT_EQ(a.Ahead(k), RowRng(b).Ahead(k));
+  const std::uint64_t third = a.Ahead(2);
+  b.Bits();
+  b.Bits();
+  EXPECT_EQ(b.Bits(), third);
+  a.Skip(3);
+  EXPECT_EQ(a.Bits(), b.Bits());
+  const double u = RowRng(9).Uniform();
+  EXPECT_GE(u, 0.0);
+  EXPECT_LT(u, 1.0);
+}
+
+TEST(NormalDraws, AreStandardNormal) {
+  NormalDraws draws(77);
+  const int n = 400000;
+  double sum = 0.0, sum2 = 0.0, sum4 = 0.0, largest = 0.0;
+  int beyond_two = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = draws();
+    sum += x;
+    sum2 += x * x;
+    sum4 += x * x * x * x;
+    largest = std::max(largest, std::abs(x));
+    beyond_two += std::abs(x) > 2.0;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / n, 1.0, 0.01);
+  EXPECT_NEAR(sum4 / n, 3.0, 0.1);  // the normal's kurtosis
+  EXPECT_NEAR(static_cast<double>(beyond_two) / n, std::erfc(2.0 / std::numbers::sqrt2), 0.002);
+  EXPECT_LT(largest, 3.9);  // the table ends at the quantile of 1/16384
+}
+
+TEST(NormalDraws, FloatsAreTheDrawsOneByOne) {
+  for (const int skip : {0, 1}) {  // with and without a spare half word
+    for (const int n : {0, 1, 2, 7, 640}) {
+      NormalDraws one_by_one(5), at_once(5);
+      for (int i = 0; i < skip; ++i) {
+        one_by_one();
+        at_once();
+      }
+      std::vector<float> out(n);
+      std::vector<std::uint32_t> halves(n + 1);
+      at_once.Floats(n, halves.data(), out.data());
+      for (int i = 0; i < n; ++i) ASSERT_EQ(out[i], static_cast<float>(one_by_one())) << i;
+      EXPECT_EQ(at_once(), one_by_one()) << "the next draw after " << n;
+    }
   }
 }
 
