@@ -13,6 +13,7 @@
 #include "core/io/file_io.hpp"
 #include "core/io/ply_io.hpp"
 #include "core/io/trajectory_io.hpp"
+#include "evaluation/evaluate/covariance_csv.hpp"
 #include "evaluation/evaluate/frames_csv.hpp"
 #include "evaluation/evaluate/loops_csv.hpp"
 
@@ -20,6 +21,24 @@ namespace rgbdlab::apps {
 namespace {
 
 namespace fs = std::filesystem;
+
+// RESULT/covariance.csv of the EKF's records
+std::string CovarianceCsv(const std::vector<slam::FusionRecord>& records) {
+  std::vector<eval::CovarianceRow> rows;
+  rows.reserve(records.size());
+  for (const slam::FusionRecord& r : records) {
+    eval::CovarianceRow row;
+    row.stamp_ns = r.stamp_ns;
+    row.state = r.state;
+    row.variance = r.covariance.diagonal();
+    row.pose_covariance = r.covariance.topLeftCorner<6, 6>();
+    row.nis_odometry = r.step.odometry.nis;
+    row.nis_visual = r.step.visual.nis;
+    row.nis_accelerometer = r.step.accelerometer.nis;
+    rows.push_back(row);
+  }
+  return eval::FormatCovarianceCsv(rows);
+}
 
 }  // namespace
 
@@ -145,6 +164,9 @@ void WriteResultFiles(const StagedFolder& folder,
   if (estimate.has_backend) io::WriteFileAtomic(folder.File("loops.csv"), LoopsCsv(estimate.loops));
   if (!estimate.occupancy_bt.empty()) {
     io::WriteFileAtomic(folder.File("map.bt"), estimate.occupancy_bt);
+  }
+  if (!estimate.fusion.empty()) {
+    io::WriteFileAtomic(folder.File("covariance.csv"), CovarianceCsv(estimate.fusion));
   }
   io::WriteFileAtomic(folder.File("pipeline.yaml"),
                       "# " + config_path + " with every default filled in\n" + SaveYaml(config));

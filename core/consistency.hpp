@@ -6,7 +6,6 @@
 
 #include <Eigen/Core>
 
-
 namespace rgbdlab {
 
 /// NEES = e^T P^-1 e of an estimation error `error` (estimate - truth) with the filter's

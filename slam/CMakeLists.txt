@@ -71,5 +71,5 @@ rgbdlab_add_library(slam_fusion
 
 rgbdlab_add_library(slam_pipeline
   SOURCES pipeline/pipeline.cpp
-  DEPS rgbdlab::slam_mapping rgbdlab::slam_odometry rgbdlab::slam_backend)
+  DEPS rgbdlab::slam_mapping rgbdlab::slam_odometry rgbdlab::slam_backend rgbdlab::slam_fusion)
 

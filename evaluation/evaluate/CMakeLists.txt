@@ -4,5 +4,6 @@ rgbdlab_add_library(evaluation_evaluate
     csv_fields.cpp
     frames_csv.cpp
     loops_csv.cpp
+    covariance_csv.cpp
     evaluate.cpp
   DEPS rgbdlab::core rgbdlab::evaluation_metrics nlohmann_json::nlohmann_json)

@@ -388,6 +388,9 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
   const std::string loops_path = PathIn(result_dir, "loops.csv");
   std::optional<std::vector<LoopRow>> loops;
   if (fs::exists(loops_path)) loops = ReadLoopsCsv(loops_path);
+  const std::string covariance_path = PathIn(result_dir, "covariance.csv");
+  std::optional<std::vector<CovarianceRow>> covariance;
+  if (fs::exists(covariance_path)) covariance = ReadCovarianceCsv(covariance_path);
 
   // trajectory metrics, decisions and timing
   Evaluation evaluation;
@@ -400,6 +403,12 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
   if (loops) {
     evaluation.loop_closures =
         ComputeLoopClosureStats(*loops, truth, config.ate, config.loop_closures);
+  }
+  if (covariance) {
+    const std::string base_path = PathIn(dataset_dir, "groundtruth_base.txt");
+    const Trajectory truth_body =
+        fs::exists(base_path) ? io::ReadTumTrajectory(base_path) : Trajectory{};
+    evaluation.fusion = ComputeFusionStats(*covariance, truth_body, config.ate);
   }
 
   // the map frame: a result may say it in result.json
@@ -522,6 +531,38 @@ nlohmann::ordered_json EvaluationToJson(const Evaluation& e) {
     j["loop_closures"] = loops;
   } else {
     j["loop_closures"] = nullptr;
+  }
+
+  // the EKF's consistency: null without covariance.csv, nees null without body truth
+  if (e.fusion) {
+    const auto mean = [](const ChiSquareMean& m) {
+      nlohmann::ordered_json out;
+      out["mean"] = nullptr;
+      if (m.samples > 0) out["mean"] = NumberOrNull(m.mean);
+      out["samples"] = m.samples;
+      out["dof"] = m.dof;
+      out["bounds_95"] = nullptr;
+      if (m.samples > 0) out["bounds_95"] = {m.bounds.lower, m.bounds.upper};
+      return out;
+    };
+    const FusionStats& f = *e.fusion;
+    nlohmann::ordered_json fusion;
+    fusion["frames"] = f.frames;
+    const nlohmann::ordered_json nees = f.nees ? mean(*f.nees) : nlohmann::ordered_json();
+    const nlohmann::ordered_json nis = mean(f.nis_per_dof);
+    fusion["nees_mean"] = f.nees ? nees["mean"] : nlohmann::ordered_json();
+    fusion["nis_mean"] = nis["mean"];
+    fusion["nees_bounds"] = f.nees ? nees["bounds_95"] : nlohmann::ordered_json();
+    fusion["nis_bounds"] = nis["bounds_95"];
+    fusion["nees"] = nees;
+    fusion["nis"] = {{"per_dof", mean(f.nis_per_dof)},
+                     {"visual", mean(f.nis_visual)},
+                     {"odometry", mean(f.nis_odometry)},
+                     {"accelerometer", mean(f.nis_accelerometer)}};
+    fusion["visual_share"] = NumberOrNull(f.visual_share);
+    j["fusion"] = fusion;
+  } else {
+    j["fusion"] = nullptr;
   }
   return j;
 }

@@ -37,6 +37,7 @@
 
 #include "core/nvp.hpp"
 #include "core/types.hpp"
+#include "evaluation/evaluate/covariance_csv.hpp"
 #include "evaluation/evaluate/frames_csv.hpp"
 #include "evaluation/evaluate/loops_csv.hpp"
 #include "evaluation/metrics/ate.hpp"
@@ -102,6 +103,9 @@ struct Evaluation {
   /// The loop closures of RESULT/loops.csv; empty when the result has no loops.csv (a pipeline
   /// without a back end).
   std::optional<LoopClosureStats> loop_closures;
+  /// The EKF's consistency from RESULT/covariance.csv against DATASET/groundtruth_base.txt;
+  /// empty when the result has no covariance.csv (a pipeline without the EKF).
+  std::optional<FusionStats> fusion;
   /// The scored map in the world frame, one point per map->distances_m; empty without `map`.
   PointCloud map_points_world;
 };

@@ -37,29 +37,6 @@ TimestampNs ParseStamp(const std::string& text,
   return stamp_ns;
 }
 
-// the truth pose nearest in time to `stamp_ns` + offset_s: the exact stamp, else within
-// max_difference_s (exclusive); nullptr when there is none
-const Pose* TruthPoseNear(const Trajectory& truth, TimestampNs stamp_ns, const AteConfig& config) {
-  const TimestampNs target_ns = stamp_ns + std::llround(config.offset_s * 1e9);
-  const auto& stamps = truth.stamps_ns;
-  const auto it = std::lower_bound(stamps.begin(), stamps.end(), target_ns);
-  size_t best = stamps.size();
-  TimestampNs best_diff_ns = std::numeric_limits<TimestampNs>::max();
-  for (auto c : {it, it == stamps.begin() ? it : it - 1}) {
-    if (c == stamps.end()) continue;
-    const TimestampNs diff_ns = std::llabs(*c - target_ns);
-    if (diff_ns < best_diff_ns) {
-      best_diff_ns = diff_ns;
-      best = static_cast<size_t>(c - stamps.begin());
-    }
-  }
-  if (best == stamps.size()) return nullptr;
-  if (best_diff_ns != 0 && !(static_cast<double>(best_diff_ns) * 1e-9 < config.max_difference_s)) {
-    return nullptr;
-  }
-  return &truth.T_parent_body[best];
-}
-
 }  // namespace
 
 std::vector<LoopRow> ParseLoopsCsv(const std::string& text, const std::string& where) {
@@ -148,8 +125,8 @@ LoopClosureStats ComputeLoopClosureStats(const std::vector<LoopRow>& rows,
   int false_closures = 0;
   for (const LoopRow& row : rows) {
     if (!row.accepted) continue;
-    const Pose* T_world_from = TruthPoseNear(truth, row.from_stamp_ns, association);
-    const Pose* T_world_to = TruthPoseNear(truth, row.to_stamp_ns, association);
+    const Pose* T_world_from = PoseNearestInTime(truth, row.from_stamp_ns, association);
+    const Pose* T_world_to = PoseNearestInTime(truth, row.to_stamp_ns, association);
     if (T_world_from == nullptr || T_world_to == nullptr) {
       stats.message =
           "no ground truth pose within max_difference_s of the closure at " +

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -181,6 +183,29 @@ AteResult ComputeAte(const Trajectory& gt, const Trajectory& est, const AteConfi
   }
   result.rot_error_deg = ComputeErrorStats(result.rot_errors_deg);
   return result;
+}
+
+const Pose* PoseNearestInTime(const Trajectory& truth,
+                              TimestampNs stamp_ns,
+                              const AteConfig& config) {
+  const TimestampNs target_ns = stamp_ns + std::llround(config.offset_s * 1e9);
+  const auto& stamps = truth.stamps_ns;
+  const auto it = std::lower_bound(stamps.begin(), stamps.end(), target_ns);
+  size_t best = stamps.size();
+  TimestampNs best_diff_ns = std::numeric_limits<TimestampNs>::max();
+  for (auto c : {it, it == stamps.begin() ? it : it - 1}) {
+    if (c == stamps.end()) continue;
+    const TimestampNs diff_ns = std::llabs(*c - target_ns);
+    if (diff_ns < best_diff_ns) {
+      best_diff_ns = diff_ns;
+      best = static_cast<size_t>(c - stamps.begin());
+    }
+  }
+  if (best == stamps.size()) return nullptr;
+  if (best_diff_ns != 0 && !(static_cast<double>(best_diff_ns) * 1e-9 < config.max_difference_s)) {
+    return nullptr;
+  }
+  return &truth.T_parent_body[best];
 }
 
 }  // namespace rgbdlab::eval

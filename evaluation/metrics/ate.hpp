@@ -69,6 +69,13 @@ std::vector<PosePair> AssociateTum(const Trajectory& gt,
                                    const Trajectory& est,
                                    const AteConfig& config = {});
 
+/// The pose of `trajectory` nearest in time to `stamp_ns` + offset_s: the exact stamp, else
+/// the nearest within max_difference_s (exclusive, as AssociateTum pairs poses); nullptr when
+/// there is none. @pre trajectory's stamps are sorted.
+const Pose* PoseNearestInTime(const Trajectory& trajectory,
+                              TimestampNs stamp_ns,
+                              const AteConfig& config = {});
+
 /// Computes the ATE of `est` (any parent frame) against `gt`.
 /// @throws std::exception for an invalid config or malformed trajectories (decreasing stamps).
 AteResult ComputeAte(const Trajectory& gt, const Trajectory& est, const AteConfig& config = {});

@@ -1,5 +1,6 @@
 #include "slam/pipeline/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <vector>
@@ -15,6 +16,10 @@ std::optional<std::string> PipelineConfig::Validate() const {
   if (auto e = rgbd_icp.Validate()) return "PipelineConfig::rgbd_icp: " + *e;
   if (auto e = mapper_3dlm.Validate()) return "PipelineConfig::mapper_3dlm: " + *e;
   if (auto e = backend.Validate()) return "PipelineConfig::backend: " + *e;
+  if (auto e = fusion.Validate()) return "PipelineConfig::fusion: " + *e;
+  if (fusion.enabled && (type != "rgbd_icp" || backend.enabled)) {
+    return "PipelineConfig::fusion: enabled needs type \"rgbd_icp\" without the back end";
+  }
   return std::nullopt;
 }
 
@@ -29,6 +34,10 @@ Pipeline::Pipeline(const PipelineConfig& config) : config_(config) {
     rgbd_icp_ = std::make_unique<RgbdIcpOdometry>(config_.rgbd_icp);
   }
   if (config_.backend.enabled) backend_ = std::make_unique<GraphBackend>(config_.backend);
+  if (config_.fusion.enabled) {
+    fusion_ = std::make_unique<EkfFusion>(config_.fusion);
+    fused_.parent_frame = "map";
+  }
 }
 
 const std::vector<Keyframe>& Pipeline::keyframes() const {
@@ -52,6 +61,14 @@ FrameStats Pipeline::Process(const SensorFrame& frame) {
       stats.loop_closures += backend_->loops()[i].accepted ? 1 : 0;
     }
   }
+  // the EKF with the front end's pose where it made one
+  if (fusion_) {
+    std::optional<Pose> T_vomap_camera;
+    if (stats.decision == FrameDecision::kAccepted) {
+      T_vomap_camera = rgbd_icp_->trajectory().T_parent_body.back();
+    }
+    fused_.Append(frame.stamp_ns, fusion_->Process(frame, T_vomap_camera));
+  }
   stats.time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return stats;
@@ -59,6 +76,7 @@ FrameStats Pipeline::Process(const SensorFrame& frame) {
 
 Estimate Pipeline::Finish() {
   Estimate estimate;
+  if (fusion_) return FusedEstimate();
   if (!backend_) {
     estimate.trajectory = mapper_3dlm_ ? mapper_3dlm_->trajectory() : rgbd_icp_->trajectory();
     estimate.map = mapper_3dlm_ ? mapper_3dlm_->map().Export() : rgbd_icp_->map().Export();
@@ -96,6 +114,22 @@ Estimate Pipeline::Finish() {
     const Keyframe& to = keyframes[static_cast<size_t>(loop.to)];
     estimate.loops.push_back({from.frame_index, to.frame_index, from.stamp_ns, to.stamp_ns, loop});
   }
+  return estimate;
+}
+
+Estimate Pipeline::FusedEstimate() const {
+  // the EKF's poses, and the map of the keyframes at the EKF's pose of their frame
+  Estimate estimate;
+  estimate.trajectory = fused_;
+  estimate.fusion = fusion_->records();
+  VoxelMap map(config_.rgbd_icp.map);
+  for (const Keyframe& keyframe : rgbd_icp_->keyframes()) {
+    const auto at =
+        std::lower_bound(fused_.stamps_ns.begin(), fused_.stamps_ns.end(), keyframe.stamp_ns);
+    const size_t i = static_cast<size_t>(at - fused_.stamps_ns.begin());
+    map.Insert(keyframe.map_points, keyframe.map_colors, fused_.T_parent_body[i]);
+  }
+  estimate.map = map.Export();
   return estimate;
 }
 

@@ -11,6 +11,7 @@
 #include "core/nvp.hpp"
 #include "core/types.hpp"
 #include "slam/backend/graph_backend.hpp"
+#include "slam/fusion/ekf_fusion.hpp"
 #include "slam/mapping/frame_stats.hpp"
 #include "slam/mapping/mapper_3dlm.hpp"
 #include "slam/mapping/voxel_map.hpp"
@@ -29,6 +30,9 @@ struct PipelineConfig {
   /// The pose graph with loop closure, when enabled: over rgbd_icp's keyframes (the rgbd_slam
   /// pipelines), or over the clouds that 3DLM puts into its map.
   BackendConfig backend;
+  /// Paper 003's EKF around rgbd_icp, when enabled (the ekf_* pipelines): its pose is the
+  /// estimate; rgbd_icp only, without the back end.
+  FusionConfig fusion;
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -38,6 +42,7 @@ struct PipelineConfig {
     a->Visit(RGBDLAB_NVP(rgbd_icp));
     a->Visit(RGBDLAB_NVP(mapper_3dlm));
     a->Visit(RGBDLAB_NVP(backend));
+    a->Visit(RGBDLAB_NVP(fusion));
   }
 };
 
@@ -63,6 +68,8 @@ struct Estimate {
   /// binary .bt format (BuildOccupancyMapBt with BackendConfig::occupancy; RESULT/map.bt);
   /// empty without one.
   std::string occupancy_bt;
+  /// With the EKF: the filter after each frame (RESULT/covariance.csv); empty without it.
+  std::vector<FusionRecord> fusion;
 };
 
 /// Runs the pipeline that a PipelineConfig names, one frame at a time.
@@ -78,7 +85,8 @@ class Pipeline {
   /// @throws std::exception on input the pipeline cannot use (3dlm: a frame without pose prior).
   FrameStats Process(const SensorFrame& frame);
 
-  /// The trajectory and map so far. With a back end it first waits for a running optimisation
+  /// The trajectory and map so far. With the EKF, its poses, and the map from the keyframes at
+  /// them. With a back end it first waits for a running optimisation
   /// and runs the last one (so the pipeline can go on afterwards, its graph optimised), then
   /// places every frame at its keyframe's optimised pose and rebuilds the map, and builds the
   /// occupancy map, from the keyframes there.
@@ -88,6 +96,8 @@ class Pipeline {
 
  private:
   PipelineConfig config_;
+  // the EKF's trajectory and the map at its poses
+  Estimate FusedEstimate() const;
   // the front end's keyframes and frames (a back end's input)
   const std::vector<Keyframe>& keyframes() const;
   const std::vector<FramePose>& frames() const;
@@ -95,6 +105,8 @@ class Pipeline {
   std::unique_ptr<RgbdIcpOdometry> rgbd_icp_;  // set when type is "rgbd_icp"
   std::unique_ptr<Mapper3dlm> mapper_3dlm_;    // set when type is "3dlm"
   std::unique_ptr<GraphBackend> backend_;      // set when backend.enabled
+  std::unique_ptr<EkfFusion> fusion_;          // set when fusion.enabled
+  Trajectory fused_;                           // the EKF's camera poses, one per frame
 };
 
 }  // namespace rgbdlab::slam

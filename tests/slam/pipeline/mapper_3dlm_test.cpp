@@ -275,9 +275,9 @@ TEST(Mapper3dlm, KeepsTheCloudsOfTheMapAsKeyframesForABackEnd) {
     const FramePose& frame = mapper.frames()[i];
     EXPECT_EQ(frame.keyframe, keyframe_of[i]) << i;
     EXPECT_EQ(frame.stamp_ns, trajectory.stamps_ns[i]);
-    EXPECT_TRUE((keyframes[static_cast<size_t>(frame.keyframe)].T_map_camera *
-                 frame.T_keyframe_camera)
-                    .isApprox(trajectory.T_parent_body[i], 1e-9))
+    EXPECT_TRUE(
+        (keyframes[static_cast<size_t>(frame.keyframe)].T_map_camera * frame.T_keyframe_camera)
+            .isApprox(trajectory.T_parent_body[i], 1e-9))
         << i;
   }
 }

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <tuple>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -78,6 +79,13 @@ TEST(PipelineConfig, RejectsInvalid) {
   EXPECT_THAT(ErrorAfter("rgbd_icp.alignment.levels=0"), HasSubstr("RgbdIcpConfig::alignment"));
   EXPECT_THAT(ErrorAfter("backend.information_scale=0"), HasSubstr("PipelineConfig::backend"));
   EXPECT_THAT(ErrorAfter("backend.loops.min_keyframe_gap=0"), HasSubstr("min_keyframe_gap"));
+  EXPECT_THAT(ErrorAfter("fusion.ekf.visual_position_sigma_m=0"),
+              HasSubstr("PipelineConfig::fusion"));
+  PipelineConfig fusion_with_backend;  // the EKF is not yet a prior of the pose graph
+  fusion_with_backend.fusion.enabled = true;
+  fusion_with_backend.backend.enabled = true;
+  ASSERT_TRUE(fusion_with_backend.Validate().has_value());
+  EXPECT_THAT(*fusion_with_backend.Validate(), HasSubstr("PipelineConfig::fusion"));
   PipelineConfig backend_under_3dlm;  // the back end over 3DLM's clouds is an option
   backend_under_3dlm.type = "3dlm";
   backend_under_3dlm.backend.enabled = true;
@@ -134,6 +142,21 @@ TEST(PipelineConfig, LoadsEveryShippedConfig) {
     EXPECT_EQ(config.rgbd_icp.input_filter, filter) << path;
     EXPECT_EQ(config.backend.enabled, std::string(path).find("rgbd_slam") != std::string::npos)
         << path;
+  }
+  // paper 003: which measurements each ekf pipeline applies
+  const std::tuple<const char*, bool, bool> ekf[] = {
+      {"slam/configs/ekf_odometry.yaml", true, false},
+      {"slam/configs/ekf_vo.yaml", false, true},
+      {"slam/configs/ekf_fused.yaml", true, true},
+  };
+  for (const auto& [path, wheels, vision] : ekf) {
+    const auto config = LoadYaml<PipelineConfig>(path);
+    EXPECT_TRUE(config.fusion.enabled) << path;
+    EXPECT_EQ(config.fusion.wheel_odometry, wheels) << path;
+    EXPECT_EQ(config.fusion.visual, vision) << path;
+    EXPECT_FALSE(config.fusion.accelerometer) << path;  // beyond the paper: an option
+    EXPECT_FALSE(config.backend.enabled) << path;
+    EXPECT_NO_THROW(Pipeline{config}) << path;
   }
   const auto icp = LoadYaml<PipelineConfig>("slam/configs/3dlm_icp.yaml");
   EXPECT_EQ(icp.type, "3dlm");

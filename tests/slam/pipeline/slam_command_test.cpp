@@ -13,6 +13,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/config_io.hpp"
 #include "core/io/file_io.hpp"
@@ -266,9 +267,9 @@ TEST(SlamCommand, Runs3dlmOnAWalkWithAPerturbedLocalizer) {
   // with the back end over 3DLM's clouds: no loop in 8 frames, so the same poses, and the back
   // end's files
   const fs::path with_backend = dir / "with_backend";
-  const CommandResult b = RunRgbdlab("slam " + dataset.string() +
-                                     " -c slam/configs/3dlm_icp.yaml --set backend.enabled=true -o " +
-                                     with_backend.string());
+  const CommandResult b = RunRgbdlab(
+      "slam " + dataset.string() + " -c slam/configs/3dlm_icp.yaml --set backend.enabled=true -o " +
+      with_backend.string());
   ASSERT_EQ(b.exit_code, 0) << b.output;
   const Trajectory chained = io::ReadTumTrajectory((with_backend / "trajectory.txt").string());
   ASSERT_EQ(chained.size(), estimate.size());
@@ -300,6 +301,57 @@ TEST(SlamCommand, Runs3dlmSacIaOnTheRobotScenario) {
   EXPECT_GE(counts.count("accepted") ? counts.at("accepted") : 0, kFrames / 2);
   EXPECT_EQ(io::ReadTumTrajectory((result / "trajectory.txt").string()).size(),
             static_cast<size_t>(kFrames));
+}
+
+TEST(SlamCommand, RunsTheFusedEkfOnTheRobotScenarioAndEvaluatesItsConsistency) {
+  const fs::path dir = TempDir("robot_ekf");
+  const int kFrames = 8;
+  const fs::path dataset =
+      Simulate(dir, "scenes/scenarios/corridor_3dlm.yaml", "--frames " + std::to_string(kFrames));
+  ASSERT_TRUE(fs::exists(dataset / "odometry.txt"));
+  ASSERT_TRUE(fs::exists(dataset / "groundtruth_base.txt"));
+
+  const fs::path result = dir / "result";
+  const CommandResult r =
+      RunRgbdlab("slam " + dataset.string() + " -c slam/configs/ekf_fused.yaml -o " +
+                 result.string() + " --set fusion.accelerometer=true");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto covariance = ReadCsv(result / "covariance.csv");
+  ASSERT_EQ(covariance.size(), static_cast<size_t>(kFrames) + 1);  // the header and a row each
+  EXPECT_EQ(covariance[0].size(), 41u);
+  EXPECT_EQ(io::ReadTumTrajectory((result / "trajectory.txt").string()).size(),
+            static_cast<size_t>(kFrames));
+  // every update applied after the first frame: odometry, vision and the accelerometer
+  for (size_t i = 2; i < covariance.size(); ++i) {
+    EXPECT_GE(std::stod(covariance[i][38]), 0.0) << "nis_odometry, row " << i;
+    EXPECT_GE(std::stod(covariance[i][39]), 0.0) << "nis_visual, row " << i;
+    EXPECT_GE(std::stod(covariance[i][40]), 0.0) << "nis_accelerometer, row " << i;
+  }
+
+  const CommandResult e = RunRgbdlab("evaluate " + dataset.string() + " " + result.string());
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  const auto metrics = nlohmann::json::parse(io::ReadTextFile((result / "metrics.json").string()));
+  const auto& fusion = metrics.at("fusion");
+  std::printf("[ measured ] fusion %s\n", fusion.dump().c_str());
+  EXPECT_EQ(fusion.at("frames"), kFrames);
+  ASSERT_TRUE(fusion.at("nees_mean").is_number());
+  EXPECT_GE(fusion.at("nees_mean").get<double>(), 0.0);
+  EXPECT_EQ(fusion.at("nees").at("samples"), kFrames);
+  EXPECT_EQ(fusion.at("nis").at("visual").at("samples"), kFrames - 1);
+  EXPECT_DOUBLE_EQ(fusion.at("visual_share").get<double>(), 1.0);
+  EXPECT_LT(metrics.at("ate").at("rmse_m").get<double>(), 0.05);
+
+  // a pipeline without the EKF writes no covariance.csv, and its fusion metrics are null
+  const fs::path plain = dir / "plain";
+  ASSERT_EQ(RunRgbdlab("slam " + dataset.string() + " -c slam/configs/rgbd_icp_raw.yaml -o " +
+                       plain.string())
+                .exit_code,
+            0);
+  EXPECT_FALSE(fs::exists(plain / "covariance.csv"));
+  ASSERT_EQ(RunRgbdlab("evaluate " + dataset.string() + " " + plain.string()).exit_code, 0);
+  EXPECT_TRUE(nlohmann::json::parse(io::ReadTextFile((plain / "metrics.json").string()))
+                  .at("fusion")
+                  .is_null());
 }
 
 }  // namespace
