@@ -33,7 +33,7 @@ AccelerometerConfig Noiseless() {
 // a body at (roll, pitch, yaw) carrying a Kinect whose optical frame looks along body x
 Pose BodyAt(double roll, double pitch, double yaw) {
   Pose T = Pose::Identity();
-  T.linear() = slam::RotationFromRollPitchYaw(Eigen::Vector3d(roll, pitch, yaw));
+  T.linear() = RotationFromRollPitchYaw(Eigen::Vector3d(roll, pitch, yaw));
   T.translation() = Eigen::Vector3d(1.0, 2.0, 0.3);
   return T;
 }
