@@ -2,18 +2,15 @@
 add_executable(rgbdlab
   main.cpp
   args.cpp
-  preview.cpp
   simulate.cpp
   ate.cpp
   rpe.cpp
   slam.cpp
-  dataset_export.cpp
-  result_folder.cpp
   evaluate.cpp
   run.cpp
 )
 target_link_libraries(rgbdlab PRIVATE
-  rgbdlab::core rgbdlab::sim rgbdlab::evaluation_metrics rgbdlab::slam_pipeline rgbdlab::evaluation_evaluate opencv_imgproc opencv_imgcodecs)
+  rgbdlab::core rgbdlab::sim rgbdlab::evaluation_metrics rgbdlab::slam_pipeline rgbdlab::evaluation_evaluate rgbdlab::evaluation_run)
 target_compile_definitions(rgbdlab PRIVATE RGBDLAB_VERSION="${PROJECT_VERSION}")
 rgbdlab_target_defaults(rgbdlab)
 # the sweep and report subcommands; report finds reports/make_report.py in this source tree

@@ -7,8 +7,8 @@
 
 #include "apps/args.hpp"
 #include "apps/commands.hpp"
-#include "apps/dataset_export.hpp"
 #include "apps/progress.hpp"
+#include "evaluation/run/simulator_source.hpp"
 #include "sim/simulator.hpp"
 
 namespace rgbdlab::apps {
@@ -53,7 +53,7 @@ int SimulateMain(const CommandArgs& argv) {
   const int threads = static_cast<int>(args->GetInt("--threads", 0));
   const int preview_frames = static_cast<int>(args->GetInt("--preview-frames", 4));
   sim::Simulator simulator(scenario, threads);
-  SimulatedDatasetWriter writer(*output, simulator, preview_frames);
+  eval::SimulatedDatasetWriter writer(*output, simulator, preview_frames);
 
   // run: frames stream straight into the dataset folder
   Progress progress("simulate: frames", simulator.expected_frames());

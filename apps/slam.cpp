@@ -1,6 +1,8 @@
-// rgbdlab slam: runs a SLAM pipeline over a dataset folder and writes a result folder.
+// rgbdlab slam: runs a SLAM pipeline over a dataset folder (eval::RunPipeline) and writes a result
+// folder.
 
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -8,9 +10,10 @@
 #include "apps/args.hpp"
 #include "apps/commands.hpp"
 #include "apps/progress.hpp"
-#include "apps/result_folder.hpp"
 #include "core/config_io.hpp"
 #include "core/io/dataset.hpp"
+#include "evaluation/run/result_folder.hpp"
+#include "evaluation/run/run_loop.hpp"
 #include "slam/pipeline/pipeline.hpp"
 
 namespace rgbdlab::apps {
@@ -65,25 +68,25 @@ int SlamMain(const CommandArgs& argv) {
   const auto config = LoadYaml<slam::PipelineConfig>(*config_path, args->GetAll("--set"));
   slam::Pipeline pipeline(config);
   io::DatasetReader reader(args->positionals[0]);
-  StagedFolder result(*output);
+  eval::StagedFolder result(*output);
 
   // run: every frame of the dataset through the pipeline
-  Progress progress("slam: frames", static_cast<long>(reader.size_hint()));
-  std::vector<slam::FrameStats> frames;
-  while (auto frame = reader.Next()) {
-    frames.push_back(pipeline.Process(*frame));
-    progress.Update(static_cast<long>(frames.size()));
-  }
-  progress.Finish();
-  if (frames.empty()) throw std::runtime_error(reader.folder() + ": the dataset has no frames");
+  std::optional<Progress> progress;
+  eval::RunOptions options;
+  options.progress = [&](long done, long expected) {
+    if (!progress) progress.emplace("slam: frames", expected);
+    progress->Update(done);
+  };
+  const eval::RunResult run = eval::RunPipeline(reader, pipeline, options);
+  if (progress) progress->Finish();
+  if (run.frames.empty()) throw std::runtime_error(reader.folder() + ": the dataset has no frames");
 
   // the result folder of INTERFACE.md
-  const slam::Estimate estimate = pipeline.Finish();
-  WriteResultFiles(result, estimate, frames, config, *config_path);
+  eval::WriteResultFiles(result, run.estimate, run.frames, config, *config_path);
   result.Commit();
   std::printf("slam: %s; map %zu points; wrote %s\n",
-              FramesSummary(frames).c_str(),
-              estimate.map.points.size(),
+              eval::FramesSummary(run.frames).c_str(),
+              run.estimate.map.points.size(),
               output->c_str());
   return 0;
 }

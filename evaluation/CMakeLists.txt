@@ -2,3 +2,4 @@
 add_subdirectory(metrics)
 add_subdirectory(sweep)
 add_subdirectory(evaluate)
+add_subdirectory(run)

@@ -372,25 +372,17 @@ int CountGhostPoints(const PointCloud& map_points_world,
   return ghosts;
 }
 
-Evaluation EvaluateFolders(const std::string& dataset_dir,
-                           const std::string& result_dir,
-                           const EvaluateConfig& config) {
-  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
-  if (!fs::is_directory(dataset_dir)) throw std::runtime_error(dataset_dir + ": no such folder");
-  if (!fs::is_directory(result_dir)) throw std::runtime_error(result_dir + ": no such folder");
+namespace {
 
-  // read what every evaluation needs before computing anything
-  const std::string truth_path = PathIn(dataset_dir, "groundtruth.txt");
-  const Trajectory truth = io::ReadTumTrajectory(RequireFile(truth_path));
-  const Trajectory estimate =
-      io::ReadTumTrajectory(RequireFile(PathIn(result_dir, "trajectory.txt")));
-  const std::vector<FrameRow> rows = ReadFramesCsv(PathIn(result_dir, "frames.csv"));
-  const std::string loops_path = PathIn(result_dir, "loops.csv");
-  std::optional<std::vector<LoopRow>> loops;
-  if (fs::exists(loops_path)) loops = ReadLoopsCsv(loops_path);
-  const std::string covariance_path = PathIn(result_dir, "covariance.csv");
-  std::optional<std::vector<CovarianceRow>> covariance;
-  if (fs::exists(covariance_path)) covariance = ReadCovarianceCsv(covariance_path);
+// Evaluate() once the truth trajectory is read
+Evaluation EvaluateWithTruth(const std::string& dataset_dir,
+                             const Trajectory& truth,
+                             const ResultContents& result,
+                             const EvaluateConfig& config) {
+  const Trajectory& estimate = result.trajectory;
+  const std::vector<FrameRow>& rows = result.frames;
+  const std::optional<std::vector<LoopRow>>& loops = result.loops;
+  const std::optional<std::vector<CovarianceRow>>& covariance = result.covariance;
 
   // trajectory metrics, decisions and timing
   Evaluation evaluation;
@@ -411,17 +403,9 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
     evaluation.fusion = ComputeFusionStats(*covariance, truth_body, config.ate);
   }
 
-  // the map frame: a result may say it in result.json
-  std::string map_frame = config.map_frame;
-  const std::string result_json = PathIn(result_dir, "result.json");
-  if (map_frame == "auto" && fs::exists(result_json)) {
-    const auto j = nlohmann::json::parse(io::ReadTextFile(result_json), nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("map_frame") ||
-        !j["map_frame"].is_string() || (j["map_frame"] != "world" && j["map_frame"] != "map")) {
-      throw std::runtime_error(result_json + ": expected {\"map_frame\": \"world\" | \"map\"}");
-    }
-    map_frame = j["map_frame"].get<std::string>();
-  }
+  // the map frame: a result may say it (RESULT/result.json)
+  const std::string map_frame =
+      config.map_frame == "auto" && !result.map_frame.empty() ? result.map_frame : config.map_frame;
   evaluation.map_frame = ResolveMapFrame(map_frame, truth, estimate);
 
   // map truth: only simulated datasets have it
@@ -432,7 +416,11 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
   }
   const std::vector<int> dynamic_ids = ReadDynamicIds(PathIn(dataset_dir, "objects.yaml"));
   const SurfaceMesh mesh = ReadStaticMesh(scene_path, dynamic_ids);
-  const io::PlyMesh map_ply = io::ReadPly(RequireFile(PathIn(result_dir, "map.ply")));
+  if (!result.map_points) {
+    throw std::runtime_error(result.where.empty()
+                                 ? std::string("the result has no map")
+                                 : PathIn(result.where, "map.ply") + ": no such file");
+  }
   const CameraIntrinsics K = io::DatasetReader(dataset_dir).calibration().depth_intrinsics();
   const std::vector<TruthView> views =
       SelectTruthViews(dataset_dir, truth, config.max_truth_frames);
@@ -451,8 +439,8 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
     scale = alignment.scale;
   }
   PointCloud map_world;
-  map_world.reserve(map_ply.vertices.size());
-  for (const Eigen::Vector3f& p : map_ply.vertices) {
+  map_world.reserve(result.map_points->size());
+  for (const Eigen::Vector3f& p : *result.map_points) {
     map_world.push_back(T_world_map.linear() * (scale * p.cast<double>()) +
                         T_world_map.translation());
   }
@@ -485,6 +473,53 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
   evaluation.map = std::move(score);
   evaluation.map_points_world = std::move(map_world);
   return evaluation;
+}
+
+}  // namespace
+
+Evaluation Evaluate(const std::string& dataset_dir,
+                    const ResultContents& result,
+                    const EvaluateConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  if (!fs::is_directory(dataset_dir)) throw std::runtime_error(dataset_dir + ": no such folder");
+  const Trajectory truth =
+      io::ReadTumTrajectory(RequireFile(PathIn(dataset_dir, "groundtruth.txt")));
+  return EvaluateWithTruth(dataset_dir, truth, result, config);
+}
+
+Evaluation EvaluateFolders(const std::string& dataset_dir,
+                           const std::string& result_dir,
+                           const EvaluateConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  if (!fs::is_directory(dataset_dir)) throw std::runtime_error(dataset_dir + ": no such folder");
+  if (!fs::is_directory(result_dir)) throw std::runtime_error(result_dir + ": no such folder");
+
+  // read the truth, then what the result folder holds, before computing anything
+  const Trajectory truth =
+      io::ReadTumTrajectory(RequireFile(PathIn(dataset_dir, "groundtruth.txt")));
+  ResultContents result;
+  result.where = result_dir;
+  result.trajectory = io::ReadTumTrajectory(RequireFile(PathIn(result_dir, "trajectory.txt")));
+  result.frames = ReadFramesCsv(PathIn(result_dir, "frames.csv"));
+  const std::string loops_path = PathIn(result_dir, "loops.csv");
+  if (fs::exists(loops_path)) result.loops = ReadLoopsCsv(loops_path);
+  const std::string covariance_path = PathIn(result_dir, "covariance.csv");
+  if (fs::exists(covariance_path)) result.covariance = ReadCovarianceCsv(covariance_path);
+  const std::string result_json = PathIn(result_dir, "result.json");
+  if (config.map_frame == "auto" && fs::exists(result_json)) {
+    const auto j = nlohmann::json::parse(io::ReadTextFile(result_json), nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("map_frame") ||
+        !j["map_frame"].is_string() || (j["map_frame"] != "world" && j["map_frame"] != "map")) {
+      throw std::runtime_error(result_json + ": expected {\"map_frame\": \"world\" | \"map\"}");
+    }
+    result.map_frame = j["map_frame"].get<std::string>();
+  }
+  // the map is only scored against a dataset with map truth
+  const std::string map_path = PathIn(result_dir, "map.ply");
+  if (fs::exists(PathIn(dataset_dir, "scene.ply")) && fs::exists(map_path)) {
+    result.map_points = io::ReadPly(map_path).vertices;
+  }
+  return EvaluateWithTruth(dataset_dir, truth, result, config);
 }
 
 nlohmann::ordered_json EvaluationToJson(const Evaluation& e) {

@@ -1,9 +1,9 @@
 #pragma once
 
-/// Evaluates a result folder against a dataset folder (INTERFACE.md) and writes metrics.json:
-/// ATE and RPE of RESULT/trajectory.txt against DATASET/groundtruth.txt, map scores of
-/// RESULT/map.ply against DATASET/scene.ply over the surface the true camera observed, and the
-/// decision and timing statistics of RESULT/frames.csv.
+/// Evaluates a result, a folder or its contents in memory, against a dataset folder (INTERFACE.md)
+/// and writes metrics.json: ATE and RPE of RESULT/trajectory.txt against DATASET/groundtruth.txt,
+/// map scores of RESULT/map.ply against DATASET/scene.ply over the surface the true camera
+/// observed, and the decision and timing statistics of RESULT/frames.csv.
 ///
 /// Map scoring, step by step:
 ///   1. scene.ply (static triangles only, world frame) is sampled at `sample_spacing_m`;
@@ -47,7 +47,7 @@
 
 namespace rgbdlab::eval {
 
-/// Parameters of EvaluateFolders().
+/// Parameters of Evaluate() and EvaluateFolders().
 struct EvaluateConfig {
   AteConfig ate;        ///< Association and alignment of the ATE (and of the map, see map_frame).
   RpeConfig rpe;        ///< RPE at delta 1 s by default.
@@ -84,7 +84,7 @@ struct EvaluateConfig {
   }
 };
 
-/// Everything EvaluateFolders() found.
+/// Everything Evaluate() found.
 struct Evaluation {
   AteResult ate;
   RpeResult rpe;
@@ -143,11 +143,40 @@ int CountGhostPoints(const PointCloud& map_points_world,
                      const PointCloud& dynamic_points_world,
                      double tau_m);
 
-/// Evaluates `result_dir` against `dataset_dir`.
-/// Needs DATASET/groundtruth.txt, RESULT/trajectory.txt and RESULT/frames.csv; reads
-/// RESULT/loops.csv when it exists (ComputeLoopClosureStats); when the dataset has scene.ply, also
-/// DATASET/depth.txt, objects.yaml, the truth/depth PNGs (truth/labels when an object is dynamic)
-/// and RESULT/map.ply.
+/// What evaluation reads of a result, in memory: the contents of RESULT/'s files as they parse
+/// back. EvaluateFolders() reads it from a folder; eval::ResultAsWritten() (evaluation/run) makes
+/// it from a pipeline's output the way WriteResultFiles() would write it.
+struct ResultContents {
+  Trajectory trajectory;  ///< RESULT/trajectory.txt: one pose per processed frame.
+  /// RESULT/map.ply's vertices, as the file stores them (float); empty when there is no map.ply.
+  std::optional<std::vector<Eigen::Vector3f>> map_points;
+  std::vector<FrameRow> frames;  ///< RESULT/frames.csv: one row per input frame.
+  /// RESULT/loops.csv; empty without one (a pipeline without a back end).
+  std::optional<std::vector<LoopRow>> loops;
+  /// RESULT/covariance.csv; empty without one (a pipeline without the EKF).
+  std::optional<std::vector<CovarianceRow>> covariance;
+  /// RESULT/result.json's "map_frame" ("world" or "map"), or "" when the result does not say.
+  std::string map_frame;
+  /// Names the result in error messages: the folder, or "" for a result that is only in memory.
+  std::string where;
+};
+
+/// Evaluates `result` against the truth of `dataset_dir` (see the file comment); the same as
+/// EvaluateFolders() on a folder that holds `result`.
+/// Needs DATASET/groundtruth.txt; when the dataset has scene.ply, also DATASET/depth.txt,
+/// objects.yaml, the truth/depth PNGs (truth/labels when an object is dynamic) and
+/// `result.map_points`; with `result.covariance`, DATASET/groundtruth_base.txt when it exists.
+/// @throws std::exception naming the file when one of these is missing or malformed, or for an
+///         invalid config.
+Evaluation Evaluate(const std::string& dataset_dir,
+                    const ResultContents& result,
+                    const EvaluateConfig& config = {});
+
+/// Evaluates `result_dir` against `dataset_dir`: reads RESULT/trajectory.txt, RESULT/frames.csv,
+/// RESULT/loops.csv when it exists (ComputeLoopClosureStats), RESULT/covariance.csv when it exists
+/// (ComputeFusionStats, with DATASET/groundtruth_base.txt), RESULT/result.json when it exists
+/// and `config.map_frame` is "auto", and RESULT/map.ply when the dataset has scene.ply, then
+/// calls Evaluate().
 /// @throws std::exception naming the file when one of these is missing or malformed, or for an
 ///         invalid config.
 Evaluation EvaluateFolders(const std::string& dataset_dir,

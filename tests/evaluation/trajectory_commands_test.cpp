@@ -1,19 +1,25 @@
-// Command-level tests of `rgbdlab ate` and `rgbdlab rpe`: the subcommand functions are linked in
-// directly, their stdout captured; errors surface as the exceptions that main() prints as one line.
+// Command-level tests of `rgbdlab ate` and `rgbdlab rpe` through the real binary: their stdout
+// captured; errors are the one line that main() prints on stderr, with a non-zero exit code.
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
-#include "apps/commands.hpp"
 #include "core/io/file_io.hpp"
 #include "tests/evaluation/eval_ref.hpp"
 
-namespace rgbdlab::apps {
+namespace rgbdlab::eval {
 namespace {
+
+using CommandArgs = std::vector<std::string>;
 
 using ::testing::HasSubstr;
 
@@ -25,32 +31,44 @@ std::string TempFile(const std::string& name, const std::string& text) {
   return path;
 }
 
-// runs a subcommand and returns what it printed on stdout
-std::string RunCommand(int (*command)(const CommandArgs&),
-                       const CommandArgs& args,
-                       int* rc = nullptr) {
-  ::testing::internal::CaptureStdout();
-  int code = -1;
-  try {
-    code = command(args);
-  } catch (...) {
-    std::fflush(stdout);
-    ::testing::internal::GetCapturedStdout();
-    throw;
-  }
-  std::fflush(stdout);
-  if (rc != nullptr) *rc = code;
-  return ::testing::internal::GetCapturedStdout();
+// `rgbdlab ate` or `rgbdlab rpe`
+using Command = const char*;
+constexpr Command kAte = "ate";
+constexpr Command kRpe = "rpe";
+
+// runs `rgbdlab COMMAND ARGS` with the shell's redirection `redirect`; returns what it printed
+std::string Run(Command command, const CommandArgs& args, const char* redirect, int* rc) {
+  std::string line = std::string(RGBDLAB_BINARY) + " " + command;
+  for (const std::string& arg : args) line += " '" + arg + "'";
+  line += redirect;
+  FILE* pipe = popen(line.c_str(), "r");
+  if (pipe == nullptr) throw std::runtime_error("popen failed: " + line);
+  std::string output;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  const int status = pclose(pipe);
+  *rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return output;
 }
 
-// the message of the exception a command throws, or "" when it throws none
-std::string ErrorOf(int (*command)(const CommandArgs&), const CommandArgs& args) {
-  try {
-    RunCommand(command, args);
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
+// runs a subcommand and returns what it printed on stdout
+std::string RunCommand(Command command, const CommandArgs& args, int* rc = nullptr) {
+  int code = -1;
+  std::string output = Run(command, args, " 2>/dev/null", &code);
+  if (rc != nullptr) *rc = code;
+  return output;
+}
+
+// the message of the error a command exits with (the line main() prints on stderr, without its
+// "rgbdlab ate: error: " prefix and final newline), or "" when it succeeds
+std::string ErrorOf(Command command, const CommandArgs& args) {
+  int code = -1;
+  std::string output = Run(command, args, " 2>&1 >/dev/null", &code);
+  if (code == 0) return "";
+  const std::string prefix = std::string("rgbdlab ") + command + ": error: ";
+  if (output.rfind(prefix, 0) == 0) output.erase(0, prefix.size());
+  if (!output.empty() && output.back() == '\n') output.pop_back();
+  return output;
 }
 
 const std::string kGood =
@@ -62,7 +80,7 @@ const std::string kGood =
 
 TEST(AteCommand, HelpExplainsOptions) {
   int rc = -1;
-  const std::string help = RunCommand(AteMain, {"--help"}, &rc);
+  const std::string help = RunCommand(kAte, {"--help"}, &rc);
   EXPECT_EQ(rc, 0);
   for (const char* word : {"usage: rgbdlab ate",
                            "--max-diff",
@@ -73,15 +91,15 @@ TEST(AteCommand, HelpExplainsOptions) {
                            "evaluate_ate.py"}) {
     EXPECT_THAT(help, HasSubstr(word));
   }
-  EXPECT_THAT(RunCommand(RpeMain, {"-h"}), HasSubstr("--delta-unit"));
+  EXPECT_THAT(RunCommand(kRpe, {"-h"}), HasSubstr("--delta-unit"));
 }
 
 TEST(AteCommand, IdenticalFilesGiveZero) {
   const std::string path = TempFile("good.txt", kGood);
-  const std::string text = RunCommand(AteMain, {path, path});
+  const std::string text = RunCommand(kAte, {path, path});
   EXPECT_THAT(text, HasSubstr("compared_pose_pairs 4 pairs\n"));
   EXPECT_THAT(text, HasSubstr("absolute_translational_error.rmse 0.000000 m\n"));
-  const auto json = nlohmann::json::parse(RunCommand(AteMain, {path, path, "--json", "--scale"}));
+  const auto json = nlohmann::json::parse(RunCommand(kAte, {path, path, "--json", "--scale"}));
   EXPECT_EQ(json["ate"]["pairs"], 4);
   EXPECT_EQ(json["ate"]["alignment"], "sim3");
   EXPECT_NEAR(json["ate"]["rmse_m"].template get<double>(), 0.0, 1e-9);
@@ -93,7 +111,7 @@ TEST(AteCommand, MalformedFilesAreOneLineErrorsNamingFileAndLine) {
   const std::string nan = TempFile("nan.txt", "1.0 0 0 0 0 0 0 1\n1.1 nan 0 0 0 0 0 1\n");
   const std::string unsorted = TempFile("unsorted.txt", "1.1 0 0 0 0 0 0 1\n1.0 0 0 0 0 0 0 1\n");
   const std::string empty = TempFile("empty.txt", "# nothing here\n");
-  for (int (*command)(const CommandArgs&) : {AteMain, RpeMain}) {
+  for (Command command : {kAte, kRpe}) {
     EXPECT_THAT(ErrorOf(command, {good, seven}), HasSubstr(seven + ":1: expected 8 columns"));
     EXPECT_THAT(ErrorOf(command, {nan, good}), HasSubstr(nan + ":2: non-finite"));
     EXPECT_THAT(ErrorOf(command, {good, unsorted}), HasSubstr(unsorted + ":2: timestamps"));
@@ -108,26 +126,26 @@ TEST(AteCommand, MalformedFilesAreOneLineErrorsNamingFileAndLine) {
 
 TEST(AteCommand, BadArgumentsAreErrors) {
   const std::string good = TempFile("good.txt", kGood);
-  EXPECT_THAT(ErrorOf(AteMain, {good}), HasSubstr("positional"));
-  EXPECT_THAT(ErrorOf(AteMain, {good, good, "--bogus"}), HasSubstr("--bogus"));
-  EXPECT_THAT(ErrorOf(AteMain, {good, good, "--max-diff", "x"}), HasSubstr("--max-diff"));
-  EXPECT_THAT(ErrorOf(AteMain, {good, good, "--max-diff", "-1"}), HasSubstr("max_difference_s"));
-  EXPECT_THAT(ErrorOf(AteMain, {good, good, "--format", "euroc"}), HasSubstr("--format"));
-  EXPECT_THAT(ErrorOf(RpeMain, {good, good, "--delta-unit", "m"}), HasSubstr("delta_unit"));
+  EXPECT_THAT(ErrorOf(kAte, {good}), HasSubstr("positional"));
+  EXPECT_THAT(ErrorOf(kAte, {good, good, "--bogus"}), HasSubstr("--bogus"));
+  EXPECT_THAT(ErrorOf(kAte, {good, good, "--max-diff", "x"}), HasSubstr("--max-diff"));
+  EXPECT_THAT(ErrorOf(kAte, {good, good, "--max-diff", "-1"}), HasSubstr("max_difference_s"));
+  EXPECT_THAT(ErrorOf(kAte, {good, good, "--format", "euroc"}), HasSubstr("--format"));
+  EXPECT_THAT(ErrorOf(kRpe, {good, good, "--delta-unit", "m"}), HasSubstr("delta_unit"));
 }
 
 TEST(AteCommand, NoOverlapIsAnError) {
   const std::string good = TempFile("good.txt", kGood);
   const std::string later = TempFile("later.txt", "5.0 0 0 0 0 0 0 1\n6.0 0 0 0 0 0 0 1\n");
-  EXPECT_THAT(ErrorOf(AteMain, {good, later}), HasSubstr("pose pairs"));
-  EXPECT_THAT(ErrorOf(RpeMain, {good, later}), HasSubstr("overlap"));
+  EXPECT_THAT(ErrorOf(kAte, {good, later}), HasSubstr("pose pairs"));
+  EXPECT_THAT(ErrorOf(kRpe, {good, later}), HasSubstr("overlap"));
 }
 
 TEST(AteCommand, Fr2DeskPrintsTheScriptsLines) {
   RGBDLAB_REQUIRE_EVAL_REF(dir);
   const std::string gt = dir + "/tum/fr2_desk_groundtruth.txt";
   const std::string est = dir + "/tum/fr2_desk_ORB.txt";
-  EXPECT_EQ(RunCommand(AteMain, {gt, est}),
+  EXPECT_EQ(RunCommand(kAte, {gt, est}),
             "compared_pose_pairs 2223 pairs\n"
             "absolute_translational_error.rmse 0.008144 m\n"
             "absolute_translational_error.mean 0.007514 m\n"
@@ -135,10 +153,10 @@ TEST(AteCommand, Fr2DeskPrintsTheScriptsLines) {
             "absolute_translational_error.std 0.003140 m\n"
             "absolute_translational_error.min 0.000332 m\n"
             "absolute_translational_error.max 0.024329 m\n");
-  EXPECT_THAT(RunCommand(AteMain, {gt, est, "--scale"}),
+  EXPECT_THAT(RunCommand(kAte, {gt, est, "--scale"}),
               HasSubstr("absolute_translational_error.rmse 0.006186 m\n"));
-  EXPECT_THAT(RunCommand(AteMain, {gt, est, "--scale"}), HasSubstr("alignment_scale 0.997002\n"));
-  const auto json = nlohmann::json::parse(RunCommand(AteMain, {gt, est, "--json"}));
+  EXPECT_THAT(RunCommand(kAte, {gt, est, "--scale"}), HasSubstr("alignment_scale 0.997002\n"));
+  const auto json = nlohmann::json::parse(RunCommand(kAte, {gt, est, "--json"}));
   EXPECT_EQ(json["ate"]["pairs"], 2223);
   EXPECT_TRUE(eval::testing::MatchesPrinted(json["ate"]["rmse_m"], 0.008144, 6));
 }
@@ -147,7 +165,7 @@ TEST(RpeCommand, Fr2DeskPrintsTheScriptsLines) {
   RGBDLAB_REQUIRE_EVAL_REF(dir);
   const std::string gt = dir + "/tum/fr2_desk_groundtruth.txt";
   const std::string est = dir + "/tum/fr2_desk_ORB.txt";
-  EXPECT_EQ(RunCommand(RpeMain, {gt, est}),
+  EXPECT_EQ(RunCommand(kRpe, {gt, est}),
             "compared_pose_pairs 1998 pairs\n"
             "translational_error.rmse 0.007161 m\n"
             "translational_error.mean 0.006502 m\n"
@@ -162,7 +180,7 @@ TEST(RpeCommand, Fr2DeskPrintsTheScriptsLines) {
             "rotational_error.min 0.008244 deg\n"
             "rotational_error.max 1.732641 deg\n");
   const auto json = nlohmann::json::parse(
-      RunCommand(RpeMain, {gt, est, "--delta", "1", "--delta-unit", "f", "--json"}));
+      RunCommand(kRpe, {gt, est, "--delta", "1", "--delta-unit", "f", "--json"}));
   EXPECT_EQ(json["rpe"]["pairs"], 2060);
   EXPECT_EQ(json["rpe"]["unit"], "f");
   EXPECT_TRUE(eval::testing::MatchesPrinted(json["rpe"]["trans_rmse_m"], 0.003381, 6));
@@ -173,14 +191,14 @@ TEST(AteCommand, Kitti00MatchesEvoApe) {
   RGBDLAB_REQUIRE_EVAL_REF(dir);
   const std::string gt = dir + "/kitti/KITTI_00_gt.txt";
   const std::string est = dir + "/kitti/KITTI_00_ORB.txt";
-  const std::string text = RunCommand(AteMain, {gt, est, "--format", "kitti"});
+  const std::string text = RunCommand(kAte, {gt, est, "--format", "kitti"});
   EXPECT_THAT(text, HasSubstr("compared_pose_pairs 4541 pairs\n"));
   EXPECT_THAT(text, HasSubstr("absolute_translational_error.rmse 1.303450 m\n"));
-  EXPECT_THAT(RunCommand(AteMain, {gt, est, "--format", "kitti", "--no-align"}),
+  EXPECT_THAT(RunCommand(kAte, {gt, est, "--format", "kitti", "--no-align"}),
               HasSubstr("absolute_translational_error.rmse 7.790289 m\n"));
   // a KITTI file read as TUM is a clear error
-  EXPECT_THAT(ErrorOf(AteMain, {gt, est}), HasSubstr(gt + ":1: expected 8 columns"));
+  EXPECT_THAT(ErrorOf(kAte, {gt, est}), HasSubstr(gt + ":1: expected 8 columns"));
 }
 
 }  // namespace
-}  // namespace rgbdlab::apps
+}  // namespace rgbdlab::eval

@@ -1,4 +1,4 @@
-#include "apps/preview.hpp"
+#include "evaluation/run/preview.hpp"
 
 #include <cstdio>
 
@@ -8,7 +8,7 @@
 #include "core/io/file_io.hpp"
 #include "core/io/trajectory_io.hpp"
 
-namespace rgbdlab::apps {
+namespace rgbdlab::eval {
 namespace {
 
 cv::Mat RgbTile(const RgbImage& rgb) {
@@ -79,4 +79,4 @@ void WritePreview(const std::string& path, const std::vector<Frame>& frames, dou
   io::WriteFileAtomic(path, bytes);
 }
 
-}  // namespace rgbdlab::apps
+}  // namespace rgbdlab::eval

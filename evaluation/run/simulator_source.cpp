@@ -1,4 +1,4 @@
-#include "apps/dataset_export.hpp"
+#include "evaluation/run/simulator_source.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,13 +7,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "apps/preview.hpp"
 #include "core/config_io.hpp"
 #include "core/io/ply_io.hpp"
+#include "evaluation/run/preview.hpp"
 #include "sim/robot/speed_stats.hpp"
 #include "sim/simulator.hpp"
 
-namespace rgbdlab::apps {
+namespace rgbdlab::eval {
 namespace {
 
 std::string ObjectsYaml(const scenes::Scene& scene) {
@@ -107,4 +107,15 @@ void SimulatedDatasetWriter::Finish(const std::string& scenario_path, double wal
   writer_.Finish();
 }
 
-}  // namespace rgbdlab::apps
+std::optional<SensorFrame> SimulatorSource::Next() {
+  std::optional<Frame> frame = simulator_.Next();
+  if (!frame) return std::nullopt;
+  dataset_.Write(*frame);
+  return dataset_.Recorded(std::move(frame->sensors));
+}
+
+std::size_t SimulatorSource::size_hint() const {
+  return static_cast<std::size_t>(std::max(simulator_.expected_frames(), 0));
+}
+
+}  // namespace rgbdlab::eval

@@ -7,7 +7,7 @@
 
 #include "core/types.hpp"
 
-namespace rgbdlab::apps {
+namespace rgbdlab::eval {
 
 /// Writes `frames` as a PNG contact sheet at `path` (each image scaled to half size). Depth is
 /// coloured from near (0.5 m) to far (max_depth_m), black where there is no measurement.
@@ -15,4 +15,4 @@ void WritePreview(const std::string& path,
                   const std::vector<Frame>& frames,
                   double max_depth_m = 8.0);
 
-}  // namespace rgbdlab::apps
+}  // namespace rgbdlab::eval

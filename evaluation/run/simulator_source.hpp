@@ -1,21 +1,24 @@
 #pragma once
 
-/// Writes a simulated dataset folder (INTERFACE.md) while a simulator runs: the frames through
-/// io::DatasetWriter, then scene.ply, objects.yaml, scenario.yaml, meta.json and preview.png.
-/// Shared by `rgbdlab simulate` and `rgbdlab run`.
+/// The simulator as a FrameSource, and the dataset folder (INTERFACE.md) it writes while it runs:
+/// the frames through io::DatasetWriter, then scene.ply, objects.yaml, scenario.yaml, meta.json
+/// and preview.png. Used by `rgbdlab simulate` and `rgbdlab run`.
 
+#include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/io/dataset.hpp"
+#include "core/io/frame_source.hpp"
 #include "core/types.hpp"
 
 namespace rgbdlab::sim {
 class Simulator;
 }  // namespace rgbdlab::sim
 
-namespace rgbdlab::apps {
+namespace rgbdlab::eval {
 
 /// A dataset folder being written from `simulator`'s frames; it replaces `path` in Finish() only.
 class SimulatedDatasetWriter {
@@ -45,4 +48,23 @@ class SimulatedDatasetWriter {
   long frames_ = 0;
 };
 
-}  // namespace rgbdlab::apps
+/// The simulator as a FrameSource: each kept frame is simulated, written to `dataset`, and
+/// returned as a reader of that dataset will get it (SimulatedDatasetWriter::Recorded: depth on
+/// the PNG's grid, poses as the TUM files print them), so that a pipeline fed from here gives
+/// byte for byte what it gives on the dataset folder. The dataset is finished by its owner.
+class SimulatorSource final : public io::FrameSource {
+ public:
+  /// Both are borrowed and must outlive the source; `dataset` must be writing `simulator`'s run.
+  SimulatorSource(sim::Simulator& simulator, SimulatedDatasetWriter& dataset)
+      : simulator_(simulator), dataset_(dataset) {}
+
+  std::optional<SensorFrame> Next() override;
+  /// The frames the scenario will emit, or 0 when only the rig knows (Simulator::expected_frames).
+  std::size_t size_hint() const override;
+
+ private:
+  sim::Simulator& simulator_;
+  SimulatedDatasetWriter& dataset_;
+};
+
+}  // namespace rgbdlab::eval

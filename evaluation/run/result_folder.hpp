@@ -1,16 +1,18 @@
 #pragma once
 
 /// The result folder of INTERFACE.md (trajectory.txt, map.ply, frames.csv, pipeline.yaml; loops.csv
-/// and map.bt with a back end), written beside its destination and moved into place at the end.
-/// Shared by `rgbdlab slam` and `rgbdlab run`.
+/// and map.bt with a back end), written beside its destination and moved into place at the end,
+/// and the same result in memory as evaluation reads those files back (ResultAsWritten).
+/// Used by `rgbdlab slam` and `rgbdlab run`.
 
 #include <string>
 #include <vector>
 
+#include "evaluation/evaluate/evaluate.hpp"
 #include "slam/mapping/frame_stats.hpp"
 #include "slam/pipeline/pipeline.hpp"
 
-namespace rgbdlab::apps {
+namespace rgbdlab::eval {
 
 /// A folder written beside its destination and moved into place by Commit(), so a failed run
 /// leaves an older result untouched (as io::DatasetWriter does for datasets).
@@ -57,4 +59,13 @@ void WriteResultFiles(const StagedFolder& folder,
                       const slam::PipelineConfig& config,
                       const std::string& config_path);
 
-}  // namespace rgbdlab::apps
+/// What Evaluate() reads back from the files WriteResultFiles() writes for `estimate` and
+/// `frames`, without writing them: the poses rounded as trajectory.txt prints them
+/// (io::RecordedTumPose), the map points as map.ply's floats, and the rows of frames.csv,
+/// loops.csv and covariance.csv as they parse back from their text (fitness, times, loop estimates
+/// and covariances rounded as printed). So Evaluate(dataset, ResultAsWritten(...)) gives the
+/// metrics.json and map_error.ply bytes that EvaluateFolders() gives on the written folder.
+ResultContents ResultAsWritten(const slam::Estimate& estimate,
+                               const std::vector<slam::FrameStats>& frames);
+
+}  // namespace rgbdlab::eval

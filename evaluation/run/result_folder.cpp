@@ -1,4 +1,4 @@
-#include "apps/result_folder.hpp"
+#include "evaluation/run/result_folder.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -17,7 +17,7 @@
 #include "evaluation/evaluate/frames_csv.hpp"
 #include "evaluation/evaluate/loops_csv.hpp"
 
-namespace rgbdlab::apps {
+namespace rgbdlab::eval {
 namespace {
 
 namespace fs = std::filesystem;
@@ -172,4 +172,24 @@ void WriteResultFiles(const StagedFolder& folder,
                       "# " + config_path + " with every default filled in\n" + SaveYaml(config));
 }
 
-}  // namespace rgbdlab::apps
+ResultContents ResultAsWritten(const slam::Estimate& estimate,
+                               const std::vector<slam::FrameStats>& frames) {
+  // scored as written: rounding the in-memory values as the files do keeps metrics.json's bytes
+  ResultContents result;
+  result.trajectory.stamps_ns = estimate.trajectory.stamps_ns;
+  for (const Pose& T : estimate.trajectory.T_parent_body) {
+    result.trajectory.T_parent_body.push_back(io::RecordedTumPose(T));
+  }
+  result.map_points.emplace();
+  result.map_points->reserve(estimate.map.points.size());
+  for (const Eigen::Vector3d& p : estimate.map.points)
+    result.map_points->push_back(p.cast<float>());
+  result.frames = ParseFramesCsv(FramesCsv(frames), "frames.csv");
+  if (estimate.has_backend) result.loops = ParseLoopsCsv(LoopsCsv(estimate.loops), "loops.csv");
+  if (!estimate.fusion.empty()) {
+    result.covariance = ParseCovarianceCsv(CovarianceCsv(estimate.fusion), "covariance.csv");
+  }
+  return result;
+}
+
+}  // namespace rgbdlab::eval

@@ -1,0 +1,2 @@
+# the run loop as a library (evaluation/run/); simulates a few frames of a scenario of scenes/
+rgbdlab_add_test(run_loop_test DEPS rgbdlab::evaluation_run)
