@@ -5,6 +5,9 @@
 namespace rgbdlab::slam {
 
 std::optional<std::string> FusionConfig::Validate() const {
+  if (visual_min_feature_inliers < 0) {
+    return "FusionConfig::visual_min_feature_inliers must be >= 0";
+  }
   if (auto e = ekf.Validate()) return "FusionConfig::ekf: " + *e;
   return std::nullopt;
 }
@@ -27,9 +30,10 @@ Pose EkfFusion::Process(const SensorFrame& frame, const std::optional<Pose>& T_v
       measurements.odometry_v_omega =
           VelocityFromOdometry(*T_odom_body_last_, *frame.T_odom_body, T_s);
     }
-    // the front end's pose, moved from its map (the first camera) to the fusion map
-    if (config_.visual && T_vomap_camera) {
-      measurements.T_map_body_visual = T_body_camera * *T_vomap_camera * T_body_camera.inverse();
+    // the front end's motion since the frame before, chained on the visual measurement there
+    if (config_.visual && T_vomap_camera && T_vomap_camera_last_) {
+      T_map_camera_chain_ = T_map_camera_chain_ * T_vomap_camera_last_->inverse() * *T_vomap_camera;
+      measurements.T_map_body_visual = T_map_camera_chain_ * T_body_camera.inverse();
     }
     // the accelerometer in body axes
     if (config_.accelerometer && frame.accel_camera_mps2) {
@@ -37,10 +41,14 @@ Pose EkfFusion::Process(const SensorFrame& frame, const std::optional<Pose>& T_v
     }
     step = ekf_.Step(frame.stamp_ns, measurements);
   }
+  const Pose T_map_camera = ekf_.T_map_body() * T_body_camera;
+  // a measured frame after one that was not starts the chain at the filter's pose
+  if (T_vomap_camera && !T_vomap_camera_last_) T_map_camera_chain_ = T_map_camera;
+  T_vomap_camera_last_ = T_vomap_camera;
   T_odom_body_last_ = frame.T_odom_body;
   stamp_last_ns_ = frame.stamp_ns;
   records_.push_back({frame.stamp_ns, ekf_.state(), ekf_.covariance(), step});
-  return ekf_.T_map_body() * T_body_camera;
+  return T_map_camera;
 }
 
 }  // namespace rgbdlab::slam

@@ -24,6 +24,11 @@ struct FusionConfig {
   bool visual = true;
   /// Roll and pitch from the Kinect's accelerometer (beyond the paper).
   bool accelerometer = true;
+  /// The front end measures a frame's pose only when its features held: at least this many
+  /// RANSAC inliers against the keyframe (paper 003's RGBDSLAM needs matched landmarks; without
+  /// them the dense alignment alone slides where the geometry is degenerate) [1] (ours).
+  /// @pre >= 0.
+  int visual_min_feature_inliers = 20;
   EkfConfig ekf;  ///< Q, R and the initial covariance.
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
@@ -34,6 +39,7 @@ struct FusionConfig {
     a->Visit(RGBDLAB_NVP(wheel_odometry));
     a->Visit(RGBDLAB_NVP(visual));
     a->Visit(RGBDLAB_NVP(accelerometer));
+    a->Visit(RGBDLAB_NVP(visual_min_feature_inliers));
     a->Visit(RGBDLAB_NVP(ekf));
   }
 };
@@ -49,6 +55,13 @@ struct FusionRecord {
 /// The EKF over a stream of frames. Its map frame is the body frame of the first frame (z up, x
 /// forward), where the filter starts at rest; the front end's map is the first frame's camera, so
 /// its poses are moved there with the frame's T_body_camera.
+///
+/// The visual measurement is the front end's pose chained over the frames it measured: the
+/// motion it reports between two consecutive measured frames is added to the measurement of the
+/// first. After a frame it could not measure (lost track) the chain starts again at the filter's
+/// pose, as a visual odometry that re-initialises after losing track, so that the motion it
+/// reported while lost does not enter; that first frame is not applied. While the front end
+/// never loses track this is its pose itself (paper 003's y = C x + e).
 class EkfFusion {
  public:
   /// @throws std::exception if the config is invalid.
@@ -67,6 +80,10 @@ class EkfFusion {
   FusionConfig config_;
   Ekf ekf_;
   std::optional<Pose> T_odom_body_last_;  // the wheel odometry of the frame before
+  // the front end's camera pose at the frame before, when it measured that frame, and the visual
+  // measurement chain's camera pose there (fusion map)
+  std::optional<Pose> T_vomap_camera_last_;
+  Pose T_map_camera_chain_ = Pose::Identity();
   TimestampNs stamp_last_ns_ = 0;
   std::vector<FusionRecord> records_;
 };

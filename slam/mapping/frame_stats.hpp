@@ -31,6 +31,9 @@ struct FrameStats {
   int points_used = -1;   ///< Points of the filtered cloud given to registration [1].
   double time_ms = -1.0;  ///< Wall time of the frame, steady clock [ms]; reported only.
   int loop_closures = 0;  ///< Loop closures the back end accepted at this frame [1].
+  /// RANSAC inliers of the frame's feature match to the keyframe (rgbd_icp; -1 without one);
+  /// kept in memory, not written to frames.csv.
+  int feature_inliers = -1;
 };
 
 }  // namespace rgbdlab::slam

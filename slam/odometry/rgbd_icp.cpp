@@ -230,6 +230,7 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
       });
   stats.points_in = static_cast<int>(points.size());
   stats.points_used = static_cast<int>(cloud.size());
+  if (features) stats.feature_inliers = features->inliers;
   // skipped: nothing to align (the wall too near for the stadia range); the features still
   // carry the motion model across, so that the frame after the gap is predicted well
   if (cloud.empty()) {

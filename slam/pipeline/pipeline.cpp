@@ -61,10 +61,11 @@ FrameStats Pipeline::Process(const SensorFrame& frame) {
       stats.loop_closures += backend_->loops()[i].accepted ? 1 : 0;
     }
   }
-  // the EKF with the front end's pose where it made one
+  // the EKF with the front end's pose where it made one with its features
   if (fusion_) {
     std::optional<Pose> T_vomap_camera;
-    if (stats.decision == FrameDecision::kAccepted) {
+    if (stats.decision == FrameDecision::kAccepted &&
+        stats.feature_inliers >= config_.fusion.visual_min_feature_inliers) {
       T_vomap_camera = rgbd_icp_->trajectory().T_parent_body.back();
     }
     fused_.Append(frame.stamp_ns, fusion_->Process(frame, T_vomap_camera));

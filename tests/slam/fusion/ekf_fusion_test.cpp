@@ -119,7 +119,9 @@ TEST(EkfFusion, AMissingVisualPoseIsNotApplied) {
   config.enabled = true;
   EkfFusion fusion(config);
   fusion.Process(Frame(0, true), TrueCameraInVoMap(0));
-  fusion.Process(Frame(1, true), std::nullopt);
+  fusion.Process(Frame(1, true), TrueCameraInVoMap(1));
+  EXPECT_TRUE(fusion.records().back().step.visual.applied);
+  fusion.Process(Frame(2, true), std::nullopt);
   const EkfStepSummary& step = fusion.records().back().step;
   EXPECT_FALSE(step.visual.applied);
   EXPECT_EQ(step.visual.nis, -1.0);
@@ -127,6 +129,28 @@ TEST(EkfFusion, AMissingVisualPoseIsNotApplied) {
   // the first frame starts the filter, with nothing applied
   EXPECT_FALSE(fusion.records().front().step.odometry.applied);
   EXPECT_EQ(fusion.records().front().state, EkfState::Zero());
+}
+
+TEST(EkfFusion, WhatTheFrontEndReportsWhileLostDoesNotEnter) {
+  // the front end loses track for frames 40..59 and meanwhile slides 1 m along its map's z axis,
+  // which stays in every pose it reports afterwards; the wheels carry the filter across
+  FusionConfig config;
+  config.enabled = true;
+  EkfFusion fusion(config);
+  Pose slide = Pose::Identity();
+  slide.translation() = Eigen::Vector3d(0.0, 0.0, 1.0);
+  double worst_m = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    const bool lost = k >= 40 && k < 60;
+    const Pose reported = k >= 40 ? slide * TrueCameraInVoMap(k) : TrueCameraInVoMap(k);
+    const Pose T = fusion.Process(Frame(k, true), lost ? std::nullopt : std::optional(reported));
+    worst_m = std::max(worst_m, PositionError(T, TrueCameraInFusionMap(k)));
+    const EkfStepSummary& step = fusion.records().back().step;
+    // applied from frame 1 on (frame 0 starts the chain), not while lost, not at frame 60 where
+    // the chain starts again
+    EXPECT_EQ(step.visual.applied, k >= 1 && !lost && k != 60) << k;
+  }
+  EXPECT_LT(worst_m, 0.02);
 }
 
 TEST(FusionConfig, DefaultsAreValidAndTheFilterIsChecked) {
