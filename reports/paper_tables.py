@@ -5,7 +5,7 @@
 
 prints (or writes) markdown tables that put a sweep's results beside the numbers typed in from
 the paper texts in /work/shared/papers/ (paper000 Table I and II, the experiment III claims;
-paper001 Tables 5.2, 5.3, 5.4, 5.5, 5.10, 5.13, 5.14).
+paper001 Tables 5.2, 5.3, 5.4, 5.5, 5.10, 5.13, 5.14; paper003's claim, which has no numbers).
 make_report.py may import it and call `sections(name, ok_rows)` (rows as make_report.load_sweep
 returns them: dicts of the runs table with "_dir" = the run folder); it returns a list of
 markdown lines, empty for a study it does not know. Only the standard library is used.
@@ -388,9 +388,85 @@ def paper001_3dlm(rows):
     return out
 
 
+P003_PIPELINES = (("rgbd_icp_raw", "vision alone (front end, no filter)"),
+                  ("ekf_odometry", "EKF, wheel odometry alone"),
+                  ("ekf_vo", "EKF, vision with the motion model"),
+                  ("ekf_fused", "EKF, wheels and vision (the paper's system)"))
+
+
+def bounds(row, key):
+    """The 95 % bounds list that results.sqlite keeps as JSON text, as 'lo..hi'."""
+    try:
+        lo, hi = json.loads(row.get(key) or "null")
+    except (TypeError, ValueError):
+        return "n/a"
+    return "%s..%s" % (fmt(lo), fmt(hi))
+
+
+def paper003_ekf(rows):
+    out = ["## Paper 003 beside this study", "",
+           "Paper: fusing the coordinated-turn motion model with the Kinect gives a more accurate "
+           "pose than odometry alone, and makes the system far less dependent on a stream of "
+           "re-detectable landmarks (no numbers given). Per scene, mean ± std over seeds; NEES of "
+           "the 6-dof pose against the truth (consistent: inside the bounds, 6 on average), NIS "
+           "per degree of freedom over every update (consistent: about 1); vision failed = share "
+           "of frames whose visual pose the front end could not make.", ""]
+    scenes = []
+    for r in rows:
+        if stem(r.get("scenario")) not in scenes:
+            scenes.append(stem(r.get("scenario")))
+    verdicts, ates = [], {}
+    for scene in scenes:
+        body, ate = [], {}
+        ates[scene] = ate
+        for pipe, label in P003_PIPELINES:
+            sel = [r for r in rows
+                   if stem(r.get("scenario")) == scene and stem(r.get("pipeline")) == pipe]
+            if not sel:
+                continue
+            ate[pipe] = mean_std([num(r.get("ate_rmse_m")) for r in sel])[0]
+            fused = pipe.startswith("ekf")
+            failed = [None if num(r.get("fusion_visual_share")) is None
+                      else 100.0 * (1.0 - num(r.get("fusion_visual_share"))) for r in sel]
+            body.append(["%s (`%s`)" % (label, pipe), len(sel),
+                         ms([num(r.get("ate_rmse_m")) for r in sel]),
+                         ms([num(r.get("rpe_trans_rmse_m")) for r in sel]),
+                         ms([num(r.get("fusion_nees_mean")) for r in sel]) if fused else "n/a",
+                         bounds(sel[0], "fusion_nees_bounds") if fused else "n/a",
+                         ms([num(r.get("fusion_nis_mean")) for r in sel]) if fused else "n/a",
+                         ms(failed) if pipe in ("ekf_vo", "ekf_fused") else "n/a"])
+        out += ["### `%s`" % scene, ""]
+        out += table(["pipeline", "n", "ATE RMSE [m]", "RPE 1 s [m]", "NEES mean", "NEES bounds",
+                      "NIS / dof", "vision failed [%]"], body)
+        f, o, v = ate.get("ekf_fused"), ate.get("ekf_odometry"), ate.get("rgbd_icp_raw")
+        if None not in (f, o, v):
+            better = f < o and f < v
+            verdicts.append("- `%s`: the fused EKF's ATE %s m against odometry alone %s m and "
+                            "vision alone %s m: %s." % (
+                                scene, fmt(f), fmt(o), fmt(v),
+                                "reproduced (better than both)" if better else
+                                "not reproduced (%s)" % ("worse than odometry alone" if f >= o
+                                                         else "worse than vision alone")))
+    # landmarks scarce: the blank corridor against the textured one
+    textured, blank = ates.get("corridor_3dlm", {}), ates.get("corridor_3dlm_blank", {})
+    if textured.get("ekf_fused") is not None and blank.get("ekf_fused") is not None:
+        ratio = blank["ekf_fused"] / textured["ekf_fused"]
+        vision = ("vision alone %s m there against %s m" % (fmt(blank.get("rgbd_icp_raw")),
+                                                           fmt(textured.get("rgbd_icp_raw")))
+                  if None not in (blank.get("rgbd_icp_raw"), textured.get("rgbd_icp_raw")) else "")
+        verdicts.append("- landmarks scarce (`corridor_3dlm_blank` against `corridor_3dlm`): the "
+                        "fused EKF's ATE is %.2fx its value in the textured corridor (%s): %s." % (
+                            ratio, vision,
+                            "reproduced (within twice)" if ratio <= 2.0 else
+                            "not reproduced (more than twice)"))
+    if verdicts:
+        out += ["### The paper's claim, scene by scene", ""] + verdicts + [""]
+    return out
+
+
 STUDIES = {"paper000_static": paper000_static, "lab_desk_pair_filters": paper000_static,
            "paper000_turntable": paper000_turntable, "paper001_3dlm": paper001_3dlm,
-           "paper000_global": paper000_global}
+           "paper000_global": paper000_global, "paper003_ekf": paper003_ekf}
 
 
 def sections(name, ok_rows):

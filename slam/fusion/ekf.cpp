@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -9,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "core/check.hpp"
+#include "core/consistency.hpp"
 
 namespace rgbdlab::slam {
 
@@ -42,6 +44,14 @@ std::optional<std::string> EkfConfig::Validate() const {
     return "EkfConfig::odometry_omega_floor_sigma_dps must be > 0";
   if (!(visual_position_sigma_m > 0.0)) return "EkfConfig::visual_position_sigma_m must be > 0";
   if (!(visual_angle_sigma_deg > 0.0)) return "EkfConfig::visual_angle_sigma_deg must be > 0";
+  if (!(visual_drift_per_m >= 0.0)) return "EkfConfig::visual_drift_per_m must be >= 0";
+  if (!(visual_drift_deg_per_m >= 0.0)) return "EkfConfig::visual_drift_deg_per_m must be >= 0";
+  if (!(visual_gate_probability > 0.0 && visual_gate_probability <= 1.0)) {
+    return "EkfConfig::visual_gate_probability must be in (0, 1]";
+  }
+  if (!(visual_drift_deg_per_deg >= 0.0)) {
+    return "EkfConfig::visual_drift_deg_per_deg must be >= 0";
+  }
   if (!(accel_tilt_sigma_deg > 0.0)) return "EkfConfig::accel_tilt_sigma_deg must be > 0";
   if (!(gravity_mps2 > 0.0)) return "EkfConfig::gravity_mps2 must be > 0";
   if (!(accel_gate_mps2 > 0.0)) return "EkfConfig::accel_gate_mps2 must be > 0";
@@ -90,6 +100,9 @@ EkfMatrix InitialCovariance(const EkfConfig& c) {
 
 Ekf::Ekf(const EkfConfig& config) : config_(config) {
   if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
+  visual_max_nis_ = config_.visual_gate_probability < 1.0
+                        ? ChiSquareQuantile(config_.visual_gate_probability, 6)
+                        : std::numeric_limits<double>::infinity();
 }
 
 void Ekf::Initialize(TimestampNs stamp_ns, const EkfState& x0, const EkfMatrix& P0) {
@@ -114,14 +127,21 @@ EkfStepSummary Ekf::Step(TimestampNs stamp_ns, const EkfMeasurements& m) {
   summary.T_s = NsToSeconds(stamp_ns - stamp_ns_);
   stamp_ns_ = stamp_ns;
 
-  // predict over the non-uniform sample time T_k
-  Predict(summary.T_s);
-
-  // update with each measurement that was made (odometry needs an interval to be a speed)
+  // the wheels' (v, omega) over (t_k-1, t_k] is the speed that the model drives over T_k: it
+  // updates the state at t_k-1, before the prediction (after it, every change of speed would
+  // reach the position and the yaw one step late: 10 degrees at the end of a 20 deg/s turn at
+  // 2 Hz); odometry needs an interval to be a speed
   if (m.odometry_v_omega && summary.T_s > 0.0) {
     summary.odometry = UpdateOdometry(*m.odometry_v_omega, summary.T_s);
   }
-  if (m.T_map_body_visual) summary.visual = UpdateVisualPose(*m.T_map_body_visual);
+
+  // predict over the non-uniform sample time T_k
+  Predict(summary.T_s);
+
+  // update with the other measurements that were made
+  if (m.T_map_body_visual) {
+    summary.visual = UpdateVisualPose(*m.T_map_body_visual, m.visual_path_m, m.visual_turned_deg);
+  }
   if (m.accel_body_mps2) summary.accelerometer = UpdateAccelerometer(*m.accel_body_mps2);
   return summary;
 }
@@ -137,13 +157,20 @@ void Ekf::Predict(double T_s) {
 template <int M>
 EkfUpdateSummary Ekf::LinearUpdate(const Eigen::Matrix<double, M, 1>& innovation,
                                    const Eigen::Matrix<double, M, kEkfStateDim>& C,
-                                   const Eigen::Matrix<double, M, M>& R) {
+                                   const Eigen::Matrix<double, M, M>& R,
+                                   double max_nis) {
   // S = C P C^T + R, K = P C^T S^-1 (paper 003 eq. (7): a linear measurement)
   const Eigen::Matrix<double, kEkfStateDim, M> PCt = P_ * C.transpose();
   const Eigen::Matrix<double, M, M> S = C * PCt + R;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   EkfUpdateSummary summary;
   if (llt.info() != Eigen::Success) return summary;
+  // a measurement that the prediction makes improbable is left out (chi-square gate)
+  const double nis = innovation.dot(llt.solve(innovation));
+  if (!(nis <= max_nis)) {
+    summary.gated = true;
+    return summary;
+  }
   const Eigen::Matrix<double, kEkfStateDim, M> K = llt.solve(PCt.transpose()).transpose();
 
   x_ += K * innovation;
@@ -154,7 +181,7 @@ EkfUpdateSummary Ekf::LinearUpdate(const Eigen::Matrix<double, M, 1>& innovation
 
   summary.applied = true;
   summary.dof = M;
-  summary.nis = innovation.dot(llt.solve(innovation));
+  summary.nis = nis;
   return summary;
 }
 
@@ -166,7 +193,7 @@ EkfUpdateSummary Ekf::UpdateOdometry(const Eigen::Vector2d& v_omega, double T_s)
   return LinearUpdate<2>(innovation, C, OdometryNoise(config_, v_omega, T_s));
 }
 
-EkfUpdateSummary Ekf::UpdateVisualPose(const Pose& T_map_body) {
+EkfUpdateSummary Ekf::UpdateVisualPose(const Pose& T_map_body, double path_m, double turned_deg) {
   Eigen::Matrix<double, 6, kEkfStateDim> C = Eigen::Matrix<double, 6, kEkfStateDim>::Zero();
   C.leftCols<6>().setIdentity();
   Eigen::Matrix<double, 6, 1> y;
@@ -175,10 +202,13 @@ EkfUpdateSummary Ekf::UpdateVisualPose(const Pose& T_map_body) {
   Eigen::Matrix<double, 6, 1> innovation = y - C * x_;
   for (int i = 3; i < 6; ++i) innovation[i] = WrapAngle(innovation[i]);
   Eigen::Matrix<double, 6, 1> sigma;
-  sigma.head<3>().setConstant(config_.visual_position_sigma_m);
-  sigma.tail<3>().setConstant(config_.visual_angle_sigma_deg * kRadPerDeg);
+  const double drift_m = config_.visual_drift_per_m * path_m;
+  const double drift_deg = config_.visual_drift_deg_per_m * path_m +
+                           config_.visual_drift_deg_per_deg * std::abs(turned_deg);
+  sigma.head<3>().setConstant(std::hypot(config_.visual_position_sigma_m, drift_m));
+  sigma.tail<3>().setConstant(std::hypot(config_.visual_angle_sigma_deg, drift_deg) * kRadPerDeg);
   const Eigen::Matrix<double, 6, 6> R = sigma.cwiseAbs2().asDiagonal();
-  return LinearUpdate<6>(innovation, C, R);
+  return LinearUpdate<6>(innovation, C, R, visual_max_nis_);
 }
 
 EkfUpdateSummary Ekf::UpdateAccelerometer(const Eigen::Vector3d& accel_body_mps2) {

@@ -6,6 +6,7 @@
 /// wheel odometry (v, omega), the visual odometry's pose (X, Y, Z, roll, pitch, yaw) and the
 /// Kinect accelerometer's tilt (roll, pitch). A measurement that could not be made is not applied.
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -59,6 +60,20 @@ struct EkfConfig {
   /// Angles [deg] (its rotational RPE at 1 s, 0.11 degrees, times the ATE / RPE ratio of the
   /// position, 0.0166 / 0.0134). @pre > 0.
   double visual_angle_sigma_deg = 0.14;
+  /// A visual odometry drifts: its pose's sigma grows with the path it has travelled since its
+  /// map's origin (EkfMeasurements::visual_path_m), sigma^2 = sigma_0^2 + (drift path)^2; in
+  /// position by this per metre [1] (ours: the front end's RPE at 1 s on corridor_walk, 13.4 mm
+  /// over 0.8 m walked) ... @pre >= 0.
+  double visual_drift_per_m = 0.017;
+  /// ... in its angles by this per metre [deg/m] (ours: its 0.11 degrees over the same 0.8 m) ...
+  /// @pre >= 0.
+  double visual_drift_deg_per_m = 0.14;
+  /// ... and by this per degree turned [1] (ours: 1 %, the rotation over-estimate the front end
+  /// shows on the omni loop). @pre >= 0.
+  double visual_drift_deg_per_deg = 0.01;
+  /// A visual pose whose NIS exceeds this quantile of chi-square with 6 dof is left out: the
+  /// front end failed without knowing it (ours: 0.999, a 22.5 gate). @pre in (0, 1].
+  double visual_gate_probability = 0.999;
 
   // accelerometer tilt (roll, pitch)
   /// Roll and pitch from the accelerometer [deg] (the Kinect for Windows SDK's 1 degree accuracy
@@ -92,6 +107,10 @@ struct EkfConfig {
     a->Visit(RGBDLAB_NVP(odometry_omega_floor_sigma_dps));
     a->Visit(RGBDLAB_NVP(visual_position_sigma_m));
     a->Visit(RGBDLAB_NVP(visual_angle_sigma_deg));
+    a->Visit(RGBDLAB_NVP(visual_drift_per_m));
+    a->Visit(RGBDLAB_NVP(visual_drift_deg_per_m));
+    a->Visit(RGBDLAB_NVP(visual_drift_deg_per_deg));
+    a->Visit(RGBDLAB_NVP(visual_gate_probability));
     a->Visit(RGBDLAB_NVP(accel_tilt_sigma_deg));
     a->Visit(RGBDLAB_NVP(gravity_mps2));
     a->Visit(RGBDLAB_NVP(accel_gate_mps2));
@@ -119,6 +138,10 @@ struct EkfMeasurements {
   std::optional<Eigen::Vector2d> odometry_v_omega;
   /// The body pose in the map frame from the visual odometry (z up).
   std::optional<Pose> T_map_body_visual;
+  /// The path [m] and the turning [deg] of the visual odometry since its map's origin (its
+  /// drift grows with them; 0: the sigmas of EkfConfig as they are).
+  double visual_path_m = 0.0;
+  double visual_turned_deg = 0.0;
   /// The accelerometer's specific force in the body's axes [m/s^2]
   /// (R_body_camera * SensorFrame::accel_camera_mps2).
   std::optional<Eigen::Vector3d> accel_body_mps2;
@@ -127,6 +150,7 @@ struct EkfMeasurements {
 /// What one measurement update did.
 struct EkfUpdateSummary {
   bool applied = false;  ///< False when the measurement was absent or gated out.
+  bool gated = false;    ///< True when it was made but left out by the NIS gate.
   int dof = 0;           ///< Dimension of the measurement (0 when not applied).
   double nis = -1.0;     ///< nu^T S^-1 nu; -1 when not applied.
 };
@@ -150,8 +174,10 @@ class Ekf {
   /// Starts the filter at rest at `T_map_body` with InitialCovariance(config()).
   void Initialize(TimestampNs stamp_ns, const Pose& T_map_body);
 
-  /// One filter step: predicts to `stamp_ns` (T_k = stamp_ns - the last step's time) and applies
-  /// each measurement present, odometry first, then the visual pose, then the accelerometer.
+  /// One filter step over T_k = stamp_ns - the last step's time: the wheel odometry's speed
+  /// over that interval updates the state first (it is the speed the model applies over T_k),
+  /// then the state is predicted to `stamp_ns`, and the visual pose, then the accelerometer,
+  /// update it, each where present.
   /// @pre initialized() and stamp_ns >= the last step's time (aborts otherwise).
   EkfStepSummary Step(TimestampNs stamp_ns, const EkfMeasurements& measurements);
 
@@ -159,8 +185,11 @@ class Ekf {
   void Predict(double T_s);
   /// Update with (v, omega) of the wheel odometry over the last `T_s` seconds. @pre T_s > 0.
   EkfUpdateSummary UpdateOdometry(const Eigen::Vector2d& v_omega, double T_s);
-  /// Update with the visual odometry's body pose (the angle innovations wrapped).
-  EkfUpdateSummary UpdateVisualPose(const Pose& T_map_body);
+  /// Update with the visual odometry's body pose (the angle innovations wrapped), its noise
+  /// grown by the drift over `path_m` [m] travelled and `turned_deg` [deg] turned.
+  EkfUpdateSummary UpdateVisualPose(const Pose& T_map_body,
+                                    double path_m = 0.0,
+                                    double turned_deg = 0.0);
   /// Update with roll and pitch from an accelerometer reading in body axes; not applied when
   /// its magnitude is off gravity by more than accel_gate_mps2.
   EkfUpdateSummary UpdateAccelerometer(const Eigen::Vector3d& accel_body_mps2);
@@ -177,13 +206,15 @@ class Ekf {
   template <int M>
   EkfUpdateSummary LinearUpdate(const Eigen::Matrix<double, M, 1>& innovation,
                                 const Eigen::Matrix<double, M, kEkfStateDim>& C,
-                                const Eigen::Matrix<double, M, M>& R);
+                                const Eigen::Matrix<double, M, M>& R,
+                                double max_nis = std::numeric_limits<double>::infinity());
 
   EkfConfig config_;
   bool initialized_ = false;
   TimestampNs stamp_ns_ = 0;
   EkfState x_ = EkfState::Zero();
   EkfMatrix P_ = EkfMatrix::Identity();
+  double visual_max_nis_ = 0.0;  // the visual gate, from visual_gate_probability
 };
 
 /// The estimation error of an EKF state against the truth, estimate - truth, with the angle

@@ -1,6 +1,9 @@
 #include "slam/fusion/ekf_fusion.hpp"
 
+#include <numbers>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 namespace rgbdlab::slam {
 
@@ -32,8 +35,13 @@ Pose EkfFusion::Process(const SensorFrame& frame, const std::optional<Pose>& T_v
     }
     // the front end's motion since the frame before, chained on the visual measurement there
     if (config_.visual && T_vomap_camera && T_vomap_camera_last_) {
-      T_map_camera_chain_ = T_map_camera_chain_ * T_vomap_camera_last_->inverse() * *T_vomap_camera;
+      const Pose step = T_vomap_camera_last_->inverse() * *T_vomap_camera;
+      T_map_camera_chain_ = T_map_camera_chain_ * step;
+      chain_path_m_ += step.translation().norm();
+      chain_turned_deg_ += Eigen::AngleAxisd(step.linear()).angle() * 180.0 / std::numbers::pi;
       measurements.T_map_body_visual = T_map_camera_chain_ * T_body_camera.inverse();
+      measurements.visual_path_m = chain_path_m_;
+      measurements.visual_turned_deg = chain_turned_deg_;
     }
     // the accelerometer in body axes
     if (config_.accelerometer && frame.accel_camera_mps2) {
@@ -43,7 +51,11 @@ Pose EkfFusion::Process(const SensorFrame& frame, const std::optional<Pose>& T_v
   }
   const Pose T_map_camera = ekf_.T_map_body() * T_body_camera;
   // a measured frame after one that was not starts the chain at the filter's pose
-  if (T_vomap_camera && !T_vomap_camera_last_) T_map_camera_chain_ = T_map_camera;
+  if (T_vomap_camera && !T_vomap_camera_last_) {
+    T_map_camera_chain_ = T_map_camera;
+    chain_path_m_ = 0.0;
+    chain_turned_deg_ = 0.0;
+  }
   T_vomap_camera_last_ = T_vomap_camera;
   T_odom_body_last_ = frame.T_odom_body;
   stamp_last_ns_ = frame.stamp_ns;

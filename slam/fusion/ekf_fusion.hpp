@@ -61,7 +61,8 @@ struct FusionRecord {
 /// first. After a frame it could not measure (lost track) the chain starts again at the filter's
 /// pose, as a visual odometry that re-initialises after losing track, so that the motion it
 /// reported while lost does not enter; that first frame is not applied. While the front end
-/// never loses track this is its pose itself (paper 003's y = C x + e).
+/// never loses track this is its pose itself (paper 003's y = C x + e). Its noise grows with the
+/// chain's path and turning (EkfConfig::visual_drift_*).
 class EkfFusion {
  public:
   /// @throws std::exception if the config is invalid.
@@ -84,6 +85,8 @@ class EkfFusion {
   // measurement chain's camera pose there (fusion map)
   std::optional<Pose> T_vomap_camera_last_;
   Pose T_map_camera_chain_ = Pose::Identity();
+  double chain_path_m_ = 0.0;      // the path of the chain since it started [m] ...
+  double chain_turned_deg_ = 0.0;  // ... and its turning [deg]
   TimestampNs stamp_last_ns_ = 0;
   std::vector<FusionRecord> records_;
 };

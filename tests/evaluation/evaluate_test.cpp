@@ -323,13 +323,21 @@ TEST(EvaluateFolders, TumLikeDatasetGetsTrajectoryMetricsAndNullMapFields) {
   EXPECT_THAT(e.map_message, HasSubstr("scene.ply"));
 
   const nlohmann::json j = nlohmann::json::parse(EvaluationToJson(e).dump());
-  for (const char* key :
-       {"ate", "rpe", "map", "integrity", "decisions", "timing", "overlap", "loop_closures"}) {
+  for (const char* key : {"ate",
+                          "rpe",
+                          "map",
+                          "integrity",
+                          "decisions",
+                          "timing",
+                          "overlap",
+                          "loop_closures",
+                          "fusion"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  EXPECT_EQ(j.size(), 8u);
-  // no loops.csv: no back end, no loop closures
+  EXPECT_EQ(j.size(), 9u);
+  // no loops.csv: no back end, no loop closures; no covariance.csv: no EKF
   EXPECT_TRUE(j["loop_closures"].is_null());
+  EXPECT_TRUE(j["fusion"].is_null());
   // no truth depth: no overlap
   EXPECT_THAT(e.overlap_message, HasSubstr("truth/depth"));
   EXPECT_EQ(j["overlap"]["pairs"], 0);

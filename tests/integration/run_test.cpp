@@ -112,8 +112,9 @@ TEST_F(Run, WritesDatasetAndResultWithMetricsDeterministically) {
 
   const nlohmann::json j =
       nlohmann::json::parse(io::ReadTextFile((out / "result" / "metrics.json").string()));
-  EXPECT_EQ(j.size(), 8u);                    // INTERFACE.md's six, overlap, loop_closures
+  EXPECT_EQ(j.size(), 9u);                    // INTERFACE.md's six, overlap, loop_closures, fusion
   EXPECT_TRUE(j["loop_closures"].is_null());  // no back end
+  EXPECT_TRUE(j["fusion"].is_null());         // no EKF
   EXPECT_EQ(j["overlap"]["pairs"], kFrames - 1);
   EXPECT_TRUE(fs::exists(out / "result" / "map_error.ply"));
   EXPECT_EQ(j["decisions"]["frames"], kFrames);

@@ -8,8 +8,8 @@
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
-#include "core/random.hpp"
 #include "core/consistency.hpp"
+#include "core/random.hpp"
 #include "tests/slam/config_testing.hpp"
 
 namespace rgbdlab::slam {
@@ -48,6 +48,10 @@ TEST(EkfConfig, RejectsInvalid) {
          "odometry_omega_floor_sigma_dps");
   expect([](EkfConfig& c) { c.visual_position_sigma_m = 0; }, "visual_position_sigma_m");
   expect([](EkfConfig& c) { c.visual_angle_sigma_deg = 0; }, "visual_angle_sigma_deg");
+  expect([](EkfConfig& c) { c.visual_drift_per_m = -1; }, "visual_drift_per_m");
+  expect([](EkfConfig& c) { c.visual_drift_deg_per_m = -1; }, "visual_drift_deg_per_m");
+  expect([](EkfConfig& c) { c.visual_drift_deg_per_deg = NAN; }, "visual_drift_deg_per_deg");
+  expect([](EkfConfig& c) { c.visual_gate_probability = 0; }, "visual_gate_probability");
   expect([](EkfConfig& c) { c.accel_tilt_sigma_deg = 0; }, "accel_tilt_sigma_deg");
   expect([](EkfConfig& c) { c.gravity_mps2 = 0; }, "gravity_mps2");
   expect([](EkfConfig& c) { c.accel_gate_mps2 = 0; }, "accel_gate_mps2");
@@ -144,7 +148,9 @@ TEST(Ekf, AcceleratingReadingIsGatedOut) {
 }
 
 TEST(Ekf, VisualPoseUpdateWrapsTheYawInnovation) {
-  Ekf ekf;
+  EkfConfig config;
+  config.visual_gate_probability = 1.0;  // 0.02 rad is 44 in NIS here: no gate
+  Ekf ekf(config);
   EkfState x0 = EkfState::Zero();
   x0[kEkfYaw] = kPi - 0.01;
   ekf.Initialize(0, x0, InitialCovariance(ekf.config()));
@@ -155,6 +161,56 @@ TEST(Ekf, VisualPoseUpdateWrapsTheYawInnovation) {
   // 0.02 rad apart across the wrap, not 2 pi - 0.02
   EXPECT_LT(u.nis, 1e3);
   EXPECT_GT(std::abs(ekf.state()[kEkfYaw]), kPi - 0.01);
+}
+
+TEST(Ekf, VisualPoseNoiseGrowsWithTheDriftOverThePathAndTheTurning) {
+  // a 5 cm innovation in x only: NIS = e^2 / (P_xx + sigma^2), with
+  // sigma^2 = sigma_0^2 + (drift_per_m path)^2 in position
+  const EkfConfig config;
+  Pose measured = Pose::Identity();
+  measured.translation().x() = 0.05;
+  const double P_xx = std::pow(config.initial_position_sigma_m, 2);
+  for (const double path_m : {0.0, 1.0, 10.0}) {
+    Ekf ekf(config);
+    ekf.Initialize(0, EkfState::Zero(), InitialCovariance(config));
+    const EkfUpdateSummary u = ekf.UpdateVisualPose(measured, path_m, 90.0);
+    const double sigma2 = std::pow(config.visual_position_sigma_m, 2) +
+                          std::pow(config.visual_drift_per_m * path_m, 2);
+    EXPECT_NEAR(u.nis, 0.05 * 0.05 / (P_xx + sigma2), 1e-9) << path_m;
+  }
+  // and in the angles with the path and the turning: a yaw innovation of 1 degree
+  measured = Pose::Identity();
+  measured.linear() = RotationFromRollPitchYaw(Eigen::Vector3d(0.0, 0.0, kDeg));
+  const double P_yaw = std::pow(config.initial_angle_sigma_deg * kDeg, 2);
+  Ekf ekf(config);
+  ekf.Initialize(0, EkfState::Zero(), InitialCovariance(config));
+  const EkfUpdateSummary u = ekf.UpdateVisualPose(measured, 2.0, 180.0);
+  const double drift_deg =
+      config.visual_drift_deg_per_m * 2.0 + config.visual_drift_deg_per_deg * 180.0;
+  const double sigma2 =
+      (std::pow(config.visual_angle_sigma_deg, 2) + drift_deg * drift_deg) * kDeg * kDeg;
+  EXPECT_NEAR(u.nis, kDeg * kDeg / (P_yaw + sigma2), 1e-6);
+}
+
+TEST(Ekf, AVisualPoseBeyondTheGateIsLeftOut) {
+  // P and R of a few centimetres: a pose 1 m off has a NIS in the hundreds, beyond the 99.9 %
+  // quantile of chi-square(6), 22.46
+  Ekf ekf;
+  ekf.Initialize(0, EkfState::Zero(), InitialCovariance(ekf.config()));
+  Pose far = Pose::Identity();
+  far.translation().x() = 1.0;
+  const EkfUpdateSummary u = ekf.UpdateVisualPose(far);
+  EXPECT_FALSE(u.applied);
+  EXPECT_TRUE(u.gated);
+  EXPECT_EQ(ekf.state(), EkfState::Zero());
+  // 3 sigma in x alone is a NIS of about 9: applied
+  Pose near = Pose::Identity();
+  near.translation().x() =
+      3.0 * std::hypot(ekf.config().visual_position_sigma_m, ekf.config().initial_position_sigma_m);
+  const EkfUpdateSummary v = ekf.UpdateVisualPose(near);
+  EXPECT_TRUE(v.applied);
+  EXPECT_FALSE(v.gated);
+  EXPECT_NEAR(v.nis, 9.0, 1e-6);
 }
 
 TEST(RollPitchYaw, InvertsRotationFromRollPitchYaw) {
@@ -214,6 +270,7 @@ TEST(Ekf, NeesOfASimulatedRunAveragesTheStateDimension) {
   // measurements carry noise R; a consistent filter's NEES averages 8 over the runs
   EkfConfig c;
   c.odometry_wheel_noise_m_per_sqrt_m = 0.0;  // R of the odometry independent of the reading
+  c.visual_gate_probability = 1.0;            // every visual pose applied, however improbable
   constexpr int kRuns = 200;
   constexpr int kSteps = 60;
   const double accel_sigma = c.accel_tilt_sigma_deg * kDeg;
@@ -234,9 +291,10 @@ TEST(Ekf, NeesOfASimulatedRunAveragesTheStateDimension) {
       const double T_s = rng.Uniform(0.025, 0.045);
       t_ns += SecondsToNs(T_s);
       const double T_k = NsToSeconds(SecondsToNs(T_s));
+      // the wheels measure the speed that drives the interval: the truth's before the step
+      const Eigen::Vector2d vw = truth.tail<2>();
       truth = CoordinatedTurnStep(truth, T_k) + Draw<kEkfStateDim>(ProcessNoise(c, T_k), &rng);
       EkfMeasurements m;
-      const Eigen::Vector2d vw = truth.tail<2>();
       m.odometry_v_omega = vw + Draw<2>(OdometryNoise(c, vw, T_k), &rng);
       Eigen::Matrix<double, 6, 6> R_visual = Eigen::Matrix<double, 6, 6>::Zero();
       R_visual.diagonal() << Eigen::Vector3d::Constant(std::pow(c.visual_position_sigma_m, 2)),

@@ -16,11 +16,13 @@
 #include <nlohmann/json.hpp>
 
 #include "core/config_io.hpp"
+#include "core/io/dataset.hpp"
 #include "core/io/file_io.hpp"
 #include "core/io/ply_io.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "core/random.hpp"
 #include "slam/pipeline/pipeline.hpp"
+#include "slam/registration/feature_alignment.hpp"
 #include "tests/testing/command.hpp"
 
 namespace rgbdlab {
@@ -321,10 +323,12 @@ TEST(SlamCommand, RunsTheFusedEkfOnTheRobotScenarioAndEvaluatesItsConsistency) {
   EXPECT_EQ(covariance[0].size(), 41u);
   EXPECT_EQ(io::ReadTumTrajectory((result / "trajectory.txt").string()).size(),
             static_cast<size_t>(kFrames));
-  // every update applied after the first frame: odometry, vision and the accelerometer
+  // every update applied after the first frame (row 1): odometry and the accelerometer; vision
+  // from the third, as the second frame's is the first match with the features of the first and
+  // starts the chain of visual measurements
   for (size_t i = 2; i < covariance.size(); ++i) {
     EXPECT_GE(std::stod(covariance[i][38]), 0.0) << "nis_odometry, row " << i;
-    EXPECT_GE(std::stod(covariance[i][39]), 0.0) << "nis_visual, row " << i;
+    EXPECT_EQ(std::stod(covariance[i][39]) >= 0.0, i >= 3) << "nis_visual, row " << i;
     EXPECT_GE(std::stod(covariance[i][40]), 0.0) << "nis_accelerometer, row " << i;
   }
 
@@ -337,8 +341,8 @@ TEST(SlamCommand, RunsTheFusedEkfOnTheRobotScenarioAndEvaluatesItsConsistency) {
   ASSERT_TRUE(fusion.at("nees_mean").is_number());
   EXPECT_GE(fusion.at("nees_mean").get<double>(), 0.0);
   EXPECT_EQ(fusion.at("nees").at("samples"), kFrames);
-  EXPECT_EQ(fusion.at("nis").at("visual").at("samples"), kFrames - 1);
-  EXPECT_DOUBLE_EQ(fusion.at("visual_share").get<double>(), 1.0);
+  EXPECT_EQ(fusion.at("nis").at("visual").at("samples"), kFrames - 2);
+  EXPECT_DOUBLE_EQ(fusion.at("visual_share").get<double>(), (kFrames - 2.0) / (kFrames - 1.0));
   EXPECT_LT(metrics.at("ate").at("rmse_m").get<double>(), 0.05);
 
   // a pipeline without the EKF writes no covariance.csv, and its fusion metrics are null
@@ -352,6 +356,42 @@ TEST(SlamCommand, RunsTheFusedEkfOnTheRobotScenarioAndEvaluatesItsConsistency) {
   EXPECT_TRUE(nlohmann::json::parse(io::ReadTextFile((plain / "metrics.json").string()))
                   .at("fusion")
                   .is_null());
+}
+
+TEST(SlamCommand, TheBlankCorridorGivesTheCameraNoFeaturesWhereTheCorridorHasMany) {
+  // paper 003's scarce landmarks: the Kinect of the P3-DX at x = 13 m (inside the blank stretch
+  // 9..17 m of corridor_blank.yaml), looking at the left wall, the right wall and down the
+  // corridor towards the start; the same poses in corridor.yaml
+  const fs::path dir = TempDir("blank_corridor");
+  std::map<std::string, std::vector<int>> keypoints;
+  for (const std::string scene : {"corridor", "corridor_blank"}) {
+    const fs::path scenario = dir / (scene + ".yaml");
+    io::WriteFileAtomic(scenario.string(),
+                        "scene: " + fs::absolute("scenes/" + scene + ".yaml").string() +
+                            "\nseed: 1\nrig:\n  type: static\n  poses:\n"
+                            "    - {xyz: [13, 0, 0.3], rpy_deg: [0, 0, 90]}\n"
+                            "    - {xyz: [13, 0, 0.3], rpy_deg: [0, 0, -90]}\n"
+                            "    - {xyz: [13, 0, 0.3], rpy_deg: [0, 0, 180]}\n");
+    const fs::path dataset = Simulate(dir / scene, scenario.string());
+    io::DatasetReader reader(dataset.string());
+    while (auto frame = reader.Next()) {
+      keypoints[scene].push_back(static_cast<int>(slam::DetectFeatures(*frame).points.size()));
+    }
+    ASSERT_EQ(keypoints[scene].size(), 3u) << scene;
+  }
+  for (size_t i = 0; i < 3; ++i) {
+    std::printf("[ measured ] view %zu: %d ORB keypoints with depth in corridor, %d in "
+                "corridor_blank\n",
+                i,
+                keypoints["corridor"][i],
+                keypoints["corridor_blank"][i]);
+    EXPECT_GT(keypoints["corridor"][i], 50) << i;
+  }
+  // the walls beside the camera are blank; down the corridor only the far end (beyond 4 m) has
+  // anything to detect
+  EXPECT_LT(keypoints["corridor_blank"][0], 20);
+  EXPECT_LT(keypoints["corridor_blank"][1], 20);
+  EXPECT_LT(keypoints["corridor_blank"][2], keypoints["corridor"][2] / 4);
 }
 
 }  // namespace
