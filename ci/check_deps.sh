@@ -16,4 +16,13 @@ check slam 'sim|scenes|evaluation' 'SLAM sees only SensorFrame'
 check core 'sim|scenes|slam|evaluation|apps' 'core is the bottom layer'
 check evaluation/metrics 'slam|sim' 'metrics are pure functions of their inputs'
 check sim 'slam|evaluation' 'the simulator knows nothing of SLAM'
+# core/geometry is inside core: the core check above keeps it free of the layers that use it.
+# Embree is included by core/geometry/embree_scene.hpp alone, so that one wrapper serves all
+hits=$(grep -rnE '#include +<embree3/' --include='*.cpp' --include='*.hpp' \
+  core scenes sim slam evaluation apps | grep -v '^core/geometry/embree_scene.hpp:' || true)
+if [[ -n $hits ]]; then
+  echo "ci/check_deps.sh: only core/geometry/embree_scene.hpp includes Embree:"
+  echo "$hits"
+  status=1
+fi
 exit $status

@@ -11,3 +11,4 @@ rgbdlab_add_library(core
     io/dataset.cpp
   DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_imgproc Threads::Threads
   PRIVATE_DEPS PNG::PNG)
+add_subdirectory(geometry)

@@ -4,10 +4,6 @@ rgbdlab_add_library(slam_preprocess
   DEPS rgbdlab::core
   PRIVATE_DEPS TBB::tbb)
 
-rgbdlab_add_library(slam_search
-  SOURCES search/kd_tree.cpp search/cell_table.cpp search/gate_distance.cpp
-  DEPS rgbdlab::core)
-
 rgbdlab_add_library(slam_filters
   SOURCES
     filters/pass_through.cpp
@@ -18,7 +14,7 @@ rgbdlab_add_library(slam_filters
     filters/random_sampling.cpp
     filters/bionic_filter.cpp
   DEPS rgbdlab::core
-  PRIVATE_DEPS rgbdlab::slam_search rgbdlab::pcl TBB::tbb)
+  PRIVATE_DEPS rgbdlab::geometry rgbdlab::pcl TBB::tbb)
 
 rgbdlab_add_library(slam_registration
   SOURCES
@@ -29,7 +25,7 @@ rgbdlab_add_library(slam_registration
     registration/sac_ia.cpp
     registration/feature_alignment.cpp
     registration/rgbd_alignment.cpp
-  DEPS rgbdlab::core rgbdlab::slam_search rgbdlab::slam_filters rgbdlab::slam_preprocess
+  DEPS rgbdlab::core rgbdlab::geometry rgbdlab::slam_filters rgbdlab::slam_preprocess
   PRIVATE_DEPS rgbdlab::pcl TBB::tbb opencv_core opencv_imgproc opencv_features2d)
 
 # GCC 12 reports -Warray-bounds false positives inside PCL's inlined Eigen code

@@ -1,4 +1,5 @@
-# evaluation metrics: ATE, RPE (TUM benchmark semantics), map scores (Embree closest point),
+# evaluation metrics: ATE, RPE (TUM benchmark semantics), map scores (core/geometry's Embree
+# closest point and k-d tree),
 # overlap of consecutive truth frames
 rgbdlab_add_library(evaluation_metrics
   SOURCES
@@ -10,4 +11,4 @@ rgbdlab_add_library(evaluation_metrics
     map_score.cpp
     overlap.cpp
   DEPS rgbdlab::core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS embree TBB::tbb)
+  PRIVATE_DEPS rgbdlab::geometry embree TBB::tbb)

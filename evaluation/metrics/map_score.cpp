@@ -6,10 +6,11 @@
 #include <memory>
 #include <stdexcept>
 
-#include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
+
+#include "core/geometry/embree_scene.hpp"
+#include "core/geometry/kd_tree.hpp"
 
 namespace rgbdlab::eval {
 
@@ -60,168 +61,6 @@ void CheckMesh(const SurfaceMesh& mesh) {
     }
   }
 }
-
-// ---- closest point on the surface with Embree ----
-
-struct EmbreeDeviceDeleter {
-  void operator()(RTCDevice device) const { rtcReleaseDevice(device); }
-};
-struct EmbreeSceneDeleter {
-  void operator()(RTCScene scene) const { rtcReleaseScene(scene); }
-};
-using EmbreeDevicePtr = std::unique_ptr<RTCDeviceTy, EmbreeDeviceDeleter>;
-using EmbreeScenePtr = std::unique_ptr<RTCSceneTy, EmbreeSceneDeleter>;
-
-void ThrowIfEmbreeFailed(RTCDevice device, const char* what) {
-  const RTCError error = rtcGetDeviceError(device);
-  if (error != RTC_ERROR_NONE) {
-    throw std::runtime_error(std::string("ScoreMap: Embree failed to ") + what + " (error " +
-                             std::to_string(static_cast<int>(error)) + ")");
-  }
-}
-
-// closest point to p on triangle abc (Ericson, Real-Time Collision Detection, 5.1.5)
-Eigen::Vector3f ClosestPointOnTriangle(const Eigen::Vector3f& p,
-                                       const Eigen::Vector3f& a,
-                                       const Eigen::Vector3f& b,
-                                       const Eigen::Vector3f& c) {
-  const Eigen::Vector3f ab = b - a;
-  const Eigen::Vector3f ac = c - a;
-  const Eigen::Vector3f ap = p - a;
-  const float d1 = ab.dot(ap);
-  const float d2 = ac.dot(ap);
-  if (d1 <= 0.0f && d2 <= 0.0f) return a;
-  const Eigen::Vector3f bp = p - b;
-  const float d3 = ab.dot(bp);
-  const float d4 = ac.dot(bp);
-  if (d3 >= 0.0f && d4 <= d3) return b;
-  const float vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0f && d1 >= 0.0f && d3 <= 0.0f) return a + (d1 / (d1 - d3)) * ab;
-  const Eigen::Vector3f cp = p - c;
-  const float d5 = ab.dot(cp);
-  const float d6 = ac.dot(cp);
-  if (d6 >= 0.0f && d5 <= d6) return c;
-  const float vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0f && d2 >= 0.0f && d6 <= 0.0f) return a + (d2 / (d2 - d6)) * ac;
-  const float va = d3 * d6 - d5 * d4;
-  if (va <= 0.0f && (d4 - d3) >= 0.0f && (d5 - d6) >= 0.0f) {
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  }
-  const float denom = 1.0f / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
-struct ClosestQuery {
-  const SurfaceMesh* mesh = nullptr;
-  float distance_m = std::numeric_limits<float>::infinity();
-  int triangle = -1;
-};
-
-// Embree's per-primitive callback: shrinks the query radius to the closest triangle so far
-bool ClosestPointCallback(RTCPointQueryFunctionArguments* args) {
-  auto* query = static_cast<ClosestQuery*>(args->userPtr);
-  const SurfaceMesh& mesh = *query->mesh;
-  const Eigen::Vector3i& tri = mesh.triangles[args->primID];
-  const Eigen::Vector3f p(args->query->x, args->query->y, args->query->z);
-  const Eigen::Vector3f q = ClosestPointOnTriangle(
-      p, mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
-  const float d = (q - p).norm();
-  if (d >= args->query->radius) return false;
-  args->query->radius = d;
-  query->distance_m = d;
-  query->triangle = static_cast<int>(args->primID);
-  return true;
-}
-
-// ---- map points near a sample: a hash grid of cell size tau ----
-
-class PointGrid {
- public:
-  PointGrid(const PointCloud& points, double cell_m) : points_(points), inv_cell_(1.0 / cell_m) {
-    // sort point indices by cell, then index the cells' ranges in an open-addressing table
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(points.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size()), [&](const auto& r) {
-      for (size_t i = r.begin(); i < r.end(); ++i) {
-        keyed[i] = {Key(Cell(points[i])), static_cast<std::uint32_t>(i)};
-      }
-    });
-    tbb::parallel_sort(keyed.begin(), keyed.end());
-    order_.resize(points.size());
-    for (size_t i = 0; i < keyed.size(); ++i) order_[i] = keyed[i].second;
-    size_t capacity = 16;
-    while (capacity < 2 * keyed.size()) capacity *= 2;
-    mask_ = capacity - 1;
-    slots_.assign(capacity, Slot{kEmpty, 0, 0});
-    for (size_t begin = 0; begin < keyed.size();) {
-      size_t end = begin;
-      while (end < keyed.size() && keyed[end].first == keyed[begin].first) ++end;
-      size_t h = Hash(keyed[begin].first) & mask_;
-      while (slots_[h].key != kEmpty) h = (h + 1) & mask_;
-      slots_[h] = {
-          keyed[begin].first, static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(end)};
-      begin = end;
-    }
-  }
-
-  // whether any point lies within `radius_m` (<= the cell size) of p
-  bool AnyWithin(const Eigen::Vector3d& p, double radius_m) const {
-    const double r2 = radius_m * radius_m;
-    const Eigen::Vector3i c = Cell(p);
-    // the point's own cell first: that is where a match usually is
-    if (AnyInCell(c, p, r2)) return true;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          if (AnyInCell(c + Eigen::Vector3i(dx, dy, dz), p, r2)) return true;
-        }
-      }
-    }
-    return false;
-  }
-
- private:
-  static constexpr std::uint64_t kEmpty = std::numeric_limits<std::uint64_t>::max();
-  struct Slot {
-    std::uint64_t key;
-    std::uint32_t begin;
-    std::uint32_t end;
-  };
-
-  Eigen::Vector3i Cell(const Eigen::Vector3d& p) const {
-    return (p * inv_cell_).array().floor().cast<int>();
-  }
-  // 21 bits per axis: +-2^20 cells, 52 km at 5 cm
-  static std::uint64_t Key(const Eigen::Vector3i& c) {
-    constexpr std::uint64_t kMask = (1u << 21) - 1;
-    return ((static_cast<std::uint64_t>(c.x() + (1 << 20)) & kMask) << 42) |
-           ((static_cast<std::uint64_t>(c.y() + (1 << 20)) & kMask) << 21) |
-           (static_cast<std::uint64_t>(c.z() + (1 << 20)) & kMask);
-  }
-  static std::uint64_t Hash(std::uint64_t key) {
-    key ^= key >> 33;
-    key *= 0xff51afd7ed558ccdULL;
-    key ^= key >> 33;
-    return key;
-  }
-  bool AnyInCell(const Eigen::Vector3i& c, const Eigen::Vector3d& p, double r2) const {
-    const std::uint64_t key = Key(c);
-    for (size_t h = Hash(key) & mask_; slots_[h].key != kEmpty; h = (h + 1) & mask_) {
-      if (slots_[h].key != key) continue;
-      for (std::uint32_t i = slots_[h].begin; i < slots_[h].end; ++i) {
-        if ((points_[order_[i]] - p).squaredNorm() <= r2) return true;
-      }
-      return false;
-    }
-    return false;
-  }
-
-  const PointCloud& points_;
-  double inv_cell_;
-  std::vector<std::uint32_t> order_;
-  std::vector<Slot> slots_;
-  size_t mask_ = 0;
-};
 
 double Median(std::vector<float> values) {
   const size_t mid = values.size() / 2;
@@ -473,57 +312,18 @@ MapScore ScoreMap(const SurfaceMesh& mesh,
     std::vector<std::uint8_t> dynamic(mesh.triangles.size());
     for (size_t t = 0; t < mesh.triangles.size(); ++t) dynamic[t] = mesh.IsDynamic(t) ? 1 : 0;
 
-    EmbreeDevicePtr device(rtcNewDevice(nullptr));
-    if (!device) throw std::runtime_error("ScoreMap: Embree could not create a device");
-    EmbreeScenePtr scene(rtcNewScene(device.get()));
-    RTCGeometry geometry = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry,
-                                                                 RTC_BUFFER_TYPE_VERTEX,
-                                                                 0,
-                                                                 RTC_FORMAT_FLOAT3,
-                                                                 3 * sizeof(float),
-                                                                 mesh.vertices.size()));
-    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry,
-                                                                   RTC_BUFFER_TYPE_INDEX,
-                                                                   0,
-                                                                   RTC_FORMAT_UINT3,
-                                                                   3 * sizeof(unsigned),
-                                                                   mesh.triangles.size()));
-    ThrowIfEmbreeFailed(device.get(), "allocate the mesh buffers");
-    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-      for (int k = 0; k < 3; ++k) vertices[3 * i + k] = mesh.vertices[i][k];
-    }
-    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-      for (int k = 0; k < 3; ++k) indices[3 * t + k] = static_cast<unsigned>(mesh.triangles[t][k]);
-    }
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(scene.get(), geometry);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(scene.get());
-    ThrowIfEmbreeFailed(device.get(), "build the scene");
-
+    const geometry::TriangleMeshScene surface(mesh.vertices, mesh.triangles);
     const float tau = static_cast<float>(config.tau_m);
     const float first_radius = 4.0f * tau;
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, map_points_world.size(), 1024), [&](const auto& r) {
-          RTCPointQueryContext context;
-          rtcInitPointQueryContext(&context);
           for (size_t i = r.begin(); i < r.end(); ++i) {
-            const Eigen::Vector3d& p = map_points_world[i];
-            RTCPointQuery query;
-            query.x = static_cast<float>(p.x());
-            query.y = static_cast<float>(p.y());
-            query.z = static_cast<float>(p.z());
-            query.time = 0.0f;
+            const Eigen::Vector3f p = map_points_world[i].cast<float>();
             // search near the point first, where a good map's surface is; only points with
             // nothing within that radius search the whole scene
-            query.radius = first_radius;
-            ClosestQuery closest;
-            closest.mesh = &mesh;
-            rtcPointQuery(scene.get(), &query, &context, ClosestPointCallback, &closest);
+            geometry::ClosestTriangle closest = surface.Closest(p, first_radius);
             if (closest.triangle < 0) {
-              query.radius = std::numeric_limits<float>::infinity();
-              rtcPointQuery(scene.get(), &query, &context, ClosestPointCallback, &closest);
+              closest = surface.Closest(p, std::numeric_limits<float>::infinity());
             }
             score.distances_m[i] = closest.distance_m;
             const bool on_dynamic = closest.triangle >= 0 && dynamic[closest.triangle];
@@ -531,7 +331,7 @@ MapScore ScoreMap(const SurfaceMesh& mesh,
             precise[i] = !on_dynamic && closest.distance_m <= tau ? 1 : 0;
           }
         });
-    ThrowIfEmbreeFailed(device.get(), "run the closest-point queries");
+    surface.ThrowIfError("ScoreMap: the closest-point queries");
   }
   size_t precise_count = 0;
   double distance_sum = 0.0;
@@ -554,14 +354,15 @@ MapScore ScoreMap(const SurfaceMesh& mesh,
   } else if (map_points_world.empty()) {
     score.recall = 0.0;
   } else {
-    const PointGrid grid(map_points_world, config.tau_m);
+    const geometry::KdTree tree(map_points_world);
+    const double tau_sq = config.tau_m * config.tau_m;
     std::vector<std::uint8_t> matched(observed_samples_world.size(), 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, observed_samples_world.size(), 4096),
-                      [&](const auto& r) {
-                        for (size_t i = r.begin(); i < r.end(); ++i) {
-                          matched[i] = grid.AnyWithin(observed_samples_world[i], config.tau_m);
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, observed_samples_world.size(), 4096), [&](const auto& r) {
+          for (size_t i = r.begin(); i < r.end(); ++i) {
+            matched[i] = tree.Nearest(observed_samples_world[i], tau_sq, nullptr) >= 0;
+          }
+        });
     size_t matched_count = 0;
     for (const std::uint8_t m : matched) matched_count += m;
     score.recall =

@@ -7,7 +7,7 @@
 ///   1. SampleSurface(): points on the true static surface at a fixed spacing;
 ///   2. MarkObservedInView() / MarkObservedWhere(): which of them the true camera saw;
 ///   3. ScoreMap(): distances from map points to the surface (Embree closest-point queries) and
-///      from observed samples to the map (a hash grid), and the scores.
+///      from observed samples to the map (a k-d tree), and the scores.
 
 #include <cstdint>
 #include <functional>

@@ -9,10 +9,10 @@
 
 #include <Eigen/Core>
 
+#include "core/geometry/embree_scene.hpp"
 #include "core/types.hpp"
 #include "core/vector_clones.hpp"
 #include "sim/sensors/kinect_workspace.hpp"
-#include "sim/world/embree_scene.hpp"
 #include "sim/world/world_model.hpp"
 
 namespace rgbdlab::sim::kinect {

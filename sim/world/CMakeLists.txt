@@ -1,5 +1,5 @@
-# the ray-casting world: Embree scenes built from a scenes::Scene
+# the ray-casting world: Embree scenes (core/geometry) built from a scenes::Scene
 rgbdlab_add_library(sim_world
-  SOURCES embree_scene.cpp world_model.cpp
-  DEPS rgbdlab::core rgbdlab::scenes
+  SOURCES world_model.cpp
+  DEPS rgbdlab::core rgbdlab::geometry rgbdlab::scenes
   PRIVATE_DEPS embree)

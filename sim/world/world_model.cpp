@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/geometry/embree_scene.hpp"
 #include "core/vector_clones.hpp"
-#include "sim/world/embree_scene.hpp"
 
 namespace rgbdlab::sim {
 namespace {
@@ -32,36 +32,12 @@ void CheckMesh(const scenes::SceneObject& object) {
 
 // a triangle geometry of `mesh`, its vertices mapped by T (world for static, identity for dynamic)
 void AttachMesh(const EmbreeDevice& device,
-                RTCScene scene,
+                EmbreeScene* scene,
                 const scenes::TriangleMesh& mesh,
                 const Eigen::Isometry3f& T) {
-  RTCGeometry geometry = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry,
-                                                               RTC_BUFFER_TYPE_VERTEX,
-                                                               0,
-                                                               RTC_FORMAT_FLOAT3,
-                                                               3 * sizeof(float),
-                                                               mesh.vertices.size()));
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry,
-                                                                 RTC_BUFFER_TYPE_INDEX,
-                                                                 0,
-                                                                 RTC_FORMAT_UINT3,
-                                                                 3 * sizeof(unsigned),
-                                                                 mesh.triangles.size()));
-  device.ThrowIfError("rtcSetNewGeometryBuffer");
-  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const Eigen::Vector3f p = T * mesh.vertices[i];
-    vertices[3 * i + 0] = p.x();
-    vertices[3 * i + 1] = p.y();
-    vertices[3 * i + 2] = p.z();
-  }
-  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
-    for (int k = 0; k < 3; ++k) indices[3 * i + k] = static_cast<unsigned>(mesh.triangles[i][k]);
-  }
-  rtcCommitGeometry(geometry);
-  rtcAttachGeometry(scene, geometry);
-  rtcReleaseGeometry(geometry);
-  device.ThrowIfError("attaching a triangle mesh");
+  std::vector<Eigen::Vector3f> vertices(mesh.vertices.size());
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) vertices[i] = T * mesh.vertices[i];
+  scene->AttachTriangles(device, vertices, mesh.triangles);
 }
 
 void AttachInstance(const EmbreeDevice& device,
@@ -100,13 +76,13 @@ WorldModel::WorldModel(scenes::Scene scene)
     if (object.dynamic) {
       // a sub-scene in the object frame, placed per snapshot
       auto sub = std::make_unique<EmbreeScene>(*device_);
-      AttachMesh(*device_, sub->get(), object.mesh, Eigen::Isometry3f::Identity());
+      AttachMesh(*device_, sub.get(), object.mesh, Eigen::Isometry3f::Identity());
       rtcCommitScene(sub->get());
       device_->ThrowIfError("rtcCommitScene (dynamic object '" + object.name + "')");
       dynamic_object_index_.push_back(i);
       dynamic_scenes_.push_back(std::move(sub));
     } else {
-      AttachMesh(*device_, static_scene_->get(), object.mesh, object.T_world_object.cast<float>());
+      AttachMesh(*device_, static_scene_.get(), object.mesh, object.T_world_object.cast<float>());
       static_object_of_geometry_.push_back(i);
     }
   }
@@ -236,28 +212,14 @@ std::optional<RayHit> WorldSnapshot::CastRay(const Eigen::Vector3d& origin_world
                                              double max_distance_m) const {
   const Eigen::Vector3f o = origin_world.cast<float>();
   const Eigen::Vector3f d = direction_world.normalized().cast<float>();
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit rayhit{};
-  rayhit.ray.org_x = o.x();
-  rayhit.ray.org_y = o.y();
-  rayhit.ray.org_z = o.z();
-  rayhit.ray.dir_x = d.x();
-  rayhit.ray.dir_y = d.y();
-  rayhit.ray.dir_z = d.z();
-  rayhit.ray.tnear = 0.0f;
-  rayhit.ray.tfar = static_cast<float>(max_distance_m);
-  rayhit.ray.mask = static_cast<unsigned>(-1);
-  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(embree_scene().get(), &context, &rayhit);
-  const int index = ObjectIndex(rayhit.hit.instID[0], rayhit.hit.geomID);
+  const geometry::EmbreeRayHit ray_hit =
+      embree_scene().Intersect(o, d, 0.0f, static_cast<float>(max_distance_m));
+  const int index = ObjectIndex(ray_hit.instance_id, ray_hit.geometry_id);
   if (index < 0) return std::nullopt;
   RayHit hit;
-  hit.distance_m = rayhit.ray.tfar;
+  hit.distance_m = ray_hit.distance_m;
   hit.object_id = model_->scene_.objects[index].id;
-  Eigen::Vector3f n =
-      NormalWorld(index, Eigen::Vector3f(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z));
+  Eigen::Vector3f n = NormalWorld(index, ray_hit.geometric_normal);
   if (n.dot(d) > 0.0f) n = -n;
   hit.normal_world = n.cast<double>();
   return hit;

@@ -8,7 +8,7 @@
 /// when nothing moves, otherwise a small top-level scene that instances the static scene and the
 /// dynamic sub-scenes at their poses at time t (MuJoCo's mjModel / mjData split).
 ///
-/// Sensors trace the snapshot's Embree scene directly (sim/world/embree_scene.hpp, from `.cpp`
+/// Sensors trace the snapshot's Embree scene directly (core/geometry/embree_scene.hpp, from `.cpp`
 /// files only) and resolve hits to objects, normals and albedo through the snapshot.
 
 #include <algorithm>
@@ -25,10 +25,15 @@
 #include "core/types.hpp"
 #include "scenes/scene.hpp"
 
-namespace rgbdlab::sim {
-
+namespace rgbdlab::geometry {
 class EmbreeDevice;
 class EmbreeScene;
+}  // namespace rgbdlab::geometry
+
+namespace rgbdlab::sim {
+
+using geometry::EmbreeDevice;
+using geometry::EmbreeScene;
 class WorldSnapshot;
 
 /// Embree's "no geometry" id (RTC_INVALID_GEOMETRY_ID), repeated here to keep Embree out.
@@ -116,7 +121,7 @@ class WorldSnapshot {
   TimestampNs t_ns() const { return t_ns_; }
   const WorldModel& model() const { return *model_; }
 
-  /// The Embree scene to trace; its definition is in sim/world/embree_scene.hpp.
+  /// The Embree scene to trace; its definition is in core/geometry/embree_scene.hpp.
   const EmbreeScene& embree_scene() const;
 
   /// Index into `model().scene().objects` of a hit given Embree's `instID[0]` and `geomID`;

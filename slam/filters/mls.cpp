@@ -15,10 +15,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/geometry/cell_grid.hpp"
 #include "core/vector_clones.hpp"
 #include "slam/filters/finite_points.hpp"
 #include "slam/filters/voxel_grid.hpp"
-#include "slam/search/cell_grid.hpp"
 
 namespace rgbdlab::slam {
 
@@ -230,15 +230,15 @@ PointCloud SmoothMlsFast(const PointCloud& finite,
                          const MlsConfig& config,
                          std::vector<Eigen::Vector3d>* normals) {
   // cells of the search radius: a point's neighbours lie in the 3 x 3 x 3 block around its cell
-  const CellGrid grid(finite, config.search_radius_m);
+  const geometry::CellGrid grid(finite, config.search_radius_m);
   const double r2 = config.search_radius_m * config.search_radius_m;
   std::vector<Projection> projected(finite.size());
   std::vector<char> kept(finite.size(), 0);
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, grid.num_cells()),
       [&](const auto& range) RGBDLAB_VECTOR_CLONES {
-        std::vector<CellGrid::Range> block;
-        BlockPoints candidates;
+        std::vector<geometry::CellGrid::Range> block;
+        geometry::BlockPoints candidates;
         std::vector<int> inside;
         std::vector<Eigen::Vector3d> nb;
         for (size_t cell = range.begin(); cell != range.end(); ++cell) {

@@ -12,9 +12,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/geometry/cell_grid.hpp"
 #include "core/vector_clones.hpp"
 #include "slam/filters/finite_points.hpp"
-#include "slam/search/cell_grid.hpp"
 
 namespace rgbdlab::slam {
 
@@ -22,7 +22,7 @@ namespace {
 
 // a grid whose cells hold about `target` points each on a surface cloud, so that the k nearest
 // neighbours of most points lie in the 3 x 3 x 3 block around their cell
-CellGrid MakeGrid(const PointCloud& cloud, double target) {
+geometry::CellGrid MakeGrid(const PointCloud& cloud, double target) {
   Eigen::Vector3d lo = cloud[0];
   Eigen::Vector3d hi = cloud[0];
   for (const Eigen::Vector3d& p : cloud) {
@@ -37,7 +37,7 @@ CellGrid MakeGrid(const PointCloud& cloud, double target) {
   if (!(cell_m > 0.0) || !std::isfinite(cell_m)) cell_m = 1.0;
   // then a few corrections from the occupancy, as on a surface (points per cell ~ cell^2)
   for (int attempt = 0;; ++attempt) {
-    CellGrid grid(cloud, cell_m);
+    geometry::CellGrid grid(cloud, cell_m);
     const double occupancy = n / static_cast<double>(grid.num_cells());
     if (attempt == 3 || (occupancy > target / 1.5 && occupancy < target * 1.5)) return grid;
     if (occupancy >= n) return grid;  // everything in one cell: finer cells will not help
@@ -107,15 +107,15 @@ RGBDLAB_VECTOR_CLONES Smallest SmallestOf(const std::vector<double>& values,
 // between the two bounds this point's k-th distance (triangle inequality), which prunes the
 // candidates. Each point's sum runs in an order fixed by the grid alone.
 std::vector<double> MeanNeighbourDistances(const PointCloud& cloud, int k) {
-  const CellGrid grid = MakeGrid(cloud, std::max(2.0, (k + 1) / 3.0));
+  const geometry::CellGrid grid = MakeGrid(cloud, std::max(2.0, (k + 1) / 3.0));
   const auto wanted = static_cast<size_t>(k) + 1;
   std::vector<double> mean_dist(cloud.size());
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, grid.num_cells()),
       [&](const auto& range) RGBDLAB_VECTOR_CLONES {
-        std::vector<CellGrid::Range> ranges;
-        BlockPoints near_block;
-        BlockPoints far_block;
+        std::vector<geometry::CellGrid::Range> ranges;
+        geometry::BlockPoints near_block;
+        geometry::BlockPoints far_block;
         std::vector<double> d2;
         SmallestScratch scratch;
         bool have_previous = false;

@@ -6,11 +6,11 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/geometry/gate_distance.hpp"
+#include "core/geometry/kd_tree.hpp"
 #include "core/random.hpp"
 #include "slam/registration/fast_icp.hpp"
 #include "slam/registration/rigid_fit.hpp"
-#include "slam/search/gate_distance.hpp"
-#include "slam/search/kd_tree.hpp"
 
 namespace rgbdlab::slam {
 
@@ -57,13 +57,13 @@ size_t RandomIndex(Rng* rng, size_t n) {
 // pcl::SampleConsensusInitialAlignment::computeTransformation with an identity guess
 Pose SampleConsensusAlignment(const FpfhCloud& src,
                               const FpfhCloud& tgt,
-                              const KdTree& tgt_tree,
+                              const geometry::KdTree& tgt_tree,
                               const SacIaConfig& config) {
   Rng rng(config.seed);
   const size_t ns = src.points.size();
   const auto nr_samples = static_cast<size_t>(config.num_samples);
   const double gate_d2 = config.max_correspondence_m * config.max_correspondence_m;
-  const GateDistance gate(tgt.points, config.max_correspondence_m);
+  const geometry::GateDistance gate(tgt.points, config.max_correspondence_m);
   double min_sample_distance = config.min_sample_distance_m;
   std::vector<std::vector<int>> similar(ns);  // nearest features, computed on first use
   std::vector<size_t> samples;
@@ -149,7 +149,7 @@ SacIaResult AlignSacIaIcpFast(const PointCloud& source,
   result.target_features = static_cast<int>(target_features.points.size());
   if (source_features.points.size() >= static_cast<size_t>(config.num_samples) &&
       target_features.points.size() >= static_cast<size_t>(config.num_samples)) {
-    const KdTree target_tree(target_features.points);
+    const geometry::KdTree target_tree(target_features.points);
     result.T_target_source_initial =
         SampleConsensusAlignment(source_features, target_features, target_tree, config);
     result.initial_fitness =

@@ -94,7 +94,9 @@ std::optional<std::string> FastIcpConfig::Validate() const {
   return std::nullopt;
 }
 
-std::vector<Eigen::Vector3d> EstimateNormals(const PointCloud& points, const KdTree& tree, int k) {
+std::vector<Eigen::Vector3d> EstimateNormals(const PointCloud& points,
+                                             const geometry::KdTree& tree,
+                                             int k) {
   std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::Zero());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size()), [&](const auto& range) {
     std::vector<int> indices;
@@ -129,8 +131,8 @@ IcpTarget::IcpTarget(const PointCloud& points, const FastIcpConfig& config) {
   // same distance (the depth's grid makes such ties) another may win: 8 of the 16 runs of the 3DLM
   // study changed, 7 in their last digits and one SAC-IA run by more
   constexpr int kLeafSize = 16;
-  tree_ = std::make_shared<const KdTree>(points_, kLeafSize);
-  near_ = std::make_shared<const CellTable>(points_, kTableCellM);
+  tree_ = std::make_shared<const geometry::KdTree>(points_, kLeafSize);
+  near_ = std::make_shared<const geometry::CellTable>(points_, kTableCellM);
   // a cloud too wide for the table's 4 cm cells gets coarser ones, whose rows hold too many points
   if (near_->cell_size_m() != kTableCellM) near_.reset();
   if (config.metric == "point_to_plane") {
@@ -280,7 +282,7 @@ double MeanNearestDistanceSq(const PointCloud& source,
 }  // namespace
 
 double ComputeFitness(const PointCloud& source,
-                      const KdTree& target_tree,
+                      const geometry::KdTree& target_tree,
                       const Pose& T_target_source,
                       double max_distance_m) {
   return MeanNearestDistanceSq(source,

@@ -7,12 +7,12 @@
 
 #include <Eigen/Core>
 
+#include "core/geometry/cell_table.hpp"
+#include "core/geometry/kd_tree.hpp"
 #include "core/nvp.hpp"
 #include "core/types.hpp"
 #include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/icp.hpp"
-#include "slam/search/cell_table.hpp"
-#include "slam/search/kd_tree.hpp"
 
 namespace rgbdlab::slam {
 
@@ -74,13 +74,13 @@ class IcpTarget {
   /// False for a target built from an OrganizedCloud.
   bool has_tree() const { return tree_ != nullptr; }
   /// @pre has_tree().
-  const KdTree& tree() const { return *tree_; }
+  const geometry::KdTree& tree() const { return *tree_; }
   /// Index of the nearest target point to p with squared distance <= max_dist_sq [m^2], or -1;
   /// writes the squared distance to *dist_sq. Exact: the cell table answers searches within
   /// kTableSearchM (those of points that ICP's last iteration matched, bounded by that match,
   /// and most of the fitness's), the k-d tree the longer ones, and all of them where the cloud
-  /// spans more than CellTable::kMaxCells of the table's cells. The two give the same distances,
-  /// but of target points at exactly the same distance they may pick different ones.
+  /// spans more than geometry::CellTable::kMaxCells of the table's cells. The two give the same
+  /// distances, but of target points at exactly the same distance they may pick different ones.
   /// @pre has_tree().
   int Nearest(const Eigen::Vector3d& p, double max_dist_sq, double* dist_sq) const;
   /// The cells of the table [m]: about twice the 2 cm voxel spacing of the papers' clouds.
@@ -94,8 +94,8 @@ class IcpTarget {
  private:
   PointCloud points_;
   std::vector<Eigen::Vector3d> normals_;
-  std::shared_ptr<const KdTree> tree_;
-  std::shared_ptr<const CellTable> near_;
+  std::shared_ptr<const geometry::KdTree> tree_;
+  std::shared_ptr<const geometry::CellTable> near_;
   // pixel lookup of a projective target; @pre the points are set
   void IndexPixels(const std::vector<Eigen::Vector2i>& pixels, const CameraIntrinsics& K);
 
@@ -114,7 +114,9 @@ int ProjectiveNearest(const IcpTarget& target,
 
 /// Unit surface normals by PCA of the k nearest neighbours (including the point itself); zero
 /// vectors where fewer than 3 neighbours exist. Orientation is arbitrary. Parallel, deterministic.
-std::vector<Eigen::Vector3d> EstimateNormals(const PointCloud& points, const KdTree& tree, int k);
+std::vector<Eigen::Vector3d> EstimateNormals(const PointCloud& points,
+                                             const geometry::KdTree& tree,
+                                             int k);
 
 /// rgbdlab's fast ICP: the same correspondences, gates and stopping rules as AlignIcpPcl() (the
 /// PCL reference), in double precision, with the correspondence search and the normal equations
@@ -140,7 +142,7 @@ IcpResult AlignIcpFast(const PointCloud& source,
 /// squared nearest-neighbour distance [m^2] over the points whose nearest target is within
 /// max_distance_m (0: no limit); -1 when no point counts.
 double ComputeFitness(const PointCloud& source,
-                      const KdTree& target_tree,
+                      const geometry::KdTree& target_tree,
                       const Pose& T_target_source,
                       double max_distance_m = 0.0);
 

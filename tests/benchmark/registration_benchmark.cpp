@@ -15,8 +15,8 @@
 // BM_IcpNearest/kdtree|table: the searches of ICP's later iterations on that pair: each source
 // point, at the true relative pose, looks for its nearest target point within its distance to
 // that point plus 3 mm (the last iteration's match bounds it so), within ICP's 15 cm gate.
-// kdtree (KdTree, the baseline) against table (CellTable, which AlignIcpFast uses for them);
-// the same distances (checked before timing). items/s = searches/s.
+// kdtree (geometry::KdTree, the baseline) against table (geometry::CellTable, which AlignIcpFast
+// uses for them); the same distances (checked before timing). items/s = searches/s.
 //
 // BM_FrameToFrame/icp_raw|icp_random|icp_bionic: one whole frame of the RGB-D front end
 // (slam/configs/rgbd_icp_*.yaml: features, clouds, alignment to the keyframe, keyframes into the
@@ -33,6 +33,8 @@
 #include <benchmark/benchmark.h>
 
 #include "core/config_io.hpp"
+#include "core/geometry/cell_table.hpp"
+#include "core/geometry/kd_tree.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "slam/filters/voxel_grid.hpp"
@@ -40,8 +42,6 @@
 #include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/fast_icp.hpp"
 #include "slam/registration/icp.hpp"
-#include "slam/search/cell_table.hpp"
-#include "slam/search/kd_tree.hpp"
 #include "tests/slam/synthetic_clouds.hpp"
 
 namespace rgbdlab::slam {
@@ -156,7 +156,7 @@ template <typename Search>
 void BM_IcpNearest(benchmark::State& state) {
   if (SkipWithoutScenario(state)) return;
   const Pair& pair = CorridorPair(false);
-  const KdTree tree(pair.target, 16);
+  const geometry::KdTree tree(pair.target, 16);
   constexpr double kGate = 0.15;
   std::vector<Eigen::Vector3d> queries;
   std::vector<double> bounds_d2;
@@ -189,12 +189,12 @@ void BM_IcpNearest(benchmark::State& state) {
   benchmark::DoNotOptimize(found);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(queries.size()));
 }
-// KdTree with AlignIcpFast's leaves of 16 points (its second argument)
-struct Tree16 : KdTree {
-  Tree16(const PointCloud& points, double) : KdTree(points, 16) {}
+// geometry::KdTree with AlignIcpFast's leaves of 16 points (its second argument)
+struct Tree16 : geometry::KdTree {
+  Tree16(const PointCloud& points, double) : geometry::KdTree(points, 16) {}
 };
 BENCHMARK_TEMPLATE(BM_IcpNearest, Tree16)->Name("BM_IcpNearest/kdtree")->UseRealTime();
-BENCHMARK_TEMPLATE(BM_IcpNearest, CellTable)->Name("BM_IcpNearest/table")->UseRealTime();
+BENCHMARK_TEMPLATE(BM_IcpNearest, geometry::CellTable)->Name("BM_IcpNearest/table")->UseRealTime();
 
 // one frame of the pipeline per iteration, the walk's frames in order; the pipeline restarts
 // (untimed) at the end of the walk

@@ -20,9 +20,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/geometry/embree_scene.hpp"
 #include "scenes/scene.hpp"
 #include "sim/sensors/kinect.hpp"
-#include "sim/world/embree_scene.hpp"
 #include "sim/world/world_model.hpp"
 #include "tests/testing/tiny_scenes.hpp"
 

@@ -12,6 +12,7 @@
 #include <pcl/point_types.h>
 #include <tbb/task_arena.h>
 
+#include "core/geometry/kd_tree.hpp"
 #include "core/random.hpp"
 #include "slam/filters/bionic_filter.hpp"
 #include "slam/filters/mls.hpp"
@@ -19,7 +20,6 @@
 #include "slam/filters/pass_through.hpp"
 #include "slam/filters/random_sampling.hpp"
 #include "slam/filters/voxel_grid.hpp"
-#include "slam/search/kd_tree.hpp"
 #include "tests/slam/config_testing.hpp"
 #include "tests/slam/synthetic_clouds.hpp"
 
@@ -171,7 +171,7 @@ TEST_P(VoxelDownsampleOracle, MatchesPclVoxelGrid) {
   EXPECT_NEAR(static_cast<double>(ours.size()), n, 1e-3 * n);
   PointCloud theirs_d;
   for (const auto& p : theirs) theirs_d.emplace_back(p.x, p.y, p.z);
-  const KdTree tree(theirs_d);
+  const geometry::KdTree tree(theirs_d);
   int matched = 0;
   for (const auto& p : ours) {
     if (tree.Nearest(p, 1e-5 * 1e-5, nullptr) >= 0) ++matched;
@@ -222,7 +222,7 @@ TEST(RemoveStatisticalOutliers, MatchesPclStatisticalOutlierRemoval) {
   EXPECT_NEAR(static_cast<double>(ours.size()), n, 2e-3 * n);
   PointCloud theirs_d;
   for (const auto& p : theirs) theirs_d.emplace_back(p.x, p.y, p.z);
-  const KdTree tree(theirs_d);
+  const geometry::KdTree tree(theirs_d);
   int matched = 0;
   for (const auto& p : ours) {
     if (tree.Nearest(p, 1e-12, nullptr) >= 0) ++matched;
@@ -242,7 +242,7 @@ PointCloud RealisticScan() {
 
 // the reference of RemoveStatisticalOutliers(): k nearest neighbours from the k-d tree
 PointCloud SorByKdTree(const PointCloud& cloud, const StatisticalOutlierConfig& config) {
-  const KdTree tree(cloud);
+  const geometry::KdTree tree(cloud);
   std::vector<double> mean_dist(cloud.size());
   std::vector<int> indices;
   std::vector<double> d2;

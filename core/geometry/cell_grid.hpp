@@ -18,7 +18,7 @@
 #include "core/types.hpp"
 #include "core/vector_clones.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 
 /// Cells of edge cell_size_m, anchored at the cloud's minimum corner. The points are stored
 /// sorted by cell (cells in linear order, x fastest, then y, then z; input order within a cell),
@@ -238,4 +238,4 @@ struct BlockPoints {
   }
 };
 
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry

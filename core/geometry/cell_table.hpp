@@ -7,7 +7,7 @@
 
 #include "core/types.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 
 /// Exact nearest-neighbour queries over short distances: the points sorted by cubic cell, and a
 /// dense table, over the cells of their bounding box, of where each cell's points begin.
@@ -54,4 +54,4 @@ class CellTable {
   std::vector<int> start_;
 };
 
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry

@@ -6,7 +6,7 @@
 
 #include "core/types.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 
 /// An exact k-d tree over 3D points for nearest, k-nearest and radius queries.
 ///
@@ -60,4 +60,4 @@ class KdTree {
   std::vector<Node> nodes_;              // nodes_[0] is the root
 };
 
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry

@@ -1,4 +1,4 @@
-#include "slam/search/cell_table.hpp"
+#include "core/geometry/cell_table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +6,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/geometry/next_above.hpp"
 #include "core/vector_clones.hpp"
-#include "slam/search/next_above.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 
 namespace {
 constexpr std::int64_t kReach = std::int64_t{1} << 20;  // cells from the origin, per axis
@@ -136,4 +136,4 @@ RGBDLAB_VECTOR_CLONES int CellTable::Nearest(const Eigen::Vector3d& q,
   return indices_[static_cast<size_t>(best)];
 }
 
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry

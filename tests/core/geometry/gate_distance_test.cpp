@@ -1,4 +1,4 @@
-#include "slam/search/gate_distance.hpp"
+#include "core/geometry/gate_distance.hpp"
 
 #include <cmath>
 #include <limits>
@@ -7,7 +7,7 @@
 
 #include "core/random.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 namespace {
 
 constexpr double kGate = 0.3;  // SAC-IA's max_correspondence_m in 3DLM Table B.3
@@ -74,4 +74,4 @@ TEST(GateDistance, AnEmptyCloudBoundsNothing) {
 }
 
 }  // namespace
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry

@@ -7,7 +7,7 @@
 
 #include "core/types.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 
 /// Lower bounds on the distance from a point to the nearest of a cloud, out to a gate: a dense
 /// grid of cells over the cloud's bounding box grown by the gate, each cell holding the smallest
@@ -44,4 +44,4 @@ class GateDistance {
   std::vector<std::uint16_t> gap2_;  // squared gaps [cells^2], x fastest, then y, z
 };
 
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry

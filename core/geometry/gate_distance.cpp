@@ -1,11 +1,11 @@
-#include "slam/search/gate_distance.hpp"
+#include "core/geometry/gate_distance.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <utility>
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 
 namespace {
 constexpr double kMaxCells = 1 << 24;
@@ -104,4 +104,4 @@ void GateDistance::MarkClipped(const int* c, int r, double reach) {
   }
 }
 
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry

@@ -1,4 +1,4 @@
-#include "slam/search/kd_tree.hpp"
+#include "core/geometry/kd_tree.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "core/random.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 namespace {
 
 PointCloud RandomCloud(int n, std::uint64_t seed) {
@@ -88,4 +88,4 @@ TEST(KdTree, HandlesEmptyAndTinyClouds) {
 }
 
 }  // namespace
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry

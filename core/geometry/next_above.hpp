@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 
 /// The next double above x, for x >= 0 (x itself when infinite or NaN): a search that keeps
 /// candidates strictly below it accepts a point at exactly x. std::nextafter, without its libm
@@ -14,4 +14,4 @@ inline double NextAbove(double x) {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) + 1);
 }
 
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry

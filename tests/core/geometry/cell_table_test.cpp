@@ -1,4 +1,4 @@
-#include "slam/search/cell_table.hpp"
+#include "core/geometry/cell_table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include "core/random.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 namespace {
 
 // a 2 m x 2 m patch a little rough in z, about a cloud's density on a 2 cm voxel grid
@@ -147,4 +147,4 @@ TEST(CellTable, HandlesNegativeCoordinatesEmptyAndOnePointCloudsAndBadInput) {
 }
 
 }  // namespace
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry

@@ -1,4 +1,4 @@
-#include "slam/search/kd_tree.hpp"
+#include "core/geometry/kd_tree.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 #include <utility>
 
 #include "core/check.hpp"
+#include "core/geometry/next_above.hpp"
 #include "core/vector_clones.hpp"
-#include "slam/search/next_above.hpp"
 
-namespace rgbdlab::slam {
+namespace rgbdlab::geometry {
 
 namespace {
 
@@ -216,4 +216,4 @@ void KdTree::Radius(const Eigen::Vector3d& q,
   }
 }
 
-}  // namespace rgbdlab::slam
+}  // namespace rgbdlab::geometry
