@@ -15,6 +15,7 @@ if(RGBDLAB_BUILD_TESTS)
 endif()
 if(RGBDLAB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)                                            # benchmark::benchmark
+  find_package(nanoflann QUIET)                                               # nanoflann::nanoflann (geometry_benchmark's baseline)
 endif()
 
 # PCL only in .cpp files of slam/ and in tests; its components that avoid VTK
