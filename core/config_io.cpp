@@ -1,6 +1,7 @@
 #include "core/config_io.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -76,12 +77,24 @@ void YamlReader::ReadPose(const YAML::Node& node,
   pose->translation() = xyz;
 }
 
+namespace config_io_detail {
+
+YAML::Node ShortestFloat(double value) {
+  if (std::isnan(value)) return YAML::Node(".nan");
+  if (std::isinf(value)) return YAML::Node(value > 0 ? ".inf" : "-.inf");
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof(text), value);
+  return YAML::Node(std::string(text, result.ptr));
+}
+
+}  // namespace config_io_detail
+
 YAML::Node YamlWriter::WritePose(const Eigen::Isometry3d& pose) {
   YAML::Node out(YAML::NodeType::Map);
   out["xyz"] = YamlWriter::Write(Eigen::Vector3d(pose.translation()));
   const Eigen::Quaterniond q(pose.linear());
   YAML::Node quat(YAML::NodeType::Sequence);
-  for (double c : {q.x(), q.y(), q.z(), q.w()}) quat.push_back(c);
+  for (double c : {q.x(), q.y(), q.z(), q.w()}) quat.push_back(YamlWriter::Write(c));
   quat.SetStyle(YAML::EmitterStyle::Flow);
   out["quaternion"] = quat;
   return out;

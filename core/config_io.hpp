@@ -46,6 +46,10 @@ struct IsEigenVector : std::false_type {};
 template <typename S, int N>
 struct IsEigenVector<Eigen::Matrix<S, N, 1>> : std::true_type {};
 
+/// A YAML scalar of `value` in its shortest form that reads back as the same double
+/// (std::to_chars): 594.21, not 594.21000000000004; .inf, -.inf and .nan for the others.
+YAML::Node ShortestFloat(double value);
+
 }  // namespace config_io_detail
 
 /// Reads a struct from a YAML node. Keys absent from the node keep their defaults; keys that the
@@ -155,7 +159,7 @@ class YamlWriter {
       out = WritePose(value);
     } else if constexpr (IsEigenVector<T>::value) {
       out = YAML::Node(YAML::NodeType::Sequence);
-      for (int i = 0; i < value.size(); ++i) out.push_back(value[i]);
+      for (int i = 0; i < value.size(); ++i) out.push_back(Write(value[i]));
       out.SetStyle(YAML::EmitterStyle::Flow);
     } else if constexpr (IsVector<T>::value) {
       out = YAML::Node(YAML::NodeType::Sequence);
@@ -163,6 +167,8 @@ class YamlWriter {
       if constexpr (std::is_arithmetic_v<typename T::value_type>) {
         out.SetStyle(YAML::EmitterStyle::Flow);
       }
+    } else if constexpr (std::is_floating_point_v<T>) {
+      out = config_io_detail::ShortestFloat(static_cast<double>(value));
     } else {
       out = value;
     }

@@ -1,5 +1,6 @@
 #include "core/config_io.hpp"
 
+#include <limits>
 #include <numbers>
 
 #include <gmock/gmock.h>
@@ -116,6 +117,25 @@ TEST(ConfigIo, YamlRoundTripIsExact) {
   EXPECT_EQ(loaded.count, 11);
   EXPECT_EQ(loaded.inner.sigma_m, original.inner.sigma_m);
   EXPECT_TRUE(loaded.T_body_camera.isApprox(original.T_body_camera, 1e-15));
+  EXPECT_EQ(SaveYaml(loaded), text);
+}
+
+TEST(ConfigIo, FloatsAreWrittenInTheirShortestRoundTripForm) {
+  OuterConfig config;
+  config.inner.sigma_m = 594.21;
+  config.inner.offset_m = Eigen::Vector3d(1e-5, 0.02, -3.0);
+  config.speeds_mps = {0.1, 0.30000000000000004, std::numeric_limits<double>::lowest()};
+  const std::string text = SaveYaml(config);
+  EXPECT_THAT(text, ::testing::HasSubstr("sigma_m: 594.21\n"));
+  EXPECT_THAT(text, ::testing::HasSubstr("offset_m: [1e-05, 0.02, -3]"));
+  // as many digits as the double needs
+  EXPECT_THAT(
+      text,
+      ::testing::HasSubstr("speeds_mps: [0.1, 0.30000000000000004, -1.7976931348623157e+308]"));
+  const OuterConfig loaded = Parse(text);
+  EXPECT_EQ(loaded.inner.sigma_m, 594.21);
+  EXPECT_EQ(loaded.inner.offset_m, config.inner.offset_m);
+  EXPECT_EQ(loaded.speeds_mps, config.speeds_mps);
   EXPECT_EQ(SaveYaml(loaded), text);
 }
 

@@ -124,7 +124,7 @@ TEST(PipelineConfig, YamlRoundTrip) {
   EXPECT_EQ(back.mapper_3dlm.tilt_offset_deg, -6.0);
   EXPECT_EQ(back.rgbd_icp.random.seed, 12u);
   // the ICP gates sit flat beside the backend
-  EXPECT_THAT(text, HasSubstr("backend: fast\n    max_correspondence_m: 0.1499"));
+  EXPECT_THAT(text, HasSubstr("backend: fast\n    max_correspondence_m: 0.15\n"));
 }
 
 TEST(PipelineConfig, LoadsEveryShippedConfig) {
