@@ -403,6 +403,20 @@ def bounds(row, key):
     return "%s..%s" % (fmt(lo), fmt(hi))
 
 
+def claim_verdict(fused, odometry, vision):
+    """The verdict on "fused beats odometry alone (and vision alone)", with the reason the
+    three mean ATEs show."""
+    if fused < odometry and fused < vision:
+        return "reproduced (better than both)"
+    if fused >= odometry and vision >= odometry:
+        where = "worse than both" if fused >= vision else "between the two"
+        return ("not reproduced: here the front end alone drifts more than the wheels, and the "
+                "filter, which takes each visual pose at its stated sigma, lands %s" % where)
+    if fused >= odometry:
+        return "not reproduced: worse than the wheels alone, although vision alone is better"
+    return "partly: better than the wheels alone, not than vision alone"
+
+
 def paper003_ekf(rows):
     out = ["## Paper 003 beside this study", "",
            "Paper: fusing the coordinated-turn motion model with the Kinect gives a more accurate "
@@ -440,13 +454,9 @@ def paper003_ekf(rows):
                       "NIS / dof", "vision failed [%]"], body)
         f, o, v = ate.get("ekf_fused"), ate.get("ekf_odometry"), ate.get("rgbd_icp_raw")
         if None not in (f, o, v):
-            better = f < o and f < v
             verdicts.append("- `%s`: the fused EKF's ATE %s m against odometry alone %s m and "
-                            "vision alone %s m: %s." % (
-                                scene, fmt(f), fmt(o), fmt(v),
-                                "reproduced (better than both)" if better else
-                                "not reproduced (%s)" % ("worse than odometry alone" if f >= o
-                                                         else "worse than vision alone")))
+                            "vision alone %s m: %s." % (scene, fmt(f), fmt(o), fmt(v),
+                                                        claim_verdict(f, o, v)))
     # landmarks scarce: the blank corridor against the textured one
     textured, blank = ates.get("corridor_3dlm", {}), ates.get("corridor_3dlm_blank", {})
     if textured.get("ekf_fused") is not None and blank.get("ekf_fused") is not None:
