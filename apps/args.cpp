@@ -39,6 +39,19 @@ long long Args::GetInt(const std::string& name, long long fallback) const {
   throw std::invalid_argument(name + " '" + *text + "': expected an integer");
 }
 
+int Args::GetCount(const std::string& name, int fallback, int min, int max) const {
+  const auto text = Get(name);
+  if (!text) return fallback;
+  try {
+    size_t used = 0;
+    const long long value = std::stoll(*text, &used);
+    if (used == text->size() && value >= min && value <= max) return static_cast<int>(value);
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument(name + " " + *text + ": expected a whole number from " +
+                              std::to_string(min) + " to " + std::to_string(max));
+}
+
 std::string FormatHelp(const std::string& synopsis,
                        const std::string& description,
                        const std::vector<OptionSpec>& options) {

@@ -30,6 +30,10 @@ struct Args {
   /// @throws std::invalid_argument naming the option when the value is not a number.
   double GetDouble(const std::string& name, double fallback) const;
   long long GetInt(const std::string& name, long long fallback) const;
+  /// A count: a whole number in [min, max]. @throws std::invalid_argument naming the option and
+  /// the range for a negative, fractional or too large value ("--preview-frames -1: expected a
+  /// whole number from 0 to 1000").
+  int GetCount(const std::string& name, int fallback, int min, int max) const;
 };
 
 /// Usage text for a subcommand: the synopsis, a description and one line per option.

@@ -9,8 +9,12 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "apps/args.hpp"
 #include "apps/commands.hpp"
+#include "core/io/file_io.hpp"
+#include "core/io/output_folder.hpp"
 
 namespace rgbdlab::apps {
 namespace {
@@ -59,6 +63,39 @@ std::string Number(double value, const char* format) {
   return text;
 }
 
+// the output rule for a file: -o is a new path or a metrics.json that evaluate wrote (a JSON
+// object with "ate" and "rpe"), and lies neither in the dataset nor on the result's own files
+void CheckMetricsOutput(const std::string& output,
+                        const std::string& dataset,
+                        const std::string& result) {
+  namespace fs = std::filesystem;
+  if (io::IsSameOrInside(output, dataset)) {
+    throw std::invalid_argument("-o " + output + ": lies inside the input dataset " + dataset +
+                                "; write metrics elsewhere");
+  }
+  if (io::IsSameOrInside(output, result) &&
+      fs::path(output).lexically_normal().filename() != "metrics.json") {
+    throw std::invalid_argument("-o " + output + ": lies inside the input result " + result +
+                                ", where only metrics.json may be written");
+  }
+  std::error_code ec;
+  if (!fs::exists(output, ec)) return;
+  if (fs::is_directory(output, ec)) {
+    throw std::invalid_argument("-o " + output + ": is a folder, expected a metrics file");
+  }
+  bool ours = false;
+  try {
+    const auto json = nlohmann::json::parse(io::ReadTextFile(output));
+    ours = json.is_object() && json.contains("ate") && json.contains("rpe");
+  } catch (const std::exception&) {
+  }
+  if (!ours) {
+    throw std::invalid_argument("-o " + output +
+                                ": exists and is not a metrics.json that evaluate wrote; "
+                                "choose a new path or remove it");
+  }
+}
+
 }  // namespace
 
 int EvaluateMain(const CommandArgs& argv) {
@@ -72,18 +109,19 @@ int EvaluateMain(const CommandArgs& argv) {
   const std::string& result = args->positionals[1];
   const std::string output =
       args->Get("-o").value_or((std::filesystem::path(result) / "metrics.json").string());
+  CheckMetricsOutput(output, dataset, result);
 
   eval::EvaluateConfig config;
   config.tau_m = args->GetDouble("--tau", config.tau_m);
   config.ate.alignment = args->Get("--alignment").value_or(config.ate.alignment);
   config.map_frame = args->Get("--map-frame").value_or(config.map_frame);
   config.max_truth_frames =
-      static_cast<int>(args->GetInt("--max-truth-frames", config.max_truth_frames));
+      args->GetCount("--max-truth-frames", config.max_truth_frames, 1, 100'000);
   config.sample_spacing_m = args->GetDouble("--spacing", config.sample_spacing_m);
 
   const eval::Evaluation evaluation = eval::EvaluateFolders(dataset, result, config);
-  eval::WriteMetricsJson(output, evaluation);
-  eval::WriteMapErrorPly((std::filesystem::path(result) / "map_error.ply").string(), evaluation);
+  eval::WriteEvaluationFiles(
+      output, (std::filesystem::path(result) / "map_error.ply").string(), evaluation);
   std::printf("evaluate: ATE rmse %s m (%d pairs), RPE %s m / %s deg, ",
               Number(evaluation.ate.error_m.rmse, "%.4f").c_str(),
               evaluation.ate.pairs(),

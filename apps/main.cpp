@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,14 @@ int main(int argc, char** argv) {
     if (name != c.name) continue;
     try {
       return c.main(rgbdlab::apps::CommandArgs(argv + 2, argv + argc));
+    } catch (const std::bad_alloc&) {
+      // the inputs' sizes are checked against documented limits first (docs/bad_input.md), so
+      // this is a machine with less memory than the input needs
+      std::fprintf(stderr,
+                   "rgbdlab %s: error: out of memory: the input needs more memory than this "
+                   "machine has (limits: docs/bad_input.md)\n",
+                   c.name);
+      return 1;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "rgbdlab %s: error: %s\n", c.name, e.what());
       return 1;

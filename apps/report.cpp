@@ -13,6 +13,8 @@
 
 #include "apps/args.hpp"
 #include "apps/commands.hpp"
+#include "core/io/output_folder.hpp"
+#include "evaluation/run/result_folder.hpp"
 
 namespace rgbdlab::apps {
 namespace {
@@ -76,9 +78,13 @@ int ReportMain(const CommandArgs& argv) {
   if (!fs::is_directory(input)) throw std::invalid_argument(input + ": not a folder");
   const std::string python = args->Get("--python").value_or(DefaultPython());
   const std::string script = FindScript();
+  io::CheckOutputFolder(*output, io::OutputKind::kReport, {input});
 
-  // the generator runs as a child with our stdout and stderr; its exit code is ours
-  std::vector<std::string> command = {python, script, input, "-o", *output};
+  // the generator writes a fresh staging folder (no earlier report's PNGs), swapped in on success;
+  // it runs as a child with our stdout and stderr, and prints its own one-line errors
+  eval::StagedFolder staged(*output, io::OutputKind::kReport);
+  std::vector<std::string> command = {
+      python, script, input, "-o", staged.staging_path(), "--final-output", *output};
   std::vector<char*> c_argv;
   for (auto& a : command) c_argv.push_back(a.data());
   c_argv.push_back(nullptr);
@@ -92,12 +98,14 @@ int ReportMain(const CommandArgs& argv) {
   }
   int status = 0;
   ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 1) return 1;  // the script said why
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw std::runtime_error(script + " failed (" +
                              (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
                                                 : std::string("killed by a signal")) +
                              ")");
   }
+  staged.Commit();
   return 0;
 }
 

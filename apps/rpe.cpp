@@ -2,6 +2,7 @@
 
 #include "evaluation/metrics/rpe.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -64,6 +65,18 @@ int RpeMain(const CommandArgs& argv) {
   config.delta = args->GetDouble("--delta", config.delta);
   config.delta_unit = args->Get("--delta-unit").value_or(config.delta_unit);
   config.offset_s = args->GetDouble("--offset", config.offset_s);
+  // the options by their command-line names, before the config's own check
+  if (config.delta_unit != "s" && config.delta_unit != "f") {
+    throw std::invalid_argument("--delta-unit " + config.delta_unit +
+                                ": expected s (seconds) or f (frames)");
+  }
+  if (!(config.delta > 0.0) || !std::isfinite(config.delta)) {
+    throw std::invalid_argument("--delta " + *args->Get("--delta") + ": expected a number > 0");
+  }
+  if (config.delta_unit == "f" && config.delta != std::floor(config.delta)) {
+    throw std::invalid_argument("--delta " + *args->Get("--delta") +
+                                ": with --delta-unit f expected a whole number of frames");
+  }
   if (const auto error = config.Validate()) throw std::invalid_argument(*error);
   const std::string format = args->Get("--format").value_or("tum");
 

@@ -8,6 +8,7 @@
 #include "apps/args.hpp"
 #include "apps/commands.hpp"
 #include "apps/progress.hpp"
+#include "core/io/output_folder.hpp"
 #include "evaluation/run/simulator_source.hpp"
 #include "sim/simulator.hpp"
 
@@ -20,7 +21,11 @@ const std::vector<OptionSpec> kOptions = {
     {"--seed", "", true, false, "seed of every random draw (default: the scenario's)"},
     {"--set", "", true, true, "override a scenario key, e.g. --set sensor.acquisition_hz=2"},
     {"--threads", "", true, false, "ray-casting threads (default: all cores; output is identical)"},
-    {"--preview-frames", "", true, false, "frames in DATASET/preview.png (default 4; 0 = none)"},
+    {"--preview-frames",
+     "",
+     true,
+     false,
+     "frames in DATASET/preview.png (default 4; 0 = none; at most 1000)"},
 };
 
 }  // namespace
@@ -43,15 +48,16 @@ int SimulateMain(const CommandArgs& argv) {
   }
   const auto output = args->Get("-o");
   if (!output) throw std::invalid_argument("-o DATASET is required (see --help)");
+  const std::string scenario_path = args->positionals[0];
+  io::CheckOutputFolder(*output, io::OutputKind::kDataset, {}, {scenario_path});
+  const int threads = args->GetCount("--threads", 0, 0, 4096);
+  const int preview_frames = args->GetCount("--preview-frames", 4, 0, 1000);
 
   // load the scenario with the command line's overrides, then build the world
   std::vector<std::string> overrides = args->GetAll("--set");
   if (args->Has("--frames")) overrides.push_back("frames=" + *args->Get("--frames"));
   if (args->Has("--seed")) overrides.push_back("seed=" + *args->Get("--seed"));
-  const std::string scenario_path = args->positionals[0];
   sim::ScenarioConfig scenario = sim::LoadScenario(scenario_path, overrides);
-  const int threads = static_cast<int>(args->GetInt("--threads", 0));
-  const int preview_frames = static_cast<int>(args->GetInt("--preview-frames", 4));
   sim::Simulator simulator(scenario, threads);
   eval::SimulatedDatasetWriter writer(*output, simulator, preview_frames);
 

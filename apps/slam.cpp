@@ -12,6 +12,7 @@
 #include "apps/progress.hpp"
 #include "core/config_io.hpp"
 #include "core/io/dataset.hpp"
+#include "core/io/output_folder.hpp"
 #include "evaluation/run/result_folder.hpp"
 #include "evaluation/run/run_loop.hpp"
 #include "slam/pipeline/pipeline.hpp"
@@ -63,12 +64,17 @@ int SlamMain(const CommandArgs& argv) {
   if (!config_path) throw std::invalid_argument("-c PIPELINE.yaml is required (see --help)");
   const auto output = args->Get("-o");
   if (!output) throw std::invalid_argument("-o RESULT is required (see --help)");
+  const std::string dataset = args->positionals[0];
+  io::CheckOutputFolder(*output, io::OutputKind::kResult, {dataset}, {*config_path});
 
   // load the pipeline config with the command line's overrides, then open the dataset
   const auto config = LoadYaml<slam::PipelineConfig>(*config_path, args->GetAll("--set"));
   slam::Pipeline pipeline(config);
-  io::DatasetReader reader(args->positionals[0]);
-  eval::StagedFolder result(*output);
+  io::DatasetReader reader(dataset);
+  for (const std::string& warning : reader.warnings()) {
+    std::fprintf(stderr, "rgbdlab slam: warning: %s\n", warning.c_str());
+  }
+  eval::StagedFolder result(*output, io::OutputKind::kResult);
 
   // run: every frame of the dataset through the pipeline
   std::optional<Progress> progress;
@@ -88,6 +94,12 @@ int SlamMain(const CommandArgs& argv) {
               eval::FramesSummary(run.frames).c_str(),
               run.estimate.map.points.size(),
               output->c_str());
+  // an empty map is no result: the folder stays for frames.csv, the exit code says it failed
+  if (run.estimate.map.points.empty()) {
+    throw std::runtime_error(*output +
+                             "/map.ply: the map is empty, no frame added a point (see frames.csv; "
+                             "check the config's voxel sizes and depth ranges)");
+  }
   return 0;
 }
 

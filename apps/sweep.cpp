@@ -23,9 +23,12 @@
 namespace rgbdlab::apps {
 namespace {
 
+// most runs at a time: each is its own process with its own Embree scene and pipeline
+constexpr int kMaxJobs = 1024;
+
 const std::vector<OptionSpec> kOptions = {
     {"-o", "--output", true, false, "sweep folder to write (required)"},
-    {"-j", "--jobs", true, false, "runs at a time (default 1)"},
+    {"-j", "--jobs", true, false, "runs at a time (default 1, at most 1024)"},
     {"--backend", "", true, false, "where runs execute: local (default; the only one for now)"},
     {"--resume", "", false, false, "skip the runs that already have a row in the sweep folder"},
     {"--retry-failed", "", false, false, "with --resume: run failed and timed-out runs again"},
@@ -86,8 +89,7 @@ int SweepMain(const CommandArgs& argv) {
   if (backend != "local") {
     throw std::invalid_argument("--backend " + backend + ": unknown backend (available: local)");
   }
-  const long long jobs = args->GetInt("-j", 1);
-  if (jobs < 1) throw std::invalid_argument("-j " + *args->Get("-j") + ": expected N >= 1");
+  const int jobs = args->GetCount("-j", 1, 1, kMaxJobs);
   if (args->Has("--retry-failed") && !args->Has("--resume")) {
     throw std::invalid_argument("--retry-failed needs --resume");
   }
@@ -109,7 +111,7 @@ int SweepMain(const CommandArgs& argv) {
   // run, with Ctrl-C and SIGTERM stopping the runs cleanly
   eval::SweepOptions options;
   options.sweep_dir = *output;
-  options.jobs = static_cast<int>(jobs);
+  options.jobs = jobs;
   options.resume = args->Has("--resume");
   options.retry_failed = args->Has("--retry-failed");
   options.stop_requested = &g_stop;

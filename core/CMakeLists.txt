@@ -9,6 +9,7 @@ rgbdlab_add_library(core
     io/ply_io.cpp
     io/image_io.cpp
     io/dataset.cpp
+    io/output_folder.cpp
   DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_imgproc Threads::Threads
   PRIVATE_DEPS PNG::PNG)
 add_subdirectory(geometry)

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/io/file_io.hpp"
+
 namespace rgbdlab {
 
 void YamlReader::Fail(const std::string& key, const std::string& what) const {
@@ -110,11 +112,7 @@ YAML::Node ParseYaml(const std::string& text, const std::string& where) {
 }
 
 YAML::Node LoadYamlFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseYaml(text.str(), path);
+  return ParseYaml(io::ReadTextFile(path), path);
 }
 
 namespace {

@@ -20,6 +20,7 @@ Needs Python 3, numpy and matplotlib (Agg backend); nothing else.
 
 import argparse
 import os
+import sqlite3
 import sys
 
 import matplotlib
@@ -497,13 +498,23 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("input", help="sweep folder (results.sqlite) or run folder")
     parser.add_argument("-o", "--output", required=True, help="report folder to write")
+    parser.add_argument("--final-output", help="where the report folder moves once written "
+                        "(rgbdlab report writes a staging folder), for the messages")
     args = parser.parse_args()
 
+    # a corrupt input is one line naming the file, not a traceback
     if os.path.isfile(os.path.join(args.input, "results.sqlite")):
-        name, keys, rows, meta = load_sweep(args.input)
+        source = os.path.join(args.input, "results.sqlite")
+        try:
+            name, keys, rows, meta = load_sweep(args.input)
+        except (sqlite3.Error, ValueError, KeyError, OSError) as e:
+            sys.exit("make_report.py: %s: cannot read the sweep's results: %s" % (source, e))
         kind = "sweep"
     else:
-        name, keys, rows, meta = load_run(args.input)
+        try:
+            name, keys, rows, meta = load_run(args.input)
+        except (ValueError, KeyError, OSError) as e:
+            sys.exit("make_report.py: %s" % e)
         kind = "run"
     os.makedirs(args.output, exist_ok=True)
     ok = [r for r in rows if r.get("status") == "ok"]
@@ -571,8 +582,11 @@ def main():
     rep.add()
     map_error_plots(rep, ok)
     rep.write()
-    print("report: wrote %s" % os.path.join(args.output, "report.md"))
+    print("report: wrote %s" % os.path.join(args.final_output or args.output, "report.md"))
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except Exception as e:  # noqa: BLE001  one line, not a traceback: what failed
+        sys.exit("make_report.py: error: %s: %s" % (type(e).__name__, e))

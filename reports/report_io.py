@@ -63,18 +63,25 @@ def load_sweep(sweep_dir):
     return name, keys, rows, meta
 
 
+def load_json(path):
+    """The JSON document at path; a malformed one raises ValueError naming the path."""
+    with open(path) as f:
+        try:
+            return json.load(f)
+        except ValueError as e:
+            raise ValueError("%s: not valid JSON: %s" % (path, e)) from None
+
+
 def load_run(run_dir):
     path = find_metrics(run_dir)
     if path is None:
         sys.exit("make_report.py: %s: no result/metrics.json or metrics.json" % run_dir)
-    with open(path) as f:
-        row = flatten(json.load(f))
+    row = flatten(load_json(path))
     row.update({"run_id": os.path.basename(os.path.normpath(run_dir)), "status": "ok",
                 "message": "", "_dir": run_dir, "seed": None})
     info_path = os.path.join(run_dir, "run.json")
     if os.path.isfile(info_path):
-        with open(info_path) as f:
-            info = json.load(f)
+        info = load_json(info_path)
         row["scenario"] = info.get("scenario")
         row["pipeline"] = info.get("pipeline")
     return row["run_id"], [], [row], {}

@@ -11,6 +11,7 @@
 #include "core/config_io.hpp"
 #include "core/io/file_io.hpp"
 #include "core/io/image_io.hpp"
+#include "core/io/output_folder.hpp"
 #include "core/io/trajectory_io.hpp"
 
 namespace rgbdlab::io {
@@ -57,6 +58,8 @@ DatasetWriter::DatasetWriter(std::string path, DatasetCalibration calibration)
           ParseYaml(CalibrationYaml(calibration_), "calibration.yaml"), "calibration.yaml")) {
   if (path_.empty()) throw std::invalid_argument("dataset path is empty");
   while (path_.size() > 1 && path_.back() == '/') path_.pop_back();
+  CheckOutputFolder(path_, OutputKind::kDataset);
+  RemoveStaleStaging(path_);
   staging_ = path_ + ".partial" + std::to_string(::getpid());
   std::error_code ec;
   fs::remove_all(staging_, ec);
@@ -151,6 +154,7 @@ void DatasetWriter::Finish() {
                                   "(x right, y down, z forward)"));
   }
   WriteFile("calibration.yaml", CalibrationYaml(calibration_));
+  WriteOutputMarker(staging_, OutputKind::kDataset);
 
   // swap the staging folder into place; an old dataset is removed only once the new one is whole
   std::error_code ec;
@@ -224,13 +228,23 @@ DatasetReader::DatasetReader(std::string folder) : folder_(std::move(folder)) {
   const fs::path root(folder_);
   if (!fs::is_directory(root)) throw std::runtime_error(folder_ + ": not a dataset folder");
   depth_ = ReadImageList((root / "depth.txt").string());
-  if (fs::exists(root / "rgb.txt")) rgb_ = ReadImageList((root / "rgb.txt").string());
+  if (fs::exists(root / "rgb.txt")) {
+    rgb_ = ReadImageList((root / "rgb.txt").string());
+  } else {
+    warnings_.push_back((root / "rgb.txt").string() +
+                        ": no such file; the frames have no colour, and neither has the map");
+  }
   for (const ImageEntry& e : rgb_) rgb_stamps_.push_back(e.stamp_ns);
   if (depth_.empty()) throw std::invalid_argument((root / "depth.txt").string() + ": no images");
   const fs::path calibration = root / "calibration.yaml";
   calibration_ = DatasetCalibration::TumDefault();
   if (fs::exists(calibration)) {
     calibration_ = ReadCalibration(LoadYamlFile(calibration.string()), calibration.string());
+  } else {
+    default_calibration_ = true;
+    warnings_.push_back(calibration.string() +
+                        ": no such file; using TUM RGB-D's default calibration (640x480, fx fy "
+                        "525, cx 319.5, cy 239.5, 5000 per m, registered depth)");
   }
   if (fs::exists(root / "odometry.txt"))
     odometry_ = ReadTumTrajectory((root / "odometry.txt").string());
@@ -254,7 +268,16 @@ std::optional<SensorFrame> DatasetReader::Next() {
   frame.depth = ReadDepthPng((root / d.file).string(), calibration_.depth_scale);
   if (frame.depth.width != frame.intrinsics.width ||
       frame.depth.height != frame.intrinsics.height) {
-    throw std::runtime_error((root / d.file).string() + ": image size does not match calibration");
+    const std::string size =
+        std::to_string(frame.depth.width) + "x" + std::to_string(frame.depth.height);
+    if (default_calibration_) {
+      throw std::runtime_error((root / d.file).string() + ": is " + size +
+                               ", but TUM's default calibration (no calibration.yaml) is for "
+                               "640x480; add calibration.yaml");
+    }
+    throw std::runtime_error(
+        (root / d.file).string() + ": is " + size + ", but calibration.yaml says " +
+        std::to_string(frame.intrinsics.width) + "x" + std::to_string(frame.intrinsics.height));
   }
   if (!rgb_.empty()) {
     if (const long i = Nearest(rgb_stamps_, d.stamp_ns, kMaxAssociationNs); i >= 0) {

@@ -44,10 +44,13 @@ struct DatasetCalibration {
 };
 
 /// Writes a dataset folder. Everything goes to a staging folder beside `path`, which replaces
-/// `path` only in Finish(): a run that fails halfway leaves an existing dataset untouched.
+/// `path` only in Finish(): a run that fails halfway leaves an existing dataset untouched. `path`
+/// follows the output rule (io::CheckOutputFolder): a new path or a dataset rgbdlab wrote.
 class DatasetWriter {
  public:
-  /// @throws std::exception if the staging folder cannot be created.
+  /// Removes the staging folders that killed runs left beside `path` (io::RemoveStaleStaging).
+  /// @throws std::invalid_argument naming `path` if the output rule refuses it;
+  ///         std::exception if the staging folder cannot be created.
   DatasetWriter(std::string path, DatasetCalibration calibration);
   ~DatasetWriter();  ///< Removes the staging folder unless Finish() ran.
   DatasetWriter(const DatasetWriter&) = delete;
@@ -104,8 +107,15 @@ std::vector<ImageEntry> ReadImageList(const std::string& path);
 /// (within 0.02 s) when those files exist.
 class DatasetReader final : public FrameSource {
  public:
-  /// @throws std::exception naming the file if rgb.txt / depth.txt are missing or malformed.
+  /// A folder without calibration.yaml is read with TUM RGB-D's default calibration, which only
+  /// 640x480 depth images may use; a folder without rgb.txt gives frames without colour. Both
+  /// are reported in warnings().
+  /// @throws std::exception naming the file if depth.txt is missing or a list is malformed.
   explicit DatasetReader(std::string folder);
+
+  /// One line per fallback the folder needed (no calibration.yaml, no rgb.txt), naming the file,
+  /// for the command to print.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   std::optional<SensorFrame> Next() override;
   std::size_t size_hint() const override { return depth_.size(); }
@@ -116,6 +126,8 @@ class DatasetReader final : public FrameSource {
  private:
   std::string folder_;
   DatasetCalibration calibration_;
+  bool default_calibration_ = false;  ///< No calibration.yaml: TUM's default is in use.
+  std::vector<std::string> warnings_;
   std::vector<ImageEntry> depth_;
   std::vector<ImageEntry> rgb_;
   std::vector<TimestampNs> rgb_stamps_;  ///< Of rgb_, for association.

@@ -1,7 +1,9 @@
 #include "core/io/trajectory_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -11,33 +13,62 @@
 namespace rgbdlab::io {
 
 bool ParseSecondsToNs(const std::string& text, TimestampNs* out) {
+  // the number as its significant digits and a power of ten: value = digits * 10^exponent
   size_t i = 0;
   bool negative = false;
   if (i < text.size() && (text[i] == '-' || text[i] == '+')) negative = text[i++] == '-';
-  std::int64_t whole = 0;
-  std::int64_t frac = 0;
-  int frac_digits = 0;
+  std::string digits;
+  long exponent = 0;
   bool any_digit = false;
   for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) {
-    if (whole > 9'000'000'000) return false;  // beyond int64 nanoseconds
-    whole = whole * 10 + (text[i] - '0');
     any_digit = true;
+    if (!digits.empty() || text[i] != '0') digits += text[i];
   }
   if (i < text.size() && text[i] == '.') {
     for (++i; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) {
       any_digit = true;
-      if (frac_digits < 9) {
-        frac = frac * 10 + (text[i] - '0');
-        ++frac_digits;
-      } else if (text[i] != '0') {
-        return false;  // finer than a nanosecond
-      }
+      if (!digits.empty() || text[i] != '0') digits += text[i];
+      --exponent;
     }
   }
-  if (!any_digit || i != text.size()) return false;
-  for (; frac_digits < 9; ++frac_digits) frac *= 10;
-  const std::int64_t ns = whole * 1'000'000'000 + frac;
-  *out = negative ? -ns : ns;
+  if (!any_digit) return false;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    bool exponent_negative = false;
+    if (i < text.size() && (text[i] == '-' || text[i] == '+')) exponent_negative = text[i++] == '-';
+    long written = 0;
+    bool any_exponent_digit = false;
+    for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) {
+      any_exponent_digit = true;
+      if (written < 100'000) written = written * 10 + (text[i] - '0');
+    }
+    if (!any_exponent_digit) return false;
+    exponent += exponent_negative ? -written : written;
+  }
+  if (i != text.size()) return false;
+
+  // nanoseconds = digits * 10^(exponent + 9), rounded to the nearest (halves away from zero)
+  const long shift = exponent + 9;
+  std::string whole = digits;
+  bool round_up = false;
+  if (shift >= 0) {
+    if (!digits.empty()) whole.append(static_cast<size_t>(std::min(shift, 40L)), '0');
+  } else {
+    const long drop = -shift;
+    if (drop >= static_cast<long>(digits.size())) {
+      round_up = drop == static_cast<long>(digits.size()) && digits[0] >= '5';
+      whole.clear();
+    } else {
+      round_up = digits[digits.size() - drop] >= '5';
+      whole.resize(digits.size() - drop);
+    }
+  }
+  if (whole.size() > 19) return false;  // beyond int64 nanoseconds (292 years)
+  unsigned long long ns = 0;
+  for (const char c : whole) ns = ns * 10 + static_cast<unsigned long long>(c - '0');
+  if (round_up) ++ns;
+  if (ns > static_cast<unsigned long long>(std::numeric_limits<TimestampNs>::max())) return false;
+  *out = negative ? -static_cast<TimestampNs>(ns) : static_cast<TimestampNs>(ns);
   return true;
 }
 
@@ -137,7 +168,7 @@ Trajectory ReadTumTrajectory(const std::string& path) {
     }
     TimestampNs stamp_ns = 0;
     if (!ParseSecondsToNs(f[0], &stamp_ns)) {
-      FailAt(path, line, "timestamp '" + f[0] + "' is not a decimal number of seconds");
+      FailAt(path, line, "timestamp '" + f[0] + "' is not a number of seconds");
     }
     double v[7];
     for (int i = 0; i < 7; ++i) v[i] = ParseFinite(f[i + 1], path, line);

@@ -7,8 +7,8 @@
 namespace rgbdlab::io {
 
 /// Reads a TUM trajectory: `timestamp tx ty tz qx qy qz qw` per line, seconds and metres, lines
-/// starting with '#' and blank lines ignored. Timestamps are parsed from their decimal text exactly
-/// to nanoseconds.
+/// starting with '#' and blank lines ignored. Timestamps are parsed from their text to the nearest
+/// nanosecond (ParseSecondsToNs).
 /// @throws std::exception naming the file and line for a missing file, a line without 8 numbers,
 ///         a non-finite value, a zero quaternion or timestamps that go backwards.
 Trajectory ReadTumTrajectory(const std::string& path);
@@ -30,8 +30,11 @@ void WriteTumTrajectory(const std::string& path,
                         const Trajectory& trajectory,
                         const std::string& header = "");
 
-/// Parses a decimal number of seconds ("1305031102.175304", "12", "-0.5") exactly to nanoseconds.
-/// @return false if the text is not a plain decimal or has more than 9 decimals of non-zero digits.
+/// Parses a number of seconds to the nearest nanosecond (halves away from zero), from its decimal
+/// text without going through a double: "1305031102.175304", "12", "-0.5", and what the TUM and
+/// KITTI tools also read: any number of decimals ("0.30000000000000004" from Python) and exponent
+/// notation ("1.305031102175304e+09", numpy's %.18e).
+/// @return false if the text is not a number or lies beyond int64 nanoseconds (+-292 years).
 bool ParseSecondsToNs(const std::string& text, TimestampNs* out);
 
 /// Formats nanoseconds as decimal seconds with at least 6 decimals (more where needed).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <numbers>
@@ -374,6 +375,39 @@ int CountGhostPoints(const PointCloud& map_points_world,
 
 namespace {
 
+// refuses a spacing whose lattice on the mesh would not fit in memory, before sampling it: the
+// lattice holds about area / spacing^2 points, plus at most one centroid per triangle
+void CheckSurfaceSampleCount(const SurfaceMesh& mesh,
+                             double spacing_m,
+                             const std::string& scene_path) {
+  double area_m2 = 0.0;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const int n = static_cast<int>(mesh.vertices.size());
+    if (t.minCoeff() < 0 || t.maxCoeff() >= n) continue;  // SampleSurface names the bad index
+    const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();
+    const Eigen::Vector3d b = mesh.vertices[t[1]].cast<double>();
+    const Eigen::Vector3d c = mesh.vertices[t[2]].cast<double>();
+    area_m2 += 0.5 * (b - a).cross(c - a).norm();
+  }
+  const double samples =
+      area_m2 / (spacing_m * spacing_m) + static_cast<double>(mesh.triangles.size());
+  if (!(samples <= kMaxSurfaceSamples)) {
+    char text[160];
+    std::snprintf(text,
+                  sizeof(text),
+                  "EvaluateConfig::sample_spacing_m (--spacing) %g m would sample %.2g points of ",
+                  spacing_m,
+                  samples);
+    char limit[96];
+    std::snprintf(limit,
+                  sizeof(limit),
+                  " (%.3g m^2; limit %.2g points): use a larger spacing",
+                  area_m2,
+                  kMaxSurfaceSamples);
+    throw std::invalid_argument(text + scene_path + limit);
+  }
+}
+
 // Evaluate() once the truth trajectory is read
 Evaluation EvaluateWithTruth(const std::string& dataset_dir,
                              const Trajectory& truth,
@@ -445,7 +479,8 @@ Evaluation EvaluateWithTruth(const std::string& dataset_dir,
                         T_world_map.translation());
   }
 
-  // the observed surface: samples seen by the k-th truth frames
+  // the observed surface: samples seen by the k-th truth frames, their number bounded first
+  CheckSurfaceSampleCount(mesh, config.sample_spacing_m, scene_path);
   SurfaceSamplingConfig sampling;
   sampling.spacing_m = config.sample_spacing_m;
   const SurfaceSamples samples = SampleSurface(mesh, sampling);
@@ -606,14 +641,11 @@ void WriteMetricsJson(const std::string& path, const Evaluation& evaluation) {
   io::WriteFileAtomic(path, EvaluationToJson(evaluation).dump(2) + "\n");
 }
 
-bool WriteMapErrorPly(const std::string& path, const Evaluation& evaluation, size_t max_points) {
+std::optional<std::vector<unsigned char>> MapErrorPly(const Evaluation& evaluation,
+                                                      size_t max_points) {
   if (max_points < 1) throw std::invalid_argument("WriteMapErrorPly: max_points must be >= 1");
   const PointCloud& points = evaluation.map_points_world;
-  if (!evaluation.map || evaluation.map->distances_m.size() != points.size()) {
-    std::error_code ec;
-    fs::remove(path, ec);
-    return false;
-  }
+  if (!evaluation.map || evaluation.map->distances_m.size() != points.size()) return std::nullopt;
   const std::vector<float>& distances = evaluation.map->distances_m;
 
   // every point, or max_points of them evenly spread over map.ply's order
@@ -639,8 +671,28 @@ bool WriteMapErrorPly(const std::string& path, const Evaluation& evaluation, siz
                              distances[i]};
     std::memcpy(out + k * sizeof(record), record, sizeof(record));
   }
-  io::WriteFileAtomic(path, bytes);
+  return bytes;
+}
+
+bool WriteMapErrorPly(const std::string& path, const Evaluation& evaluation, size_t max_points) {
+  const auto bytes = MapErrorPly(evaluation, max_points);
+  if (!bytes) {
+    std::error_code ec;
+    fs::remove(path, ec);
+    return false;
+  }
+  io::WriteFileAtomic(path, *bytes);
   return true;
+}
+
+void WriteEvaluationFiles(const std::string& metrics_path,
+                          const std::string& map_error_path,
+                          const Evaluation& evaluation) {
+  const std::string metrics = EvaluationToJson(evaluation).dump(2) + "\n";
+  const auto ply = MapErrorPly(evaluation);
+  const std::string ply_bytes = ply ? std::string(ply->begin(), ply->end()) : std::string();
+  io::ReplaceFilesTogether(
+      {{metrics_path, metrics, true}, {map_error_path, ply_bytes, ply.has_value()}});
 }
 
 }  // namespace rgbdlab::eval

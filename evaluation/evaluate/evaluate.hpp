@@ -207,4 +207,19 @@ bool WriteMapErrorPly(const std::string& path,
                       const Evaluation& evaluation,
                       size_t max_points = kMapErrorMaxPoints);
 
+/// The bytes WriteMapErrorPly() writes, or std::nullopt when the map was not scored.
+std::optional<std::vector<unsigned char>> MapErrorPly(const Evaluation& evaluation,
+                                                      size_t max_points = kMapErrorMaxPoints);
+
+/// Writes metrics.json and map_error.ply all or nothing (io::ReplaceFilesTogether): both appear,
+/// or, when either cannot be written, neither file changes. A map that was not scored removes a
+/// map_error.ply left at `map_error_path`. @throws std::exception naming the path at fault.
+void WriteEvaluationFiles(const std::string& metrics_path,
+                          const std::string& map_error_path,
+                          const Evaluation& evaluation);
+
+/// Most surface samples Evaluate() draws on scene.ply: about 1.2 GB of samples and their
+/// bookkeeping. A smaller `sample_spacing_m` is refused before anything is allocated.
+inline constexpr double kMaxSurfaceSamples = 5e7;
+
 }  // namespace rgbdlab::eval

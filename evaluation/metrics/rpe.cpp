@@ -14,6 +14,9 @@ std::optional<std::string> RpeConfig::Validate() const {
   if (delta_unit != "s" && delta_unit != "f") {
     return "RpeConfig::delta_unit must be s or f, got '" + delta_unit + "'";
   }
+  if (delta_unit == "f" && delta != std::floor(delta)) {
+    return "RpeConfig::delta must be a whole number of frames when delta_unit is f";
+  }
   if (!std::isfinite(offset_s)) return "RpeConfig::offset_s must be finite";
   return std::nullopt;
 }

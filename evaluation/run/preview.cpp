@@ -1,5 +1,6 @@
 #include "evaluation/run/preview.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <opencv2/imgcodecs.hpp>
@@ -11,7 +12,9 @@
 namespace rgbdlab::eval {
 namespace {
 
-cv::Mat RgbTile(const RgbImage& rgb) {
+cv::Mat RgbTile(const RgbImage& rgb, int width, int height) {
+  if (rgb.width <= 0 || rgb.height <= 0)
+    return cv::Mat(height, width, CV_8UC3, cv::Scalar(0, 0, 0));
   cv::Mat image(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.rgb.data()));
   cv::Mat bgr;
   cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
@@ -58,10 +61,13 @@ void WritePreview(const std::string& path, const std::vector<Frame>& frames, dou
   for (const Frame& f : frames) {
     const int w = f.sensors.depth.width;
     const int h = f.sensors.depth.height;
-    std::vector<cv::Mat> tiles = {RgbTile(f.sensors.rgb),
+    if (w <= 0 || h <= 0) continue;
+    std::vector<cv::Mat> tiles = {RgbTile(f.sensors.rgb, w, h),
                                   DepthTile(f.sensors.depth, max_depth_m),
                                   LabelTile(f.truth.labels, w, h)};
-    for (cv::Mat& t : tiles) cv::resize(t, t, cv::Size(w / 2, h / 2), 0, 0, cv::INTER_AREA);
+    // half size, but at least a pixel: a 1x1 sensor still gets its (tiny) sheet
+    const cv::Size half(std::max(1, w / 2), std::max(1, h / 2));
+    for (cv::Mat& t : tiles) cv::resize(t, t, half, 0, 0, cv::INTER_AREA);
     const std::string caption = "frame " + std::to_string(f.sensors.index) +
                                 "  t = " + io::FormatNsAsSeconds(f.sensors.stamp_ns) + " s";
     cv::putText(tiles[0], caption, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1);

@@ -42,8 +42,12 @@ std::string CovarianceCsv(const std::vector<slam::FusionRecord>& records) {
 
 }  // namespace
 
-StagedFolder::StagedFolder(std::string path)
-    : path_(std::move(path)), staging_(path_ + ".partial" + std::to_string(::getpid())) {
+StagedFolder::StagedFolder(std::string path, io::OutputKind kind)
+    : path_(std::move(path)), kind_(kind) {
+  while (path_.size() > 1 && path_.back() == '/') path_.pop_back();
+  io::CheckOutputFolder(path_, kind_);
+  io::RemoveStaleStaging(path_);
+  staging_ = path_ + ".partial" + std::to_string(::getpid());
   std::error_code ec;
   fs::remove_all(staging_, ec);
   fs::create_directories(staging_, ec);
@@ -60,6 +64,7 @@ std::string StagedFolder::File(const std::string& name) const {
 }
 
 void StagedFolder::Commit() {
+  io::WriteOutputMarker(staging_, kind_);
   std::error_code ec;
   const std::string old = path_ + ".old" + std::to_string(::getpid());
   const bool had_old = fs::exists(path_);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/output_folder.hpp"
 #include "evaluation/evaluate/evaluate.hpp"
 #include "slam/mapping/frame_stats.hpp"
 #include "slam/pipeline/pipeline.hpp"
@@ -15,18 +16,24 @@
 namespace rgbdlab::eval {
 
 /// A folder written beside its destination and moved into place by Commit(), so a failed run
-/// leaves an older result untouched (as io::DatasetWriter does for datasets).
+/// leaves an older result untouched (as io::DatasetWriter does for datasets). It follows the
+/// output rule (io::CheckOutputFolder): the destination is a new path or a folder of `kind` that
+/// rgbdlab wrote, and the committed folder carries the marker of `kind`.
 class StagedFolder {
  public:
-  /// @throws std::exception if the staging folder cannot be created.
-  explicit StagedFolder(std::string path);
+  /// Refuses a destination that the output rule refuses, removes the staging folders that killed
+  /// runs left beside it (io::RemoveStaleStaging), then creates its own.
+  /// @throws std::invalid_argument naming the path if the output rule refuses it;
+  ///         std::exception if the staging folder cannot be created.
+  explicit StagedFolder(std::string path, io::OutputKind kind = io::OutputKind::kResult);
   ~StagedFolder();  ///< Removes the staging folder unless Commit() ran.
   StagedFolder(const StagedFolder&) = delete;
   StagedFolder& operator=(const StagedFolder&) = delete;
 
   /// Path of `name` inside the staging folder.
   std::string File(const std::string& name) const;
-  /// Swaps the staging folder into place; an old folder goes only once the new one is there.
+  /// Writes the marker, then swaps the staging folder into place; an old folder goes only once
+  /// the new one is there.
   /// @throws std::exception naming the path if a rename fails.
   void Commit();
 
@@ -35,6 +42,7 @@ class StagedFolder {
 
  private:
   std::string path_;
+  io::OutputKind kind_;
   std::string staging_;
   bool committed_ = false;
 };

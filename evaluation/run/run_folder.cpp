@@ -35,7 +35,7 @@ nlohmann::ordered_json RunJson(const RunFolderSpec& spec, long frames, double wa
 
 // `from` as `to`: its files hard-linked (copied where links cannot be made), then swapped in
 void LinkDataset(const std::string& from, const std::string& to) {
-  StagedFolder staged(to);
+  StagedFolder staged(to, io::OutputKind::kDataset);
   std::error_code ec;
   fs::copy(from,
            staged.staging_path(),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -80,8 +81,14 @@ PointCloud VoxelDownsampleIf(const PointCloud& cloud, const VoxelGridConfig& con
   const double cells = static_cast<double>(extent[0]) * static_cast<double>(extent[1]) *
                        static_cast<double>(extent[2]);
   if (!(cells < 4.0e18)) {
-    throw std::invalid_argument("VoxelDownsample: the cloud spans too many voxels of " +
-                                std::to_string(config.leaf_size_m) + " m");
+    char text[200];
+    std::snprintf(text,
+                  sizeof(text),
+                  "VoxelDownsampleConfig::leaf_size_m %g m: the cloud spans %.3g voxels of that "
+                  "size, more than 4e18 (use a larger leaf size)",
+                  config.leaf_size_m,
+                  cells);
+    throw std::invalid_argument(text);
   }
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys;
   keys.reserve(count);

@@ -1,6 +1,7 @@
 rgbdlab_add_test(config_io_test DEPS rgbdlab::core)
 rgbdlab_add_test(trajectory_io_test DEPS rgbdlab::core)
 rgbdlab_add_test(dataset_test DEPS rgbdlab::core)
+rgbdlab_add_test(output_folder_test DEPS rgbdlab::core)
 rgbdlab_add_test(image_io_test DEPS rgbdlab::core)
 rgbdlab_add_test(vector_clones_test DEPS rgbdlab::core)
 rgbdlab_add_test(accelerometer_io_test DEPS rgbdlab::core)

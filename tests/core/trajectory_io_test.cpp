@@ -25,10 +25,32 @@ TEST(ParseSecondsToNs, IsExactForTumStamps) {
   EXPECT_EQ(ns, 1305031102175304000);
   ASSERT_TRUE(ParseSecondsToNs("-0.5", &ns));
   EXPECT_EQ(ns, -500000000);
-  EXPECT_FALSE(ParseSecondsToNs("1e3", &ns));
   EXPECT_FALSE(ParseSecondsToNs("abc", &ns));
   EXPECT_EQ(FormatNsAsSeconds(1305031102175304000), "1305031102.175304");
   EXPECT_EQ(FormatNsAsSeconds(33333333), "0.033333333");
+}
+
+// what the TUM and KITTI scripts read (Python's float()): numpy's %.18e and Python's repr
+TEST(ParseSecondsToNs, ReadsExponentsAndLongDecimalsToTheNearestNanosecond) {
+  TimestampNs ns = 0;
+  ASSERT_TRUE(ParseSecondsToNs("1.305031102175304000e+09", &ns));
+  EXPECT_EQ(ns, 1305031102175304000);
+  ASSERT_TRUE(ParseSecondsToNs("0.30000000000000004", &ns));
+  EXPECT_EQ(ns, 300000000);
+  ASSERT_TRUE(ParseSecondsToNs("1e3", &ns));
+  EXPECT_EQ(ns, 1'000'000'000'000);
+  ASSERT_TRUE(ParseSecondsToNs("2.5E-9", &ns));  // a half rounds away from zero
+  EXPECT_EQ(ns, 3);
+  ASSERT_TRUE(ParseSecondsToNs("-1.0000000014", &ns));
+  EXPECT_EQ(ns, -1'000'000'001);
+  ASSERT_TRUE(ParseSecondsToNs("0.0000000004e0", &ns));
+  EXPECT_EQ(ns, 0);
+  ASSERT_TRUE(ParseSecondsToNs(".5", &ns));
+  EXPECT_EQ(ns, 500'000'000);
+  EXPECT_FALSE(ParseSecondsToNs("1e", &ns));
+  EXPECT_FALSE(ParseSecondsToNs("e3", &ns));
+  EXPECT_FALSE(ParseSecondsToNs("1e300", &ns));  // beyond int64 nanoseconds
+  EXPECT_FALSE(ParseSecondsToNs("1.5.2", &ns));
 }
 
 TEST(TumTrajectory, RoundTripKeepsStampsAndPoses) {
