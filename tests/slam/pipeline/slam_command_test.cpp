@@ -380,11 +380,12 @@ TEST(SlamCommand, TheBlankCorridorGivesTheCameraNoFeaturesWhereTheCorridorHasMan
     ASSERT_EQ(keypoints[scene].size(), 3u) << scene;
   }
   for (size_t i = 0; i < 3; ++i) {
-    std::printf("[ measured ] view %zu: %d ORB keypoints with depth in corridor, %d in "
-                "corridor_blank\n",
-                i,
-                keypoints["corridor"][i],
-                keypoints["corridor_blank"][i]);
+    std::printf(
+        "[ measured ] view %zu: %d ORB keypoints with depth in corridor, %d in "
+        "corridor_blank\n",
+        i,
+        keypoints["corridor"][i],
+        keypoints["corridor_blank"][i]);
     EXPECT_GT(keypoints["corridor"][i], 50) << i;
   }
   // the walls beside the camera are blank; down the corridor only the far end (beyond 4 m) has
