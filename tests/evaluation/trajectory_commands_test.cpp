@@ -131,7 +131,8 @@ TEST(AteCommand, BadArgumentsAreErrors) {
   EXPECT_THAT(ErrorOf(kAte, {good, good, "--max-diff", "x"}), HasSubstr("--max-diff"));
   EXPECT_THAT(ErrorOf(kAte, {good, good, "--max-diff", "-1"}), HasSubstr("max_difference_s"));
   EXPECT_THAT(ErrorOf(kAte, {good, good, "--format", "euroc"}), HasSubstr("--format"));
-  EXPECT_THAT(ErrorOf(kRpe, {good, good, "--delta-unit", "m"}), HasSubstr("--delta-unit m: expected s"));
+  EXPECT_THAT(ErrorOf(kRpe, {good, good, "--delta-unit", "m"}),
+              HasSubstr("--delta-unit m: expected s"));
 }
 
 TEST(AteCommand, NoOverlapIsAnError) {
