@@ -8,12 +8,14 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <system_error>
 #include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "core/config_io.hpp"
 #include "core/io/dataset.hpp"
@@ -35,8 +37,10 @@ constexpr const char* kScenario = "scenes/scenarios/lab_turntable_45.yaml";
 // a pipeline with a back end, so that loops.csv is written and scored too
 constexpr const char* kPipeline = "slam/configs/rgbd_slam_raw.yaml";
 
+// one folder per process: ctest runs each test in a process of its own, several at once
 fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "rgbdlab_run_loop_test" / name;
+  const fs::path dir =
+      fs::temp_directory_path() / ("rgbdlab_run_loop_test_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -77,6 +81,8 @@ class RunLoop : public ::testing::Test {
   static void TearDownTestSuite() {
     delete simulated_;
     delete dataset_;
+    std::error_code ec;
+    fs::remove_all(TempDir("suite").parent_path(), ec);
   }
 
   // the dataset's frames, from its folder

@@ -170,18 +170,21 @@ TEST(SlamCommand, AFailedRunLeavesTheOlderResultIntact) {
 
 TEST(SlamCommand, RejectsBadArgumentsAndKeysByName) {
   const fs::path dir = TempDir("arguments");
+  const fs::path dataset = dir / "dataset";  // the result goes beside it, not into it
+  fs::create_directories(dataset);
   EXPECT_EQ(RunRgbdlab("slam --help").exit_code, 0);
   EXPECT_THAT(RunRgbdlab("slam --help").output, HasSubstr("frames.csv"));
-  const CommandResult no_config = RunRgbdlab("slam " + dir.string() + " -o " + dir.string());
+  const CommandResult no_config =
+      RunRgbdlab("slam " + dataset.string() + " -o " + (dir / "r").string());
   EXPECT_NE(no_config.exit_code, 0);
   EXPECT_THAT(no_config.output, HasSubstr("-c"));
   const CommandResult typo =
-      RunRgbdlab("slam " + dir.string() + " -c slam/configs/3dlm_icp.yaml -o " +
+      RunRgbdlab("slam " + dataset.string() + " -c slam/configs/3dlm_icp.yaml -o " +
                  (dir / "r").string() + " --set mapper_3dlm.icp.max_iteration=3");
   EXPECT_NE(typo.exit_code, 0);
   EXPECT_THAT(typo.output, HasSubstr("mapper_3dlm.icp.max_iteration"));
   const CommandResult bad_value =
-      RunRgbdlab("slam " + dir.string() + " -c slam/configs/rgbd_icp_raw.yaml -o " +
+      RunRgbdlab("slam " + dataset.string() + " -c slam/configs/rgbd_icp_raw.yaml -o " +
                  (dir / "r").string() + " --set rgbd_icp.input_filter=median");
   EXPECT_NE(bad_value.exit_code, 0);
   EXPECT_THAT(bad_value.output, HasSubstr("input_filter"));
