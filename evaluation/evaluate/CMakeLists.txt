@@ -6,4 +6,5 @@ rgbdlab_add_library(evaluation_evaluate
     loops_csv.cpp
     covariance_csv.cpp
     evaluate.cpp
-  DEPS rgbdlab::core rgbdlab::evaluation_metrics nlohmann_json::nlohmann_json)
+  DEPS rgbdlab::core rgbdlab::evaluation_metrics nlohmann_json::nlohmann_json
+  PRIVATE_DEPS rgbdlab::geometry)

@@ -9,12 +9,12 @@
 #include <numbers>
 #include <optional>
 #include <stdexcept>
-#include <unordered_map>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "core/geometry/kd_tree.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/file_io.hpp"
 #include "core/io/image_io.hpp"
@@ -222,17 +222,6 @@ void MeasureOverlap(const std::string& dataset_dir,
   }
 }
 
-struct CellHash {
-  size_t operator()(const Eigen::Vector3i& c) const {
-    return static_cast<size_t>(c.x()) * 73856093u ^ static_cast<size_t>(c.y()) * 19349663u ^
-           static_cast<size_t>(c.z()) * 83492791u;
-  }
-};
-
-Eigen::Vector3i CellOf(const Eigen::Vector3d& p, double cell_m) {
-  return (p / cell_m).array().floor().cast<int>();
-}
-
 // reorders `j` so that `first` come first, in that order, then the rest
 nlohmann::ordered_json Ordered(const nlohmann::json& j, std::initializer_list<const char*> first) {
   nlohmann::ordered_json out;
@@ -340,35 +329,13 @@ int CountGhostPoints(const PointCloud& map_points_world,
   }
   if (dynamic_points_world.empty()) return 0;
 
-  // hash grid of the dynamic surface with tau-sized cells
-  std::unordered_map<Eigen::Vector3i, std::vector<size_t>, CellHash> grid;
-  for (size_t i = 0; i < dynamic_points_world.size(); ++i) {
-    grid[CellOf(dynamic_points_world[i], tau_m)].push_back(i);
-  }
-
-  // a point off the static surface with a dynamic point within tau in the 27 cells around it
+  // a point off the static surface with a dynamic point within tau
+  const geometry::KdTree dynamic(dynamic_points_world);
   const double tau2 = tau_m * tau_m;
   int ghosts = 0;
   for (size_t i = 0; i < map_points_world.size(); ++i) {
     if (!(static_distances_m[i] > tau_m)) continue;
-    const Eigen::Vector3d& p = map_points_world[i];
-    const Eigen::Vector3i c = CellOf(p, tau_m);
-    bool near = false;
-    for (int dx = -1; dx <= 1 && !near; ++dx) {
-      for (int dy = -1; dy <= 1 && !near; ++dy) {
-        for (int dz = -1; dz <= 1 && !near; ++dz) {
-          const auto it = grid.find(c + Eigen::Vector3i(dx, dy, dz));
-          if (it == grid.end()) continue;
-          for (const size_t j : it->second) {
-            if ((dynamic_points_world[j] - p).squaredNorm() <= tau2) {
-              near = true;
-              break;
-            }
-          }
-        }
-      }
-    }
-    ghosts += near ? 1 : 0;
+    if (dynamic.Nearest(map_points_world[i], tau2, nullptr) >= 0) ++ghosts;
   }
   return ghosts;
 }
