@@ -6,5 +6,6 @@ rgbdlab_add_library(evaluation_evaluate
     loops_csv.cpp
     covariance_csv.cpp
     evaluate.cpp
+    evaluation_output.cpp
   DEPS rgbdlab::core rgbdlab::evaluation_metrics nlohmann_json::nlohmann_json
   PRIVATE_DEPS rgbdlab::geometry)
