@@ -21,7 +21,16 @@ std::optional<std::string> AteConfig::Validate() const {
   if (alignment != "se3" && alignment != "sim3" && alignment != "none") {
     return "AteConfig::alignment must be se3, sim3 or none, got '" + alignment + "'";
   }
+  if (association != "tum" && association != "evo") {
+    return "AteConfig::association must be tum or evo, got '" + association + "'";
+  }
   return std::nullopt;
+}
+
+AteConfig AtePreset(const std::string& name) {
+  if (name == "tum") return {};
+  if (name == "evo") return {.max_difference_s = 0.01, .association = "evo"};
+  throw std::invalid_argument("preset '" + name + "': expected tum or evo");
 }
 
 namespace {
@@ -131,9 +140,49 @@ std::vector<PosePair> AssociateTum(const Trajectory& gt,
   return pairs;
 }
 
+std::vector<PosePair> AssociateEvo(const Trajectory& gt,
+                                   const Trajectory& est,
+                                   const AteConfig& config) {
+  if (const auto error = config.Validate()) throw std::invalid_argument(*error);
+  // the stamps as float64 seconds, every pose kept (evo holds them in arrays, not dicts)
+  const auto seconds = [](const Trajectory& t, const std::string& what) {
+    MakeScriptStamps(t, what);  // checks the stamps' order
+    std::vector<double> out(t.size());
+    for (size_t i = 0; i < t.size(); ++i) out[i] = ScriptSeconds(t.stamps_ns[i]);
+    return out;
+  };
+  const std::vector<double> gt_s = seconds(gt, "ground truth");
+  const std::vector<double> est_s = seconds(est, "estimate");
+
+  // the shorter one searches the longer one, whose stamps carry the estimate's offset
+  const bool est_longer = est_s.size() > gt_s.size();
+  const std::vector<double>& shorter = est_longer ? gt_s : est_s;
+  std::vector<double> longer = est_longer ? est_s : gt_s;
+  const double shift = est_longer ? config.offset_s : -config.offset_s;
+  for (double& t : longer) t += shift;
+
+  std::vector<PosePair> pairs;
+  for (size_t i = 0; i < shorter.size() && !longer.empty(); ++i) {
+    const double t = shorter[i];
+    // the nearest stamp is the first at or after t or the one before it; of equal differences
+    // (or equal stamps) the first index wins
+    const auto at_or_after = std::lower_bound(longer.begin(), longer.end(), t);
+    auto best = at_or_after == longer.end() ? at_or_after - 1 : at_or_after;
+    if (at_or_after != longer.begin() && std::abs(*(at_or_after - 1) - t) <= std::abs(*best - t)) {
+      best = at_or_after - 1;
+    }
+    best = std::lower_bound(longer.begin(), best, *best);
+    if (!(std::abs(*best - t) <= config.max_difference_s)) continue;
+    const size_t j = static_cast<size_t>(best - longer.begin());
+    pairs.push_back(est_longer ? PosePair{i, j} : PosePair{j, i});
+  }
+  return pairs;
+}
+
 AteResult ComputeAte(const Trajectory& gt, const Trajectory& est, const AteConfig& config) {
   // associate stamps
-  const std::vector<PosePair> pairs = AssociateTum(gt, est, config);
+  const std::vector<PosePair> pairs =
+      config.association == "evo" ? AssociateEvo(gt, est, config) : AssociateTum(gt, est, config);
 
   AteResult result;
   result.alignment = config.alignment;

@@ -29,6 +29,21 @@ nlohmann::json AteToJson(const AteResult& ate) {
   };
 }
 
+nlohmann::json AteRotationToJson(const AteResult& ate) {
+  const ErrorStats& e = ate.rot_error_deg;
+  return {
+      {"rmse_deg", NumberOrNull(e.rmse)},
+      {"mean_deg", NumberOrNull(e.mean)},
+      {"median_deg", NumberOrNull(e.median)},
+      {"std_deg", NumberOrNull(e.std)},
+      {"min_deg", NumberOrNull(e.min)},
+      {"max_deg", NumberOrNull(e.max)},
+      {"pairs", e.n},
+      {"alignment", ate.alignment},
+      {"pose_relation", "rot"},
+  };
+}
+
 nlohmann::json RpeToJson(const RpeResult& rpe, const RpeConfig& config) {
   const ErrorStats& t = rpe.trans_m;
   const ErrorStats& r = rpe.rot_deg;

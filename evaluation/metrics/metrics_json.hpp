@@ -15,6 +15,10 @@ namespace rgbdlab::eval {
 /// The "ate" object: rmse_m, mean_m, median_m, std_m, min_m, max_m, pairs, alignment, scale.
 nlohmann::json AteToJson(const AteResult& ate);
 
+/// The rotational ATE (evo's APE angle_deg) as `rgbdlab ate --pose-relation rot --json` prints it:
+/// rmse_deg, mean_deg, median_deg, std_deg, min_deg, max_deg, pairs, alignment, pose_relation.
+nlohmann::json AteRotationToJson(const AteResult& ate);
+
 /// The "rpe" object: delta, unit, trans_rmse_m, rot_rmse_deg, pairs, and the other statistics as
 /// trans_{mean,median,std,min,max}_m and rot_{mean,median,std,min,max}_deg.
 nlohmann::json RpeToJson(const RpeResult& rpe, const RpeConfig& config);

@@ -182,6 +182,82 @@ TEST(AssociateTum, TakesClosestPairsGreedilyAndOnce) {
   EXPECT_EQ(shifted[1].est, 1u);
 }
 
+TEST(AtePreset, EvoIsEvoApesAssociationWithTheSameAlignment) {
+  const AteConfig evo = AtePreset("evo");
+  EXPECT_EQ(evo.max_difference_s, 0.01);
+  EXPECT_EQ(evo.association, "evo");
+  EXPECT_EQ(evo.alignment, "se3");
+  EXPECT_EQ(AtePreset("tum").association, "tum");
+  EXPECT_EQ(AtePreset("tum").max_difference_s, 0.02);
+  EXPECT_THROW(AtePreset("rpg"), std::invalid_argument);
+  AteConfig bad;
+  bad.association = "nearest";
+  ASSERT_NE(bad.Validate(), std::nullopt);
+  EXPECT_NE(bad.Validate()->find("AteConfig::association"), std::string::npos);
+}
+
+TEST(AssociateEvo, TakesTheNearestStampOfTheLongerTrajectoryInclusively) {
+  // stamps that float64 holds exactly: truth at 0, 0.25, 0.5, 0.75 s, estimate at 0.0625, 0.1875,
+  // 0.375 and 1 s, max 0.25 s inclusive: 0.0625 and 0.1875 take 0 and 0.25, 0.375 lies as far
+  // from 0.25 as from 0.5 and takes the first (0.25 again), 1 is exactly 0.25 s from 0.75
+  Trajectory gt;
+  Trajectory est;
+  for (const TimestampNs ms : {0, 250, 500, 750}) gt.Append(ms * 1'000'000, Pose::Identity());
+  for (const TimestampNs us : {62'500, 187'500, 375'000, 1'000'000}) {
+    est.Append(us * 1'000, Pose::Identity());
+  }
+  AteConfig config{.max_difference_s = 0.25, .association = "evo"};
+  const std::vector<PosePair> pairs = AssociateEvo(gt, est, config);
+  ASSERT_EQ(pairs.size(), 4u);
+  const size_t expected_gt[] = {0, 1, 1, 3};
+  for (size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(pairs[k].est, k);
+    EXPECT_EQ(pairs[k].gt, expected_gt[k]) << k;
+  }
+  // just below 0.25 s it drops the last pose; TUM's greedy pairing uses each stamp once and pairs
+  // 0.375 with 0.5 instead
+  config.max_difference_s = 0.2499;
+  EXPECT_EQ(AssociateEvo(gt, est, config).size(), 3u);
+  const std::vector<PosePair> tum = AssociateTum(gt, est, {.max_difference_s = 0.2499});
+  ASSERT_EQ(tum.size(), 3u);
+  EXPECT_EQ(tum[2].gt, 2u);
+  EXPECT_EQ(tum[2].est, 2u);
+
+  // a longer estimate searches the truth the other way round, its stamps moved by the offset:
+  // estimate 0, 0.25, 0.5, 0.75 s + 0.0625 s meets truth 0.0625 and 0.3125 s exactly (and with
+  // the offset's sign turned, neither)
+  config = {.max_difference_s = 0.01, .offset_s = 0.0625, .association = "evo"};
+  Trajectory short_gt;
+  short_gt.Append(62'500'000, Pose::Identity());
+  short_gt.Append(312'500'000, Pose::Identity());
+  EXPECT_TRUE(AssociateEvo(short_gt,
+                           gt,
+                           {.max_difference_s = 0.01, .offset_s = -0.0625, .association = "evo"})
+                  .empty());
+  const std::vector<PosePair> swapped = AssociateEvo(short_gt, gt, config);
+  ASSERT_EQ(swapped.size(), 2u);
+  EXPECT_EQ(swapped[0].gt, 0u);
+  EXPECT_EQ(swapped[0].est, 0u);
+  EXPECT_EQ(swapped[1].gt, 1u);
+  EXPECT_EQ(swapped[1].est, 1u);
+}
+
+TEST(AssociateEvo, KeepsRepeatedStampsAndTakesTheFirstOfThem) {
+  Trajectory gt;
+  for (const TimestampNs ms : {0, 10, 10, 10, 20}) gt.Append(ms * 1'000'000, Pose::Identity());
+  Trajectory est;
+  for (const TimestampNs ms : {9, 9}) est.Append(ms * 1'000'000, Pose::Identity());
+  const std::vector<PosePair> pairs =
+      AssociateEvo(gt, est, {.max_difference_s = 0.01, .association = "evo"});
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0].gt, 1u);
+  EXPECT_EQ(pairs[1].gt, 1u);
+  EXPECT_EQ(pairs[1].est, 1u);
+  Trajectory decreasing = est;
+  decreasing.stamps_ns[1] = 0;
+  EXPECT_THROW(AssociateEvo(gt, decreasing, {.association = "evo"}), std::invalid_argument);
+}
+
 TEST(AteReference, Fr2DeskSe3MatchesEvaluateAte) {
   RGBDLAB_REQUIRE_EVAL_REF(dir);
   const nlohmann::json expected =
@@ -271,6 +347,33 @@ TEST(AteReference, Fr2DeskMatchesEvoApeWithEvoAssociation) {
     const AteResult sim3 = ComputeAte(gt_matched, est_matched, {.alignment = "sim3"});
     ExpectStatsMatch(sim3.error_m, expected[prefix + "align_sim3"]);
     EXPECT_TRUE(MatchesPrinted(sim3.scale, expected[prefix + "align_sim3"]["scale"], 6));
+  }
+}
+
+// the evo preset itself, against evo_ape --align's published numbers and the pairs of the
+// association above
+TEST(AteReference, Fr2DeskEvoPresetMatchesEvoApe) {
+  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const nlohmann::json expected = LoadExpected(dir)["tum_fr2_desk_ORB"];
+  const Trajectory gt = io::ReadTumTrajectory(dir + "/tum/fr2_desk_groundtruth.txt");
+  const Trajectory est = io::ReadTumTrajectory(dir + "/tum/fr2_desk_ORB.txt");
+  const AteResult ate = ComputeAte(gt, est, AtePreset("evo"));
+  ASSERT_TRUE(ate.ok()) << ate.message;
+  EXPECT_EQ(ate.pairs(), 2174);
+  EXPECT_TRUE(MatchesPrinted(ate.error_m.rmse, 0.008119, 6));
+  ExpectStatsMatch(ate.error_m, expected["evo_t_max_diff_0.01_ape_align_se3"]);
+  ExpectStatsMatch(ate.rot_error_deg, expected["evo_t_max_diff_0.01_ape_align_se3_angle_deg"]);
+  AteConfig wider = AtePreset("evo");
+  wider.max_difference_s = 0.02;
+  ExpectStatsMatch(ComputeAte(gt, est, wider).error_m,
+                   expected["evo_t_max_diff_0.02_ape_align_se3"]);
+
+  const auto [gt_matched, est_matched] = AssociateLikeEvo(gt, est, 0.01);
+  ASSERT_EQ(gt_matched.size(), ate.gt_stamps_ns.size());
+  const std::vector<PosePair> pairs = AssociateEvo(gt, est, AtePreset("evo"));
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    ASSERT_TRUE(gt_matched.T_parent_body[k].isApprox(gt.T_parent_body[pairs[k].gt], 0.0)) << k;
+    ASSERT_TRUE(est_matched.T_parent_body[k].isApprox(est.T_parent_body[pairs[k].est], 0.0)) << k;
   }
 }
 

@@ -88,6 +88,9 @@ TEST(AteCommand, HelpExplainsOptions) {
                            "--scale",
                            "--format",
                            "--json",
+                           "--preset",
+                           "--pose-relation",
+                           "evo_ape",
                            "evaluate_ate.py"}) {
     EXPECT_THAT(help, HasSubstr(word));
   }
@@ -131,8 +134,15 @@ TEST(AteCommand, BadArgumentsAreErrors) {
   EXPECT_THAT(ErrorOf(kAte, {good, good, "--max-diff", "x"}), HasSubstr("--max-diff"));
   EXPECT_THAT(ErrorOf(kAte, {good, good, "--max-diff", "-1"}), HasSubstr("max_difference_s"));
   EXPECT_THAT(ErrorOf(kAte, {good, good, "--format", "euroc"}), HasSubstr("--format"));
-  EXPECT_THAT(ErrorOf(kRpe, {good, good, "--delta-unit", "m"}),
-              HasSubstr("--delta-unit m: expected s"));
+  EXPECT_THAT(ErrorOf(kRpe, {good, good, "--delta-unit", "km"}),
+              HasSubstr("--delta-unit km: expected s"));
+  EXPECT_THAT(ErrorOf(kAte, {good, good, "--preset", "rpg"}), HasSubstr("preset 'rpg'"));
+  EXPECT_THAT(ErrorOf(kAte, {good, good, "--pose-relation", "full"}),
+              HasSubstr("--pose-relation 'full'"));
+  EXPECT_THAT(ErrorOf(kRpe, {good, good, "--preset", "evo", "--delta-unit", "s"}),
+              HasSubstr("--delta-unit s: evo"));
+  EXPECT_THAT(ErrorOf(kRpe, {good, good, "--preset", "evo", "--max-diff", "0"}),
+              HasSubstr("--max-diff 0"));
 }
 
 TEST(AteCommand, NoOverlapIsAnError) {
@@ -186,6 +196,42 @@ TEST(RpeCommand, Fr2DeskPrintsTheScriptsLines) {
   EXPECT_EQ(json["rpe"]["unit"], "f");
   EXPECT_TRUE(eval::testing::MatchesPrinted(json["rpe"]["trans_rmse_m"], 0.003381, 6));
   EXPECT_TRUE(eval::testing::MatchesPrinted(json["rpe"]["rot_rmse_deg"], 0.266378, 6));
+}
+
+TEST(AteCommand, Fr2DeskEvoPresetPrintsEvosNumbers) {
+  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const std::string gt = dir + "/tum/fr2_desk_groundtruth.txt";
+  const std::string est = dir + "/tum/fr2_desk_ORB.txt";
+  const std::string ate = RunCommand(kAte, {gt, est, "--preset", "evo"});
+  EXPECT_THAT(ate, HasSubstr("compared_pose_pairs 2174 pairs\n"));
+  EXPECT_THAT(ate, HasSubstr("absolute_translational_error.rmse 0.008119 m\n"));
+  const std::string rot = RunCommand(kAte, {gt, est, "--preset", "evo", "--pose-relation", "rot"});
+  EXPECT_THAT(rot, HasSubstr("absolute_rotational_error.rmse 0.989036 deg\n"));
+  EXPECT_THAT(rot, HasSubstr("absolute_rotational_error.max 2.024871 deg\n"));
+  const auto json = nlohmann::json::parse(
+      RunCommand(kAte, {gt, est, "--preset", "evo", "--pose-relation", "rot", "--json"}));
+  EXPECT_EQ(json["ate"]["pairs"], 2174);
+  EXPECT_EQ(json["ate"]["pose_relation"], "rot");
+  EXPECT_TRUE(eval::testing::MatchesPrinted(json["ate"]["rmse_deg"], 0.989036, 6));
+  // the TUM default is untouched by the options' existence
+  EXPECT_THAT(RunCommand(kAte, {gt, est, "--preset", "tum"}),
+              HasSubstr("compared_pose_pairs 2223 pairs\n"));
+
+  const std::string rpe = RunCommand(kRpe, {gt, est, "--preset", "evo"});
+  EXPECT_THAT(rpe, HasSubstr("compared_pose_pairs 2173 pairs\n"));
+  EXPECT_THAT(rpe, HasSubstr("translational_error.rmse 0.003490 m\n"));
+  EXPECT_THAT(rpe, HasSubstr("rotational_error.rmse 0.280519 deg\n"));
+}
+
+TEST(RpeCommand, Kitti00TenMetresMatchesEvoRpe) {
+  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const std::string gt = dir + "/kitti/KITTI_00_gt.txt";
+  const std::string est = dir + "/kitti/KITTI_00_ORB.txt";
+  const std::string text = RunCommand(
+      kRpe,
+      {gt, est, "--format", "kitti", "--preset", "evo", "--delta", "10", "--delta-unit", "m"});
+  EXPECT_THAT(text, HasSubstr("compared_pose_pairs 353 pairs\n"));
+  EXPECT_THAT(text, HasSubstr("translational_error.rmse 0.226261 m\n"));
 }
 
 TEST(AteCommand, Kitti00MatchesEvoApe) {
