@@ -18,5 +18,6 @@ int EvaluateMain(const CommandArgs& args);
 int RunMain(const CommandArgs& args);
 int SweepMain(const CommandArgs& args);
 int ReportMain(const CommandArgs& args);
+int RenderMain(const CommandArgs& args);
 
 }  // namespace rgbdlab::apps

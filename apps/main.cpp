@@ -33,6 +33,9 @@ constexpr Command kCommands[] = {
     {"report",
      "write report.md with tables and plots for a sweep or a run",
      rgbdlab::apps::ReportMain},
+    {"render",
+     "the map beside the true scene, in perspective, as a PNG",
+     rgbdlab::apps::RenderMain},
 };
 
 void PrintUsage(std::FILE* out) {

@@ -84,7 +84,16 @@ int ReportMain(const CommandArgs& argv) {
   // it runs as a child with our stdout and stderr, and prints its own one-line errors
   eval::StagedFolder staged(*output, io::OutputKind::kReport);
   std::vector<std::string> command = {
-      python, script, input, "-o", staged.staging_path(), "--final-output", *output};
+      python,
+      script,
+      input,
+      "-o",
+      staged.staging_path(),
+      "--final-output",
+      *output,
+      // the report draws its perspective map pictures with this binary's `render`
+      "--rgbdlab",
+      fs::read_symlink("/proc/self/exe").string()};
   std::vector<char*> c_argv;
   for (auto& a : command) c_argv.push_back(a.data());
   c_argv.push_back(nullptr);

@@ -10,6 +10,7 @@ find_package(PNG REQUIRED)                                                    # 
 find_package(SQLite3 REQUIRED)                                                # SQLite::SQLite3
 find_package(Ceres REQUIRED)                                                  # Ceres::ceres (slam/backend only)
 find_package(octomap REQUIRED)                                                # octomap (slam/mapping/occupancy_map.cpp only)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)                           # OpenGL::OpenGL, OpenGL::EGL (evaluation/render only)
 if(RGBDLAB_BUILD_TESTS)
   find_package(GTest REQUIRED)                                                # GTest::gtest_main
 endif()

@@ -31,21 +31,24 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import paper_tables  # noqa: E402  (the papers' numbers, beside which the paper studies are shown)
+from map_pictures import perspective_picture  # noqa: E402
+from run_plots import (  # noqa: E402
+    frame_time_plot,
+    legend_below,
+    run_labels,
+    runs_key_table,
+    trajectory_plots,
+)
 from report_io import (  # noqa: E402
     load_sweep,
     load_run,
     run_file,
     read_tum,
-    read_frames,
     read_vertex_ply,
     number,
     fmt,
     spearman,
-    umeyama_se3,
-    quat_to_matrix,
-    associate,
     Report,
-    run_title,
     short,
     group_label,
     groups_over_seeds,
@@ -84,7 +87,6 @@ LOWER_IS_BETTER = {c: lower for c, _, lower in METRICS}
 # the metrics the findings and plots talk about first
 PLOTTED = ["ate_rmse_m", "rpe_trans_rmse_m", "map_fscore", "integrity", "decisions_accepted_pct",
            "decisions_dropped_pct", "timing_frame_ms_mean", "timing_realtime_factor"]
-MAX_RUN_PLOTS = 8
 # map error pictures: at most this many runs, colours clipped at this distance
 MAX_MAP_ERROR_RUNS = 6
 MAP_ERROR_CLIP_CM = 10.0
@@ -299,7 +301,7 @@ def parameter_plots(rep, ok, keys, num_keys, metrics):
             ax.set_title(LABELS[c], fontsize=9)
             ax.grid(alpha=0.3)
         if len(lines) > 1:
-            axes[0][0].legend(fontsize=7)
+            legend_below(fig, axes[0][0])
         name = "param_" + "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in k) + ".png"
         rep.figure(fig, name, "metrics versus " + k)
 
@@ -334,91 +336,9 @@ def category_plots(rep, ok, keys, cat_keys, metrics):
             ax.set_title(LABELS[c], fontsize=9)
             ax.grid(alpha=0.3, axis="y")
         if len(lines) > 1:
-            axes[0][0].legend(fontsize=7)
+            legend_below(fig, axes[0][0])
         name = "param_" + "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in k) + ".png"
         rep.figure(fig, name, "metrics by " + k)
-
-
-def frame_time_plot(rep, ok):
-    runs = []
-    for r in ok:
-        path = run_file(r, "result/frames.csv", "frames.csv")
-        if path:
-            runs.append((r, read_frames(path)))
-    if not runs:
-        rep.add("No result/frames.csv in the runs: no per-frame times.")
-        rep.add()
-        return
-    fig, ax = plt.subplots(figsize=(8, 3.6))
-    body = []
-    for r, frames in runs[:MAX_RUN_PLOTS]:
-        idx = [i for i, f in enumerate(frames) if number(f.get("time_ms")) is not None and
-               f.get("decision") not in ("dropped", "skipped")]
-        t = np.array([number(frames[i]["time_ms"]) for i in idx])
-        ax.plot(idx, t, ".-", ms=3, lw=0.8, label=r["run_id"])
-        decisions = {}
-        for f in frames:
-            decisions[f.get("decision")] = decisions.get(f.get("decision"), 0) + 1
-        body.append([r["run_id"], len(frames), fmt(t.mean() if len(t) else None),
-                     fmt(np.percentile(t, 95) if len(t) else None), fmt(t.max() if len(t) else None),
-                     ", ".join("%s %d" % kv for kv in sorted(decisions.items()))])
-    ax.set_xlabel("frame")
-    ax.set_ylabel("time [ms]")
-    ax.set_title("per-frame registration time (processed frames)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    rep.figure(fig, "frame_times.png", "per-frame time")
-    rep.table(["run", "frames", "mean [ms]", "p95 [ms]", "max [ms]", "decisions"], body)
-    if len(runs) > MAX_RUN_PLOTS:
-        rep.add("(%d more runs not plotted)" % (len(runs) - MAX_RUN_PLOTS))
-        rep.add()
-
-
-def trajectory_plots(rep, ok):
-    runs = [r for r in ok if run_file(r, "dataset/groundtruth.txt")]
-    if not runs:
-        rep.add("No dataset/groundtruth.txt in the runs: no trajectories.")
-        rep.add()
-        return
-    runs = runs[:MAX_RUN_PLOTS]
-    cols = min(len(runs), 3)
-    nrows = (len(runs) + cols - 1) // cols
-    fig, axes = plt.subplots(nrows, cols, figsize=(4.4 * cols, 4.0 * nrows), squeeze=False)
-    for ax in axes.flat[len(runs):]:
-        ax.axis("off")
-    for ax, r in zip(axes.flat, runs):
-        t_gt, p_gt, _ = read_tum(run_file(r, "dataset/groundtruth.txt"))
-        ax.plot(p_gt[:, 0], p_gt[:, 1], "k-", marker=".", lw=1.2, label="truth (camera)")
-        est_path = run_file(r, "result/trajectory.txt", "trajectory.txt")
-        if est_path:
-            t_est, p_est, _ = read_tum(est_path)
-            pairs = associate(t_est, t_gt)
-            if len(pairs) >= 3:
-                i, j = np.array(pairs).T
-                rot, trans = umeyama_se3(p_est[i], p_gt[j])
-                p_al = p_est @ rot.T + trans
-                ax.plot(p_al[:, 0], p_al[:, 1], "r--", lw=1.0, label="estimate (SE3-aligned)")
-            elif pairs:
-                # too few poses for a fit: the first estimated pose put on its true pose
-                i, j = pairs[0]
-                _, _, q_gt = read_tum(run_file(r, "dataset/groundtruth.txt"))
-                _, _, q_est = read_tum(est_path)
-                rot = quat_to_matrix(q_gt[j]) @ quat_to_matrix(q_est[i]).T
-                p_al = (p_est - p_est[i]) @ rot.T + p_gt[j]
-                ax.plot(p_al[:, 0], p_al[:, 1], "r--", marker=".", lw=1.0,
-                        label="estimate (first pose on truth)")
-        odo_path = run_file(r, "dataset/odometry.txt")
-        if odo_path:
-            _, p_odo, _ = read_tum(odo_path)
-            if len(p_odo):
-                ax.plot(p_odo[:, 0], p_odo[:, 1], "b:", lw=1.0, label="odometry (base)")
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.set_title(run_title(r), fontsize=7)
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=7)
-    rep.figure(fig, "trajectories.png", "top-view trajectories")
 
 
 def map_error_runs(ok):
@@ -439,7 +359,7 @@ def map_error_runs(ok):
     return [chosen[i] for i in order][:MAX_MAP_ERROR_RUNS], len(chosen)
 
 
-def map_error_plots(rep, ok):
+def map_error_plots(rep, ok, labels, rgbdlab=None):
     runs, available = map_error_runs(ok)
     if not runs:
         rep.add("No result/map_error.ply in the runs: no map error pictures (runs made before "
@@ -449,8 +369,9 @@ def map_error_plots(rep, ok):
     rep.add("Map points seen from above (world x-y, z up), coloured by their distance to the true "
             "surface (`result/map_error.ply`, after the map alignment the map score uses), clipped "
             "at %g cm; the worst points are drawn last, on top. The black line is the true camera "
-            "path. One run per scenario and pipeline at the first and the middle matrix point." %
-            MAP_ERROR_CLIP_CM)
+            "path. Beside each, the same map in perspective next to the true scene "
+            "(`dataset/scene.ply`), ceiling cut away (`rgbdlab render`). One run per scenario and "
+            "pipeline at the first and the middle matrix point." % MAP_ERROR_CLIP_CM)
     rep.add()
     body = []
     for r in runs:
@@ -479,13 +400,14 @@ def map_error_plots(rep, ok):
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
-        ax.set_title(run_title(r), fontsize=7)
+        ax.set_title(labels[r["run_id"]], fontsize=9)
         ax.grid(alpha=0.3)
         name = "map_error_" + "".join(ch if ch.isalnum() or ch in "._-" else "_"
                                       for ch in r["run_id"]) + ".png"
         rep.figure(fig, name, "map error, top view: " + r["run_id"])
+        perspective_picture(rep, r, path, rgbdlab, MAP_ERROR_CLIP_CM, run_file)
         tau_cm = 100.0 * (number(r.get("map_tau_m")) or 0.05)
-        body.append([r["run_id"], len(d_cm), fmt(float(np.median(d_cm)) if len(d_cm) else None),
+        body.append([labels[r["run_id"]], len(d_cm), fmt(float(np.median(d_cm)) if len(d_cm) else None),
                      fmt(float(np.percentile(d_cm, 95)) if len(d_cm) else None),
                      fmt(100.0 * float(np.mean(d_cm <= tau_cm)) if len(d_cm) else None)])
     rep.table(["run", "points drawn", "median [cm]", "p95 [cm]", "within tau [%]"], body)
@@ -500,6 +422,8 @@ def main():
     parser.add_argument("-o", "--output", required=True, help="report folder to write")
     parser.add_argument("--final-output", help="where the report folder moves once written "
                         "(rgbdlab report writes a staging folder), for the messages")
+    parser.add_argument("--rgbdlab", help="the rgbdlab binary, for the perspective map pictures "
+                        "(`rgbdlab render`); without it there are none")
     args = parser.parse_args()
 
     # a corrupt input is one line naming the file, not a traceback
@@ -572,15 +496,21 @@ def main():
         rep.add()
         parameter_plots(rep, ok, keys, num_keys, metrics)
         category_plots(rep, ok, keys, cat_keys, metrics)
+    def test_of(r):
+        return paper_tables.test_name(name, r)
+
+    labels = run_labels(ok, lambda r: "%s %s" % (test_of(r), short(r.get("pipeline")))
+                        if test_of(r) else None)
+    runs_key_table(rep, ok, keys, labels)
     rep.add("## Per-frame time")
     rep.add()
-    frame_time_plot(rep, ok)
-    rep.add("## Trajectories (top view)")
+    frame_time_plot(rep, ok, labels)
+    rep.add("## Trajectories")
     rep.add()
-    trajectory_plots(rep, ok)
-    rep.add("## Map error (top view)")
+    trajectory_plots(rep, ok, labels, test_of if any(test_of(r) for r in ok) else None)
+    rep.add("## Map error")
     rep.add()
-    map_error_plots(rep, ok)
+    map_error_plots(rep, ok, labels, args.rgbdlab)
     rep.write()
     print("report: wrote %s" % os.path.join(args.final_output or args.output, "report.md"))
 

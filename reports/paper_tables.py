@@ -479,6 +479,18 @@ STUDIES = {"paper000_static": paper000_static, "lab_desk_pair_filters": paper000
            "paper000_global": paper000_global, "paper003_ekf": paper003_ekf}
 
 
+def test_name(name, row):
+    """The paper's name of a run's test (paper 001: T1..T8 from its matrix values), or None."""
+    if name != "paper001_3dlm":
+        return None
+    values = tuple(matrix_value(row, k) for k in
+                   ("robot.max_linear_mps", "robot.max_angular_dps", "sensor.acquisition_hz"))
+    for test, point in P001_TESTS.items():
+        if all(v is not None and abs(v - p) < 1e-9 for v, p in zip(values, point)):
+            return test
+    return None
+
+
 def sections(name, ok_rows):
     """Markdown lines for the study `name` (empty when it is not one of the papers' studies)."""
     fn = STUDIES.get(name)

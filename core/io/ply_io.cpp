@@ -342,7 +342,7 @@ PlyMesh ReadPly(const std::string& path) {
   for (const PlyElement& element : elements) {
     const bool is_vertex = element.name == "vertex";
     const bool is_face = element.name == "face";
-    int ix = -1, iy = -1, iz = -1, ir = -1, ig = -1, ib = -1, indices = -1, id = -1;
+    int ix = -1, iy = -1, iz = -1, ir = -1, ig = -1, ib = -1, indices = -1, id = -1, idist = -1;
     if (is_vertex) {
       ix = FindProperty(element, "x");
       iy = FindProperty(element, "y");
@@ -352,6 +352,8 @@ PlyMesh ReadPly(const std::string& path) {
       ig = FindProperty(element, "green");
       ib = FindProperty(element, "blue");
       if (ir < 0 || ig < 0 || ib < 0) ir = ig = ib = -1;
+      idist = FindProperty(element, "distance");
+      if (idist >= 0 && element.properties[idist].is_list) idist = -1;
       mesh.vertices.reserve(element.count);
       if (ir >= 0) mesh.colors.reserve(element.count);
       have_vertices = true;
@@ -396,6 +398,7 @@ PlyMesh ReadPly(const std::string& path) {
                                    static_cast<std::uint8_t>(values[ig]),
                                    static_cast<std::uint8_t>(values[ib]));
         }
+        if (idist >= 0) mesh.distances.push_back(static_cast<float>(values[idist]));
       } else if (is_face) {
         if (polygon.size() < 3) Fail(path, "malformed PLY file: fewer than 3 indices in " + what);
         // triangulate the polygon as a fan around its first vertex

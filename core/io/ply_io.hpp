@@ -25,6 +25,8 @@ struct PlyMesh {
   std::vector<PlyColor> colors;            ///< Empty, or one per vertex.
   std::vector<Eigen::Vector3i> triangles;  ///< Indices into `vertices`, counter-clockwise.
   std::vector<std::uint16_t> face_ids;     ///< Empty, or one per triangle (`object_id`).
+  std::vector<float> distances;            ///< Empty, or one per vertex: a `distance`
+                                           ///< property (map_error.ply) [m]. Read, not written.
 };
 
 /// Writes a point cloud as binary little-endian PLY (`x y z` float, plus `red green blue` uchar

@@ -1,6 +1,7 @@
 #include "evaluation/run/preview.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <opencv2/imgcodecs.hpp>
@@ -36,6 +37,37 @@ cv::Mat DepthTile(const DepthImage& depth, double max_depth_m) {
   cv::applyColorMap(scaled, colored, cv::COLORMAP_TURBO);
   colored.setTo(cv::Scalar(0, 0, 0), invalid);
   return colored;
+}
+
+// the depth tiles' colour scale: the turbo ramp from 0.5 m to max_depth_m with a tick and a label
+// every metre, and black for no depth; `width` is the sheet's, the ramp spans its middle third
+cv::Mat DepthBar(int width, double max_depth_m) {
+  cv::Mat bar(44, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int x0 = width / 3 + 8;
+  const int x1 = 2 * width / 3 - 8;
+  if (x1 - x0 < 60) return bar;
+  cv::Mat ramp(1, x1 - x0, CV_8UC1);
+  for (int x = 0; x < ramp.cols; ++x) {
+    ramp.at<std::uint8_t>(0, x) = static_cast<std::uint8_t>(255.0 * x / (ramp.cols - 1));
+  }
+  cv::Mat colored;
+  cv::applyColorMap(ramp, colored, cv::COLORMAP_TURBO);
+  cv::resize(colored, colored, {x1 - x0, 12}, 0, 0, cv::INTER_NEAREST);
+  colored.copyTo(bar(cv::Rect(x0, 4, x1 - x0, 12)));
+  const cv::Scalar black(0, 0, 0);
+  const auto x_of = [&](double z) {
+    return x0 + static_cast<int>(std::lround((z - 0.5) / (max_depth_m - 0.5) * (x1 - x0 - 1)));
+  };
+  for (double z = 1.0; z <= max_depth_m + 1e-9; z += 1.0) {
+    cv::line(bar, {x_of(z), 16}, {x_of(z), 20}, black);
+    char text[16];
+    std::snprintf(text, sizeof text, "%g", z);
+    cv::putText(bar, text, {x_of(z) - 4, 32}, cv::FONT_HERSHEY_SIMPLEX, 0.35, black, 1);
+  }
+  cv::putText(bar, "depth [m]", {x1 + 6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1);
+  cv::rectangle(bar, cv::Rect(x0 - 52, 4, 12, 12), black, cv::FILLED);
+  cv::putText(bar, "none", {x0 - 36, 15}, cv::FONT_HERSHEY_SIMPLEX, 0.35, black, 1);
+  return bar;
 }
 
 cv::Mat LabelTile(const LabelImage& labels, int width, int height) {
@@ -78,6 +110,7 @@ void WritePreview(const std::string& path, const std::vector<Frame>& frames, dou
     rows.push_back(row);
   }
   if (rows.empty()) return;
+  rows.push_back(DepthBar(rows.front().cols, max_depth_m));
   cv::Mat sheet;
   cv::vconcat(rows, sheet);
   std::vector<unsigned char> bytes;
