@@ -30,6 +30,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paper_claims  # noqa: E402  (the papers' claims with verdicts)
 import paper_tables  # noqa: E402  (the papers' numbers, beside which the paper studies are shown)
 from map_pictures import perspective_picture  # noqa: E402
 from run_plots import (  # noqa: E402
@@ -475,7 +476,7 @@ def main():
     else:
         rep.add("No metrics: no run finished.")
         rep.add()
-    for line in paper_tables.sections(name, ok):
+    for line in paper_tables.sections(name, ok) + paper_claims.section(name, ok):
         rep.add(line)
     bad = [r for r in rows if r.get("status") != "ok"]
     if bad:
