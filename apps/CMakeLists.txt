@@ -14,6 +14,6 @@ target_link_libraries(rgbdlab PRIVATE
 target_compile_definitions(rgbdlab PRIVATE RGBDLAB_VERSION="${PROJECT_VERSION}")
 rgbdlab_target_defaults(rgbdlab)
 # the sweep and report subcommands; report finds reports/make_report.py in this source tree
-target_sources(rgbdlab PRIVATE sweep.cpp report.cpp render.cpp)
+target_sources(rgbdlab PRIVATE sweep.cpp report.cpp render.cpp calibrate.cpp)
 target_link_libraries(rgbdlab PRIVATE rgbdlab::evaluation_sweep rgbdlab::evaluation_render)
 target_compile_definitions(rgbdlab PRIVATE RGBDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

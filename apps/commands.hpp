@@ -19,5 +19,6 @@ int RunMain(const CommandArgs& args);
 int SweepMain(const CommandArgs& args);
 int ReportMain(const CommandArgs& args);
 int RenderMain(const CommandArgs& args);
+int CalibrateMain(const CommandArgs& args);
 
 }  // namespace rgbdlab::apps

@@ -36,6 +36,9 @@ constexpr Command kCommands[] = {
     {"render",
      "the map beside the true scene, in perspective, as a PNG",
      rgbdlab::apps::RenderMain},
+    {"calibrate",
+     "fit the modelled clock's unit costs on this machine",
+     rgbdlab::apps::CalibrateMain},
 };
 
 void PrintUsage(std::FILE* out) {

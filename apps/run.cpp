@@ -27,6 +27,18 @@ const std::vector<OptionSpec> kOptions = {
      false,
      false,
      "replay the sensor clock: frames that arrive while the pipeline is busy are dropped"},
+    {"--clock",
+     "",
+     true,
+     false,
+     "what a frame's time is: wall (measured, default) or modelled (its counted work priced by "
+     "--clock-model: the same drops on any machine)"},
+    {"--clock-model",
+     "",
+     true,
+     false,
+     "unit costs of the modelled clock: `rgbdlab calibrate -o FILE`, or a preset such as "
+     "evaluation/clock_models/paper000_laptop.yaml"},
     {"--slowdown",
      "",
      true,
@@ -58,7 +70,8 @@ constexpr const char* kDescription =
     "  result/    trajectory.txt, map.ply, frames.csv, pipeline.yaml and metrics.json, the one\n"
     "             place a run's metrics live, and map_error.ply (map points, world frame, with\n"
     "             their distance to the true surface)\n"
-    "  run.json   how the run was made: scenario, pipeline, overrides, realtime, slowdown\n"
+    "  run.json   how the run was made: scenario, pipeline, overrides, realtime, slowdown,\n"
+    "             clock\n"
     "The pipeline sees each frame as the dataset holds it (depth on the PNG's 1/5000 m grid,\n"
     "poses as the TUM files print them), so its result is byte for byte what `rgbdlab slam`\n"
     "gives on RUN/dataset. --reuse-dataset DATASET takes DATASET (its files hard-linked)\n"
@@ -70,14 +83,25 @@ constexpr const char* kDescription =
     "the sensor clock is replayed in virtual time (nothing sleeps): frame i arrives at its\n"
     "stamp; the pipeline is busy from a frame's arrival for its time_ms; a frame that arrives\n"
     "while it is busy is not processed and is recorded as `dropped` in frames.csv. --slowdown K\n"
-    "multiplies every measured time by K before that rule is applied, and frames.csv and the\n"
-    "timing metrics report the multiplied times (the emulated computer's).";
+    "multiplies every frame time by K before that rule is applied, and frames.csv and the\n"
+    "timing metrics report the multiplied times (the emulated computer's).\n"
+    "--clock wall (the default) times each frame by the wall clock, so which frames are\n"
+    "dropped depends on the machine and its load. --clock modelled --clock-model FILE charges\n"
+    "each frame the work it did (depth pixels, points through each filter, neighbour searches,\n"
+    "pairs tried over all ICP iterations, ORB keypoints and descriptor comparisons, RANSAC\n"
+    "tests, map points, loop candidates: counted, not timed) at FILE's unit costs, so the same\n"
+    "run drops the same frames and gives the same tables on any machine; result/ then holds\n"
+    "clock_model.yaml, and metrics.json's timing says which clock and model were used.\n"
+    "`rgbdlab calibrate -o FILE` fits the unit costs of this machine; evaluation/clock_models/\n"
+    "holds presets of the papers' computers. The real-time factor in metrics.json is sensor\n"
+    "time over the time the whole input needs (dropped frames at the mean processed time).";
 
 }  // namespace
 
 int RunMain(const CommandArgs& argv) {
   const std::string synopsis =
-      "rgbdlab run SCENARIO.yaml -c PIPELINE.yaml -o RUN [--realtime] [--slowdown K] "
+      "rgbdlab run SCENARIO.yaml -c PIPELINE.yaml -o RUN [--realtime] [--clock wall|modelled "
+      "--clock-model FILE] [--slowdown K] "
       "[--set k=v]... [--pipeline-set k=v]... [--reuse-dataset DATASET]";
   const auto args = ParseArgs(argv, kOptions, 1, 1);
   if (!args) {
@@ -94,6 +118,15 @@ int RunMain(const CommandArgs& argv) {
   spec.run.slowdown = args->GetDouble("--slowdown", 1.0);
   if (!(spec.run.slowdown > 0.0)) {
     throw std::invalid_argument("--slowdown " + *args->Get("--slowdown") + ": expected K > 0");
+  }
+  spec.run.clock = eval::ParseClock(args->Get("--clock").value_or("wall"), "--clock");
+  if (const auto model = args->Get("--clock-model")) {
+    if (spec.run.clock != eval::Clock::kModelled) {
+      throw std::invalid_argument("--clock-model " + *model + ": needs --clock modelled");
+    }
+    spec.run.clock_model = eval::LoadClockModel(*model);
+  } else if (spec.run.clock == eval::Clock::kModelled) {
+    throw std::invalid_argument("--clock modelled needs --clock-model FILE (see --help)");
   }
   spec.evaluate.tau_m = args->GetDouble("--tau", spec.evaluate.tau_m);
   if (const auto error = spec.evaluate.Validate()) throw std::invalid_argument(*error);

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "core/config_io.hpp"
 #include "core/geometry/kd_tree.hpp"
 #include "core/io/dataset.hpp"
 #include "core/io/file_io.hpp"
@@ -325,6 +326,15 @@ int CountGhostPoints(const PointCloud& map_points_world,
 
 namespace {
 
+// the name of the clock model a modelled-clock run wrote beside its result
+std::string LoadClockModelName(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path);
+  if (!root.IsMap() || !root["name"] || !root["name"].IsScalar()) {
+    throw std::runtime_error(path + ": name: expected the clock model's name");
+  }
+  return root["name"].Scalar();
+}
+
 // refuses a spacing whose lattice on the mesh would not fit in memory, before sampling it: the
 // lattice holds about area / spacing^2 points, plus at most one centroid per triangle
 void CheckSurfaceSampleCount(const SurfaceMesh& mesh,
@@ -375,6 +385,8 @@ Evaluation EvaluateWithTruth(const std::string& dataset_dir,
   evaluation.rpe = ComputeRpe(truth, estimate, config.rpe);
   evaluation.decisions = ComputeDecisionStats(rows);
   evaluation.timing = ComputeTimingStats(rows);
+  evaluation.clock = result.clock;
+  evaluation.clock_model = result.clock_model;
   MeasureOverlap(dataset_dir, truth, rows, config.overlap, &evaluation);
   if (loops) {
     evaluation.loop_closures =
@@ -498,6 +510,11 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
       throw std::runtime_error(result_json + ": expected {\"map_frame\": \"world\" | \"map\"}");
     }
     result.map_frame = j["map_frame"].get<std::string>();
+  }
+  const std::string clock_path = PathIn(result_dir, "clock_model.yaml");
+  if (fs::exists(clock_path)) {
+    result.clock = "modelled";
+    result.clock_model = LoadClockModelName(clock_path);
   }
   // the map is only scored against a dataset with map truth
   const std::string map_path = PathIn(result_dir, "map.ply");

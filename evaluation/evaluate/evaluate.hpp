@@ -96,6 +96,10 @@ struct Evaluation {
   int surface_samples = 0;      ///< Samples of scene.ply (observed or not).
   DecisionStats decisions;
   TimingStats timing;
+  /// The clock frames.csv's time_ms was measured on (ResultContents::clock): "wall" or
+  /// "modelled", and the clock model's name ("" on the wall clock).
+  std::string clock = "wall";
+  std::string clock_model;
   /// Overlap of each processed frame with the processed frame before it (0 pairs when the
   /// dataset has no truth depth).
   OverlapStats overlap;
@@ -157,6 +161,10 @@ struct ResultContents {
   std::optional<std::vector<CovarianceRow>> covariance;
   /// RESULT/result.json's "map_frame" ("world" or "map"), or "" when the result does not say.
   std::string map_frame;
+  /// "modelled" when RESULT/clock_model.yaml exists (`rgbdlab run --clock modelled` wrote it),
+  /// else "wall"; and that model's name.
+  std::string clock = "wall";
+  std::string clock_model;
   /// Names the result in error messages: the folder, or "" for a result that is only in memory.
   std::string where;
 };

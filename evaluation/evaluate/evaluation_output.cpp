@@ -70,7 +70,10 @@ nlohmann::ordered_json EvaluationToJson(const Evaluation& e) {
                  {"frame_ms_std", NumberOrNull(t.frame_ms_std)},
                  {"frame_ms_p95", NumberOrNull(t.frame_ms_p95)},
                  {"frame_ms_max", NumberOrNull(t.frame_ms_max)},
-                 {"realtime_factor", NumberOrNull(t.realtime_factor)}};
+                 {"realtime_factor", NumberOrNull(t.realtime_factor)},
+                 {"clock", e.clock},
+                 {"clock_model",
+                  e.clock_model.empty() ? nlohmann::json(nullptr) : nlohmann::json(e.clock_model)}};
   j["overlap"] = Ordered(OverlapToJson(e.overlap), {"mean", "min", "median", "max", "pairs"});
 
   // loop closures: null without loops.csv, "false" null without truth for them

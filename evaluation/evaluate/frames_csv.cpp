@@ -127,7 +127,10 @@ TimingStats ComputeTimingStats(const std::vector<FrameRow>& rows) {
     stats.frame_ms_std = std::sqrt(var / static_cast<double>(times_ms.size()));
     stats.frame_ms_p95 = Percentile(times_ms, 95.0);
     stats.frame_ms_max = *std::max_element(times_ms.begin(), times_ms.end());
-    stats.processing_s = sum / 1000.0;
+    // each dropped frame would have cost the mean of those processed
+    const auto dropped = std::count_if(
+        rows.begin(), rows.end(), [](const FrameRow& row) { return row.decision == "dropped"; });
+    stats.processing_s = (sum + static_cast<double>(dropped) * stats.frame_ms_mean) / 1000.0;
   }
 
   // sensor time covered: the stamps' span plus one median interval

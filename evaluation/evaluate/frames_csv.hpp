@@ -53,14 +53,17 @@ struct DecisionStats {
 DecisionStats ComputeDecisionStats(const std::vector<FrameRow>& rows);
 
 /// Processing time per frame over the frames that were processed (time_ms >= 0 and not dropped),
-/// and the realtime factor. Every value is NaN when it cannot be computed.
+/// and the realtime factor of the whole input: the dropped frames count at the processed frames'
+/// mean time, as what they would have cost, so a run that keeps up only by dropping frames reads
+/// below 1. Every value is NaN when it cannot be computed.
 struct TimingStats {
-  int processed = 0;           ///< Frames the statistics are taken over.
-  double frame_ms_mean = 0;    ///< Mean [ms].
-  double frame_ms_std = 0;     ///< Population standard deviation [ms].
-  double frame_ms_p95 = 0;     ///< 95th percentile, linear interpolation (numpy default) [ms].
-  double frame_ms_max = 0;     ///< Largest [ms].
-  double processing_s = 0;     ///< Sum of the processed frames' times [s].
+  int processed = 0;         ///< Frames the statistics are taken over.
+  double frame_ms_mean = 0;  ///< Mean [ms].
+  double frame_ms_std = 0;   ///< Population standard deviation [ms].
+  double frame_ms_p95 = 0;   ///< 95th percentile, linear interpolation (numpy default) [ms].
+  double frame_ms_max = 0;   ///< Largest [ms].
+  /// Sum of the processed frames' times, plus frame_ms_mean for each dropped frame [s].
+  double processing_s = 0;
   double sensor_s = 0;         ///< Sensor time the rows cover [s] (see ComputeTimingStats).
   double realtime_factor = 0;  ///< sensor_s / processing_s; above 1 is faster than real time.
 };

@@ -2,6 +2,8 @@
 # the simulator as a FrameSource writing its dataset folder; the result and run folders
 rgbdlab_add_library(evaluation_run
   SOURCES
+    calibrate.cpp
+    clock_model.cpp
     preview.cpp
     simulator_source.cpp
     result_folder.cpp

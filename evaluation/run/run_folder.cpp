@@ -28,6 +28,8 @@ nlohmann::ordered_json RunJson(const RunFolderSpec& spec, long frames, double wa
   j["pipeline_overrides"] = spec.pipeline_overrides;
   j["realtime"] = spec.run.realtime;
   j["slowdown"] = spec.run.slowdown;
+  j["clock"] = ToString(spec.run.clock);
+  if (spec.run.clock == Clock::kModelled) j["clock_model"] = spec.run.clock_model.name;
   j["frames"] = frames;
   j["wall_s"] = wall_s;
   return j;
@@ -116,6 +118,9 @@ RunFolderResult RunInFolder(const sim::ScenarioConfig& scenario,
 
   // the result folder and its metrics, scored in memory, then both move into place
   WriteResultFiles(result, out.run.estimate, out.run.frames, config, spec.config_path);
+  if (spec.run.clock == Clock::kModelled) {
+    io::WriteFileAtomic(result.File("clock_model.yaml"), SaveYaml(spec.run.clock_model));
+  }
   out.evaluation = EvaluateRun(dataset_dir, out.run, spec.evaluate);
   WriteMetricsJson(result.File("metrics.json"), out.evaluation);
   WriteMapErrorPly(result.File("map_error.ply"), out.evaluation);

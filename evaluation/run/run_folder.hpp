@@ -3,8 +3,9 @@
 /// The run folder of `rgbdlab run`: a scenario simulated (or a dataset it made before reused) and
 /// streamed through a pipeline by RunPipeline(), then scored in memory:
 ///   RUN/dataset/  the dataset folder of INTERFACE.md, as `rgbdlab simulate` writes it
-///   RUN/result/   the result folder (WriteResultFiles), metrics.json and map_error.ply
-///   RUN/run.json  how the run was made: scenario, pipeline, overrides, realtime, slowdown
+///   RUN/result/   the result folder (WriteResultFiles), metrics.json and map_error.ply, and
+///                 clock_model.yaml (the unit costs) when the modelled clock timed the frames
+///   RUN/run.json  how the run was made: scenario, pipeline, overrides, realtime, slowdown, clock
 /// Each part is replaced only on success.
 
 #include <optional>

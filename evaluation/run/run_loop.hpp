@@ -12,6 +12,7 @@
 
 #include "core/io/frame_source.hpp"
 #include "evaluation/evaluate/evaluate.hpp"
+#include "evaluation/run/clock_model.hpp"
 #include "slam/mapping/frame_stats.hpp"
 #include "slam/pipeline/pipeline.hpp"
 
@@ -19,9 +20,18 @@ namespace rgbdlab::eval {
 
 /// How long the pipeline is busy with a frame, for the real-time rule.
 enum class Clock {
-  /// The wall time Pipeline::Process measured (FrameStats::time_ms), times RunOptions::slowdown.
+  /// The wall time Pipeline::Process measured (FrameStats::time_ms), times RunOptions::slowdown:
+  /// which frames are dropped depends on the machine and its load.
   kWall,
+  /// The frame's counted work priced by RunOptions::clock_model (ModelledFrameMs), times
+  /// slowdown: the same frames are dropped on any machine.
+  kModelled,
 };
+
+/// "wall" or "modelled".
+const char* ToString(Clock clock);
+/// The clock named "wall" or "modelled". @throws std::invalid_argument naming `where` otherwise.
+Clock ParseClock(const std::string& text, const std::string& where);
 
 /// Parameters of RunPipeline().
 struct RunOptions {
@@ -30,7 +40,8 @@ struct RunOptions {
   /// arrives while it is busy is not processed and is recorded as `dropped`. False: every frame
   /// is processed.
   bool realtime = false;
-  Clock clock = Clock::kWall;  ///< What a frame's time is.
+  Clock clock = Clock::kWall;  ///< What a frame's time is (FrameStats::time_ms reports it).
+  ClockModel clock_model;      ///< The unit costs of Clock::kModelled.
   /// Every measured frame time is multiplied by this before the real-time rule is applied, and
   /// FrameStats::time_ms reports the product (the emulated computer's time) [1]. @pre > 0.
   double slowdown = 1.0;
@@ -46,6 +57,8 @@ struct RunOptions {
 struct RunResult {
   std::vector<slam::FrameStats> frames;  ///< One per input frame, dropped ones included.
   slam::Estimate estimate;               ///< Pipeline::Finish() after the last frame.
+  Clock clock = Clock::kWall;            ///< The clock the frames' time_ms are on.
+  std::string clock_model;               ///< Its model's name with Clock::kModelled, else "".
 };
 
 /// Feeds every frame of `source` to `pipeline` (except those the real-time rule drops), then

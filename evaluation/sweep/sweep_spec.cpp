@@ -15,8 +15,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kKnownKeys[] = {
-    "name", "scenarios", "pipelines", "matrix", "seeds", "set", "realtime", "timeout_s"};
+constexpr const char* kKnownKeys[] = {"name",
+                                      "scenarios",
+                                      "pipelines",
+                                      "matrix",
+                                      "seeds",
+                                      "set",
+                                      "realtime",
+                                      "clock",
+                                      "clock_model",
+                                      "timeout_s"};
 constexpr size_t kMaxSlugChars = 72;
 
 [[noreturn]] void Fail(const std::string& where, const std::string& key, const std::string& what) {
@@ -34,6 +42,13 @@ std::string FlowText(const YAML::Node& node, const std::string& where, const std
   Fail(where, key, "expected a value or a list of values");
 }
 
+// absolute, so that the run commands work from any folder and read well in logs
+std::string ResolvePath(const std::string& path, const std::string& base_dir) {
+  const fs::path p = path;
+  const fs::path resolved = p.is_absolute() || base_dir.empty() ? p : fs::path(base_dir) / p;
+  return fs::absolute(resolved).lexically_normal().string();
+}
+
 std::vector<std::string> ReadPaths(const YAML::Node& node,
                                    const std::string& where,
                                    const std::string& key,
@@ -42,10 +57,7 @@ std::vector<std::string> ReadPaths(const YAML::Node& node,
   std::vector<std::string> paths;
   auto add = [&](const YAML::Node& item) {
     if (!item.IsScalar() || item.Scalar().empty()) Fail(where, key, "expected a path");
-    // absolute, so that the run commands work from any folder and read well in logs
-    const fs::path p = item.Scalar();
-    const fs::path resolved = p.is_absolute() || base_dir.empty() ? p : fs::path(base_dir) / p;
-    paths.push_back(fs::absolute(resolved).lexically_normal().string());
+    paths.push_back(ResolvePath(item.Scalar(), base_dir));
   };
   if (node.IsScalar()) {
     add(node);
@@ -104,6 +116,12 @@ void AddOverride(const std::string& key, const std::string& value, SweepPoint* p
       point->realtime = on;
       break;
     }
+    case OverrideTarget::kClock:
+      point->clock = value;
+      break;
+    case OverrideTarget::kClockModel:
+      point->clock_model = value;
+      break;
   }
 }
 
@@ -125,6 +143,9 @@ std::optional<std::string> SweepSpec::Validate() const {
       if (axis.key == "realtime" && !YAML::convert<bool>::decode(YAML::Node(v), on)) {
         return "SweepSpec::matrix.realtime values must be true or false, got '" + v + "'";
       }
+      if (axis.key == "clock" && v != "wall" && v != "modelled") {
+        return "SweepSpec::matrix.clock values must be wall or modelled, got '" + v + "'";
+      }
     }
     const auto [target, rest] = ClassifyKey(axis.key);
     if (target == OverrideTarget::kScenario && rest == "seed") {
@@ -140,6 +161,17 @@ std::optional<std::string> SweepSpec::Validate() const {
       return "SweepSpec::set entry '" + assignment + "' must be key=value";
     }
   }
+  if (clock != "wall" && clock != "modelled") {
+    return "SweepSpec::clock must be wall or modelled, got '" + clock + "'";
+  }
+  bool modelled = clock == "modelled";
+  bool has_model = !clock_model.empty();
+  for (const auto& axis : matrix) {
+    for (const auto& v : axis.values)
+      modelled = modelled || (axis.key == "clock" && v == "modelled");
+    has_model = has_model || axis.key == "clock_model";
+  }
+  if (modelled && !has_model) return "SweepSpec::clock: modelled needs clock_model";
   if (!(timeout_s > 0.0) || !std::isfinite(timeout_s)) return "SweepSpec::timeout_s must be > 0";
   return std::nullopt;
 }
@@ -148,6 +180,8 @@ std::pair<OverrideTarget, std::string> ClassifyKey(const std::string& key) {
   if (key.rfind("pipeline.", 0) == 0) return {OverrideTarget::kPipeline, key.substr(9)};
   if (key.rfind("scenario.", 0) == 0) return {OverrideTarget::kScenario, key.substr(9)};
   if (key == "realtime") return {OverrideTarget::kRealtime, key};
+  if (key == "clock") return {OverrideTarget::kClock, key};
+  if (key == "clock_model") return {OverrideTarget::kClockModel, key};
   return {OverrideTarget::kScenario, key};
 }
 
@@ -178,7 +212,7 @@ SweepSpec ParseSweepNode(const YAML::Node& root,
       Fail(where,
            key,
            "unknown key (expected name, scenarios, pipelines, matrix, seeds, set, realtime, "
-           "timeout_s)");
+           "clock, clock_model, timeout_s)");
     }
   }
 
@@ -199,6 +233,9 @@ SweepSpec ParseSweepNode(const YAML::Node& root,
       const std::string key = "matrix." + axis.key;
       if (!entry.second.IsSequence()) Fail(where, key, "expected a list of values");
       for (const auto& v : entry.second) axis.values.push_back(FlowText(v, where, key));
+      if (axis.key == "clock_model") {
+        for (auto& v : axis.values) v = ResolvePath(v, base_dir);
+      }
       for (const auto& other : spec.matrix) {
         if (other.key == axis.key) Fail(where, key, "listed twice");
       }
@@ -228,6 +265,14 @@ SweepSpec ParseSweepNode(const YAML::Node& root,
     if (!r.IsScalar() || !YAML::convert<bool>::decode(r, spec.realtime)) {
       Fail(where, "realtime", "expected true or false");
     }
+  }
+  if (const auto c = root["clock"]) {
+    if (!c.IsScalar()) Fail(where, "clock", "expected wall or modelled");
+    spec.clock = c.Scalar();
+  }
+  if (const auto c = root["clock_model"]) {
+    if (!c.IsScalar() || c.Scalar().empty()) Fail(where, "clock_model", "expected a path");
+    spec.clock_model = ResolvePath(c.Scalar(), base_dir);
   }
   if (const auto t = root["timeout_s"]) {
     if (!t.IsScalar() || !YAML::convert<double>::decode(t, spec.timeout_s)) {
@@ -265,6 +310,8 @@ std::vector<SweepPoint> ExpandSweep(const SweepSpec& spec) {
           p.scenario = scenario;
           p.pipeline = pipeline;
           p.realtime = spec.realtime;
+          p.clock = spec.clock;
+          p.clock_model = spec.clock_model;
           p.timeout_s = spec.timeout_s;
           for (const auto& assignment : spec.fixed) {
             const size_t eq = assignment.find('=');
@@ -312,6 +359,9 @@ std::vector<std::string> RunCommandLine(const SweepPoint& point,
   std::vector<std::string> argv = {
       program, "run", point.scenario, "-c", point.pipeline, "-o", output_dir};
   if (point.realtime) argv.push_back("--realtime");
+  if (point.clock == "modelled") {
+    argv.insert(argv.end(), {"--clock", "modelled", "--clock-model", point.clock_model});
+  }
   for (const auto& o : point.scenario_overrides) {
     argv.push_back("--set");
     argv.push_back(o);

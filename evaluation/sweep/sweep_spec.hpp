@@ -11,9 +11,12 @@
 ///   robot.max_linear_mps: [0.1, 0.2]         # scenario key (bare, or with a "scenario." prefix)
 ///   pipeline.mapper_3dlm.icp.max_iterations: [50, 500]   # pipeline key ("pipeline." prefix)
 ///   realtime: [false, true]                  # the run's --realtime flag
+///   clock: [wall, modelled]                  # the run's --clock
 /// seeds: [1, 2, 3]                   # optional; innermost loop; passed as the scenario's seed
 /// set: [sensor.acquisition_hz=2]     # fixed overrides, same key rules as the matrix
 /// realtime: false                    # --realtime for every run (unless the matrix sweeps it)
+/// clock: modelled                    # --clock for every run: wall (default) or modelled
+/// clock_model: ../clock_models/paper000_laptop.yaml   # --clock-model, relative to this file
 /// timeout_s: 1800                    # wall-clock limit of each run
 /// ```
 
@@ -41,6 +44,8 @@ struct SweepSpec {
   std::vector<long long> seeds;        ///< Scenario seeds; empty = the scenario's own seed.
   std::vector<std::string> fixed;      ///< `key=value` overrides applied to every run.
   bool realtime = false;               ///< --realtime for every run, unless swept.
+  std::string clock = "wall";          ///< --clock for every run, unless swept: wall or modelled.
+  std::string clock_model;             ///< --clock-model (absolute), unless swept; "" for none.
   double timeout_s = 1800.0;           ///< Wall-clock limit of one run [s]. @pre > 0.
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
@@ -48,10 +53,11 @@ struct SweepSpec {
 };
 
 /// Where an override goes.
-enum class OverrideTarget { kScenario, kPipeline, kRealtime };
+enum class OverrideTarget { kScenario, kPipeline, kRealtime, kClock, kClockModel };
 
 /// Classifies a dotted key: `pipeline.x` -> (kPipeline, "x"), `scenario.x` -> (kScenario, "x"),
-/// `realtime` -> (kRealtime, "realtime"), anything else -> (kScenario, key).
+/// `realtime` -> (kRealtime, "realtime"), `clock` -> (kClock, "clock"), `clock_model` ->
+/// (kClockModel, "clock_model"), anything else -> (kScenario, key).
 std::pair<OverrideTarget, std::string> ClassifyKey(const std::string& key);
 
 /// One run of the study.
@@ -66,6 +72,8 @@ struct SweepPoint {
   std::vector<std::string> scenario_overrides;  ///< `key=value` for the run's --set.
   std::vector<std::string> pipeline_overrides;  ///< `key=value` for the run's --pipeline-set.
   bool realtime = false;                        ///< The run's --realtime flag.
+  std::string clock = "wall";                   ///< The run's --clock.
+  std::string clock_model;                      ///< The run's --clock-model; "" for none.
   double timeout_s = 0.0;                       ///< Wall-clock limit [s].
   /// The earlier point with the same scenario and scenario overrides, which simulates the very
   /// dataset that this point needs (its index; std::nullopt for the first such point).
@@ -92,8 +100,9 @@ long long CountPoints(const SweepSpec& spec);
 std::vector<SweepPoint> ExpandSweep(const SweepSpec& spec);
 
 /// The argument list of `PROGRAM run SCENARIO -c PIPELINE -o OUTPUT_DIR [--realtime]
-/// [--set k=v]... [--pipeline-set k=v]... [--reuse-dataset DATASET]` for one point; argv[0] is
-/// `program`, and --reuse-dataset comes when `reuse_dataset` is not empty.
+/// [--clock modelled --clock-model FILE] [--set k=v]... [--pipeline-set k=v]... [--reuse-dataset
+/// DATASET]` for one point; argv[0] is `program`, and --reuse-dataset comes when `reuse_dataset` is
+/// not empty.
 std::vector<std::string> RunCommandLine(const SweepPoint& point,
                                         const std::string& program,
                                         const std::string& output_dir,

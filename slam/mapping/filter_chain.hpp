@@ -12,6 +12,7 @@
 #include "slam/filters/outlier_removal.hpp"
 #include "slam/filters/pass_through.hpp"
 #include "slam/filters/voxel_grid.hpp"
+#include "slam/mapping/frame_stats.hpp"
 
 namespace rgbdlab::slam {
 
@@ -49,10 +50,13 @@ struct FilterChainConfig {
 };
 
 /// Runs pass-through, voxel grid, statistical outlier removal and MLS smoothing (those enabled)
-/// on a camera-frame cloud, then caps its size. `frame_index` varies the seed of the cap.
+/// on a camera-frame cloud, then caps its size. `frame_index` varies the seed of the cap. `work`,
+/// when given, adds the points into each step (filter_points for pass-through, voxel grid and the
+/// cap; neighbour_searches for outlier removal and MLS).
 /// @throws std::exception if the config is invalid.
 PointCloud ApplyFilterChain(const PointCloud& cloud_camera,
                             const FilterChainConfig& config,
-                            std::uint64_t frame_index = 0);
+                            std::uint64_t frame_index = 0,
+                            WorkCounts* work = nullptr);
 
 }  // namespace rgbdlab::slam

@@ -90,7 +90,11 @@ Pose Mapper3dlm::PriorPose(const SensorFrame& frame) {
   return *T_map_body * frame.T_body_camera * T_offset;
 }
 
-IcpResult Mapper3dlm::Register(const PointCloud& cloud_map) {
+IcpResult Mapper3dlm::Register(const PointCloud& cloud_map, WorkCounts* work) {
+  const auto searched = [&](const IcpResult& icp) {
+    work->searched_pairs +=
+        static_cast<std::int64_t>(cloud_map.size()) * std::max(icp.iterations, 0);
+  };
   // the target's search structures and features serve every registration until the next cloud
   // enters the map
   const IcpTarget* fast_target = nullptr;
@@ -103,21 +107,29 @@ IcpResult Mapper3dlm::Register(const PointCloud& cloud_map) {
       fast_target != nullptr
           ? AlignIcpFast(cloud_map, *fast_target, Pose::Identity(), config_.icp.fast())
           : AlignIcp(cloud_map, last_included_map_, Pose::Identity(), config_.icp);
+  searched(icp);
   if (config_.registration != "sac_ia_icp" || decision_rule_.IsAcceptable(icp.fitness)) return icp;
-  // a second guess from SAC-IA on FPFH features, refined by ICP (3DLM 4.2.4)
+  // a second guess from SAC-IA on FPFH features, refined by ICP (3DLM 4.2.4); the work: normals
+  // and FPFH of each feature point (the target's too where they are made again), each SAC-IA
+  // hypothesis scored on the source features, the refinement's pairs
+  const bool target_features_made = config_.sac_ia_backend == "pcl" || !target_features_;
+  SacIaResult sac_ia;
   if (config_.sac_ia_backend == "pcl") {
-    return AlignSacIaIcp(cloud_map, last_included_map_, Pose::Identity(), config_.sac_ia).icp;
+    sac_ia = AlignSacIaIcp(cloud_map, last_included_map_, Pose::Identity(), config_.sac_ia);
+  } else {
+    if (!target_features_) {
+      target_features_ = ComputeFpfhCloud(last_included_map_, FpfhConfigOf(config_.sac_ia));
+    }
+    sac_ia = AlignSacIaIcpFast(
+        cloud_map, last_included_map_, *target_features_, config_.sac_ia, config_.icp, fast_target);
   }
-  if (!target_features_) {
-    target_features_ = ComputeFpfhCloud(last_included_map_, FpfhConfigOf(config_.sac_ia));
-  }
-  return AlignSacIaIcpFast(cloud_map,
-                           last_included_map_,
-                           *target_features_,
-                           config_.sac_ia,
-                           config_.icp,
-                           fast_target)
-      .icp;
+  const std::int64_t source_features = std::max(sac_ia.source_features, 0);
+  const std::int64_t target_features =
+      target_features_made ? std::max(sac_ia.target_features, 0) : 0;
+  work->neighbour_searches += 2 * (source_features + target_features);
+  work->searched_pairs += source_features * config_.sac_ia.max_iterations;
+  searched(sac_ia.icp);
+  return sac_ia.icp;
 }
 
 void Mapper3dlm::AddKeyframe(const SensorFrame& frame,
@@ -149,7 +161,10 @@ FrameStats Mapper3dlm::Process(const SensorFrame& frame) {
 
   // filter the camera-frame cloud (3DLM 4.1)
   const PointCloud points = DepthToCloud(frame, config_.depth_to_cloud);
-  const PointCloud filtered = ApplyFilterChain(points, config_.filters, frame.index);
+  const PointCloud filtered = ApplyFilterChain(points, config_.filters, frame.index, &stats.work);
+  const std::int64_t stride = config_.depth_to_cloud.pixel_stride;
+  stats.work.pixels += ((frame.intrinsics.width + stride - 1) / stride) *
+                       ((frame.intrinsics.height + stride - 1) / stride);
   stats.points_in = static_cast<int>(points.size());
   stats.points_used = static_cast<int>(filtered.size());
   if (filtered.empty()) return stats;  // skipped: nothing to register or map
@@ -162,7 +177,7 @@ FrameStats Mapper3dlm::Process(const SensorFrame& frame) {
   if (last_included_map_.empty()) {
     stats.decision = FrameDecision::kAccepted;
   } else {
-    const IcpResult registration = Register(cloud_map);
+    const IcpResult registration = Register(cloud_map, &stats.work);
     stats.fitness = registration.fitness;
     stats.iterations = registration.iterations;
     stats.decision = decision_rule_.Decide(registration.fitness);
@@ -176,7 +191,14 @@ FrameStats Mapper3dlm::Process(const SensorFrame& frame) {
     // insert (forced clouds at their prior pose); the map stays voxelized (3DLM "Final Process")
     std::vector<Rgb8> colors = ColorsFromImage(filtered, frame);
     map_.Insert(filtered, colors, T_map_camera);
-    if (keyframe_features_) AddKeyframe(frame, filtered, std::move(colors), T_map_camera);
+    stats.work.map_points += static_cast<std::int64_t>(filtered.size());
+    if (keyframe_features_) {
+      AddKeyframe(frame, filtered, std::move(colors), T_map_camera);
+      if (keyframes_.back().features) {
+        stats.work.keypoints +=
+            static_cast<std::int64_t>(keyframes_.back().features->points.size());
+      }
+    }
     // the included cloud is the next target (3DLM "Prepare next iteration")
     last_included_map_ = TransformCloud(filtered, T_map_camera);
     target_features_.reset();

@@ -100,7 +100,7 @@ class Mapper3dlm {
   // T_map_camera before registration (3DLM 4.2.2)
   Pose PriorPose(const SensorFrame& frame);
   // ICP, then SAC-IA + ICP when configured and ICP alone is not acceptable (3DLM 4.2.3-4.2.4)
-  IcpResult Register(const PointCloud& cloud_map);
+  IcpResult Register(const PointCloud& cloud_map, WorkCounts* work);
   // keeps the frame's cloud, which entered the map at T_map_camera, as the next keyframe
   void AddKeyframe(const SensorFrame& frame,
                    const PointCloud& filtered,

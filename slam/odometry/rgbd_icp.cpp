@@ -1,5 +1,6 @@
 #include "slam/odometry/rgbd_icp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -10,6 +11,16 @@
 #include "slam/mapping/colorize.hpp"
 
 namespace rgbdlab::slam {
+namespace {
+
+// the depth pixels DepthToCloud reads at `stride`
+std::int64_t PixelsRead(const SensorFrame& frame, int stride) {
+  const std::int64_t columns = (frame.intrinsics.width + stride - 1) / stride;
+  const std::int64_t rows = (frame.intrinsics.height + stride - 1) / stride;
+  return columns * rows;
+}
+
+}  // namespace
 
 std::optional<std::string> RgbdIcpConfig::Validate() const {
   if (auto e = depth_to_cloud.Validate()) return "RgbdIcpConfig::depth_to_cloud: " + *e;
@@ -62,8 +73,14 @@ RgbdIcpOdometry::RgbdIcpOdometry(const RgbdIcpConfig& config) : config_(config),
   trajectory_.parent_frame = "map";
 }
 
-PointCloud RgbdIcpOdometry::FilterInput(const PointCloud& points, std::uint64_t frame_index) const {
+PointCloud RgbdIcpOdometry::FilterInput(const PointCloud& points,
+                                        std::uint64_t frame_index,
+                                        WorkCounts* work) const {
+  if (config_.stadia_enabled) work->filter_points += static_cast<std::int64_t>(points.size());
   const PointCloud in_range = config_.stadia_enabled ? PassThrough(points, config_.stadia) : points;
+  if (config_.input_filter != "none") {
+    work->filter_points += static_cast<std::int64_t>(in_range.size());
+  }
   if (config_.input_filter == "random") {
     RandomSamplingConfig random = config_.random;
     random.seed = DeriveSeed(config_.random.seed, frame_index);
@@ -90,7 +107,8 @@ void RgbdIcpOdometry::AddKeyframe(const SensorFrame& frame,
                                   PointCloud cloud,
                                   std::optional<FeatureSet> features,
                                   const Pose& T_previous_keyframe,
-                                  const Eigen::Matrix<double, 6, 6>& information) {
+                                  const Eigen::Matrix<double, 6, 6>& information,
+                                  WorkCounts* work) {
   Keyframe keyframe;
   keyframe.frame_index = frame.index;
   keyframe.stamp_ns = frame.stamp_ns;
@@ -104,6 +122,7 @@ void RgbdIcpOdometry::AddKeyframe(const SensorFrame& frame,
   // the frames after it are aligned to its organised cloud (projective association)
   if (projective()) {
     DepthToOrganizedCloud(frame, config_.depth_to_cloud, config_.target_normals, &organized_);
+    work->pixels += static_cast<std::int64_t>(frame.intrinsics.width) * frame.intrinsics.height;
     target_.emplace(organized_, frame.intrinsics, config_.icp.fast());
   }
 
@@ -115,7 +134,9 @@ void RgbdIcpOdometry::AddKeyframe(const SensorFrame& frame,
     DepthToCloudConfig sparse = config_.depth_to_cloud;
     sparse.pixel_stride = config_.depth_to_cloud.pixel_stride * config_.map_pixel_stride;
     keyframe.map_points = DepthToCloud(frame, sparse);
+    work->pixels += PixelsRead(frame, sparse.pixel_stride);
   }
+  work->map_points += static_cast<std::int64_t>(keyframe.map_points.size());
   keyframe.map_colors = ColorsFromImage(keyframe.map_points, frame);
   map_.Insert(keyframe.map_points, keyframe.map_colors, keyframe.T_map_camera);
   keyframe.cloud = std::move(cloud);
@@ -167,6 +188,7 @@ RgbdIcpOdometry::Alignment RgbdIcpOdometry::AlignToKeyframe(
     out.fitness = icp.fitness;
     out.iterations = icp.iterations;
     out.T_keyframe_camera = out.aligned ? icp.T_target_source : predicted;
+    out.work.searched_pairs = static_cast<std::int64_t>(cloud.size()) * std::max(icp.iterations, 0);
     return out;
   }
 
@@ -186,10 +208,12 @@ RgbdIcpOdometry::Alignment RgbdIcpOdometry::AlignToKeyframe(
                                         features_hold ? &features->inlier_source : nullptr,
                                         features_hold ? &features->inlier_target : nullptr,
                                         &prior);
+  out.work.projective_pairs += dense.pairs_tried;
   // a feature guess that leaves the cloud without pairs was a wrong consensus: the prediction
   // alone, then
   if (!dense.message.empty() && features_hold) {
     dense = AlignRgbd(cloud, *target_, predicted, config_.alignment, nullptr, nullptr, &prior);
+    out.work.projective_pairs += dense.pairs_tried;
   }
   out.aligned = dense.iterations > 0 && dense.message.empty();
   out.fitness = dense.rmse_m >= 0.0 ? dense.rmse_m * dense.rmse_m : -1.0;
@@ -226,8 +250,21 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
       },
       [&] {
         points = DepthToCloud(frame, config_.depth_to_cloud);
-        cloud = FilterInput(points, frame.index);
+        cloud = FilterInput(points, frame.index, &stats.work);
       });
+  stats.work.pixels += PixelsRead(frame, config_.depth_to_cloud.pixel_stride);
+  if (frame_features) {
+    stats.work.keypoints += static_cast<std::int64_t>(frame_features->points.size());
+  }
+  if (features) {
+    stats.work.descriptor_comparisons +=
+        static_cast<std::int64_t>(std::max(features->keypoints_source, 0)) *
+        std::max(features->keypoints_target, 0);
+    if (features->matches >= 3) {
+      stats.work.ransac_tests +=
+          static_cast<std::int64_t>(features->matches) * config_.features.ransac_iterations;
+    }
+  }
   stats.points_in = static_cast<int>(points.size());
   stats.points_used = static_cast<int>(cloud.size());
   if (features) stats.feature_inliers = features->inliers;
@@ -246,7 +283,8 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
                 std::move(cloud),
                 std::move(frame_features),
                 Pose::Identity(),
-                Eigen::Matrix<double, 6, 6>::Zero());
+                Eigen::Matrix<double, 6, 6>::Zero(),
+                &stats.work);
     frames_.push_back({frame.stamp_ns, 0, Pose::Identity()});
     trajectory_.Append(frame.stamp_ns, Pose::Identity());
     last_stamp_ns_ = frame.stamp_ns;
@@ -258,6 +296,7 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
   const Alignment alignment = AlignToKeyframe(cloud, features, Predict(frame.stamp_ns));
   stats.fitness = alignment.fitness;
   stats.iterations = alignment.iterations;
+  stats.work += alignment.work;
   stats.decision = alignment.aligned ? FrameDecision::kAccepted : FrameDecision::kRejected;
 
   // the pose in its keyframe; a rejected frame keeps the prediction and the keyframe stays
@@ -274,7 +313,8 @@ FrameStats RgbdIcpOdometry::Process(const SensorFrame& frame) {
                 std::move(cloud),
                 std::move(frame_features),
                 alignment.T_keyframe_camera,
-                alignment.information);
+                alignment.information,
+                &stats.work);
     frames_.back() = {frame.stamp_ns, keyframe_id + 1, Pose::Identity()};
   }
   return stats;

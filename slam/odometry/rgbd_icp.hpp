@@ -123,7 +123,9 @@ class RgbdIcpOdometry {
 
  private:
   // the ICP input of paper 000: stadia cut, then the input filter (section II.B step 2)
-  PointCloud FilterInput(const PointCloud& points, std::uint64_t frame_index) const;
+  PointCloud FilterInput(const PointCloud& points,
+                         std::uint64_t frame_index,
+                         WorkCounts* work) const;
   // true when a frame at T_keyframe_camera, whose alignment paired inlier_ratio of its points,
   // should become the next keyframe
   bool NeedsKeyframe(const Pose& T_keyframe_camera, double inlier_ratio) const;
@@ -133,7 +135,8 @@ class RgbdIcpOdometry {
                    PointCloud cloud,
                    std::optional<FeatureSet> features,
                    const Pose& T_previous_keyframe,
-                   const Eigen::Matrix<double, 6, 6>& information);
+                   const Eigen::Matrix<double, 6, 6>& information,
+                   WorkCounts* work);
   bool projective() const { return config_.icp.association == "projective"; }
   // the constant-velocity prediction of the pose in the keyframe at stamp_ns
   Pose Predict(TimestampNs stamp_ns) const;
@@ -145,6 +148,7 @@ class RgbdIcpOdometry {
     double inlier_ratio = 1.0;
     double fitness = -1.0;
     int iterations = -1;
+    WorkCounts work;  // the pairs its registrations tried
   };
   // the filtered cloud aligned to the keyframe from the feature guess (or the prediction)
   Alignment AlignToKeyframe(const PointCloud& cloud,

@@ -57,6 +57,7 @@ FrameStats Pipeline::Process(const SensorFrame& frame) {
   if (backend_ && keyframes().size() > backend_->poses().size()) {
     const size_t tried = backend_->loops().size();
     backend_->AddKeyframe(keyframes());
+    stats.work.loop_candidates += static_cast<std::int64_t>(backend_->loops().size() - tried);
     for (size_t i = tried; i < backend_->loops().size(); ++i) {
       stats.loop_closures += backend_->loops()[i].accepted ? 1 : 0;
     }

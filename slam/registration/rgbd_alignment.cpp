@@ -228,6 +228,7 @@ RgbdAlignmentResult AlignRgbd(const PointCloud& source,
     for (int iteration = 0; iteration < config.max_iterations; ++iteration) {
       // linearise: dense pairs, then the features
       NormalEquations eq = DenseTerms(source, target, T, stride, level, gate_m, config);
+      result.pairs_tried += static_cast<std::int64_t>((source.size() + stride - 1) / stride);
       if (eq.count < kMinCorrespondences) {
         result.message = "too few correspondences (" + std::to_string(eq.count) + ")";
         result.correspondences = eq.count;

@@ -5,6 +5,7 @@
 /// objective, every residual weighted by the Kinect's depth noise (its information), coarse to
 /// fine, Huber-robust, iterated to convergence in metres and degrees.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -82,6 +83,8 @@ struct RgbdAlignmentResult {
   bool converged = false;    ///< The finest level stopped on the step rule, not the iteration cap.
   int iterations = -1;       ///< Gauss-Newton steps over all levels; -1 when not run.
   int correspondences = -1;  ///< Dense pairs of the last step.
+  /// Source points projected into the target, summed over every linearisation (the work) [1].
+  std::int64_t pairs_tried = 0;
   double inlier_ratio = -1;  ///< Source points with a dense pair at the last step [1].
   double rmse_m = -1;        ///< RMS point-to-plane distance of those pairs [m].
   /// Information of T_target_source from the data (the whitened normal equations of the dense

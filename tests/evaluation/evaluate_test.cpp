@@ -136,9 +136,10 @@ TEST(FramesCsv, TimingIsTakenOverProcessedFramesOnly) {
   EXPECT_NEAR(t.frame_ms_std, std::sqrt((900 + 400 + 100 + 0 + 3600) / 5.0), 1e-9);
   EXPECT_NEAR(t.frame_ms_p95, 40 + 0.8 * 60, 1e-9);  // numpy.percentile(.., 95)
   EXPECT_NEAR(t.frame_ms_max, 100.0, 1e-12);
-  // 6 rows at 10 Hz cover 0.6 s; 0.2 s of processing
+  // 6 rows at 10 Hz cover 0.6 s; 0.2 s of processing, and the dropped frame at the 40 ms mean
   EXPECT_NEAR(t.sensor_s, 0.6, 1e-12);
-  EXPECT_NEAR(t.realtime_factor, 3.0, 1e-9);
+  EXPECT_NEAR(t.processing_s, 0.24, 1e-12);
+  EXPECT_NEAR(t.realtime_factor, 0.6 / 0.24, 1e-9);
 }
 
 TEST(FramesCsv, NoRowsGivesNaNs) {
@@ -366,6 +367,17 @@ TEST(EvaluateFolders, TumLikeDatasetGetsTrajectoryMetricsAndNullMapFields) {
   EXPECT_EQ(j["decisions"]["dropped_pct"], 0.0);
   EXPECT_NEAR(j["timing"]["frame_ms_mean"].get<double>(), 25.0, 1e-9);
   EXPECT_NEAR(j["timing"]["realtime_factor"].get<double>(), 1.0 / 0.25, 1e-9);
+  EXPECT_EQ(j["timing"]["clock"], "wall");
+  EXPECT_TRUE(j["timing"]["clock_model"].is_null());
+}
+
+TEST(EvaluateFolders, AResultWithItsClockModelSaysTheModelledClock) {
+  const TumLikeFolders f = WriteTumLike("modelled_clock");
+  io::WriteFileAtomic((f.result / "clock_model.yaml").string(), "name: paper_laptop\n");
+  const nlohmann::json j = nlohmann::json::parse(
+      EvaluationToJson(EvaluateFolders(f.dataset.string(), f.result.string())).dump());
+  EXPECT_EQ(j["timing"]["clock"], "modelled");
+  EXPECT_EQ(j["timing"]["clock_model"], "paper_laptop");
 }
 
 TEST(EvaluateFolders, ValuesThatCannotBeComputedAreNull) {

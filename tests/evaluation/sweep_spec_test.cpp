@@ -182,6 +182,39 @@ TEST(SweepSpec, RejectsInvalid) {
   EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], realtime: maybe}"), HasSubstr("realtime"));
   EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], matrix: {realtime: [maybe]}}"),
               HasSubstr("realtime"));
+  EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], clock: modeled}"), HasSubstr("clock"));
+  EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], matrix: {clock: [wall, cpu]}}"),
+              HasSubstr("matrix.clock"));
+  EXPECT_THAT(ErrorOf("{scenarios: [s], pipelines: [p], clock: modelled}"),
+              HasSubstr("clock_model"));
+}
+
+TEST(SweepSpec, TheClockAndItsModelGoOnEveryRunsCommandLine) {
+  const SweepSpec spec = ParseSweepSpec(
+      "{scenarios: [s.yaml], pipelines: [p.yaml], realtime: true, clock: modelled, "
+      "clock_model: models/laptop.yaml, matrix: {clock: [modelled, wall]}}",
+      "study.yaml",
+      "/studies");
+  EXPECT_EQ(spec.clock_model, "/studies/models/laptop.yaml");
+  const std::vector<SweepPoint> points = ExpandSweep(spec);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_THAT(RunCommandLine(points[0], "rgbdlab", "out"),
+              ElementsAre("rgbdlab",
+                          "run",
+                          "/studies/s.yaml",
+                          "-c",
+                          "/studies/p.yaml",
+                          "-o",
+                          "out",
+                          "--realtime",
+                          "--clock",
+                          "modelled",
+                          "--clock-model",
+                          "/studies/models/laptop.yaml"));
+  // the wall clock needs no model on the command line; both points share one dataset
+  EXPECT_EQ(points[1].clock, "wall");
+  EXPECT_EQ(RunCommandLine(points[1], "rgbdlab", "out").size(), 8u);
+  EXPECT_EQ(points[1].same_dataset_as, 0);
 }
 
 TEST(SweepSpec, LoadResolvesPathsAgainstTheSweepFile) {
