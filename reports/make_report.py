@@ -40,6 +40,7 @@ from run_plots import (  # noqa: E402
     runs_key_table,
     trajectory_plots,
 )
+import reproducibility  # noqa: E402  (version, study hash, noise, reproduce.json)
 from report_io import (  # noqa: E402
     load_sweep,
     load_run,
@@ -478,6 +479,8 @@ def main():
         rep.add()
     for line in paper_tables.sections(name, ok) + paper_claims.section(name, ok):
         rep.add(line)
+    if kind == "sweep" and metrics:
+        reproducibility.section(rep, meta, ok, metrics)
     bad = [r for r in rows if r.get("status") != "ok"]
     if bad:
         rep.add("### Failed runs")

@@ -17,3 +17,8 @@ endforeach()
 rgbdlab_add_test(bad_input_test DEPS rgbdlab::core)
 target_compile_definitions(bad_input_test PRIVATE RGBDLAB_BINARY="$<TARGET_FILE:rgbdlab>")
 add_dependencies(bad_input_test rgbdlab)
+# The committed paper000_static report against a rerun of its study (ci/check_report.sh):
+# its deterministic numbers must come out to the printed digits.
+add_test(NAME report_paper000_static COMMAND bash ${PROJECT_SOURCE_DIR}/ci/check_report.sh
+  $<TARGET_FILE:rgbdlab> paper000_static)
+set_tests_properties(report_paper000_static PROPERTIES TIMEOUT 900)
