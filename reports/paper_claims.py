@@ -5,6 +5,7 @@ make_report.py calls `section(name, ok_rows)` after the paper's tables; it retur
 (empty for a study without claims here). Verdicts compare means with their spread over seeds: a
 difference inside the spread decides nothing."""
 
+from paper000_claims import turntable_claims
 from paper_tables import (
     P001_TESTS,
     fmt,
@@ -188,7 +189,7 @@ def paper001_3dlm(rows):
 
 
 CLAIMS = {"paper000_static": paper000_static, "paper000_global": paper000_global,
-          "paper001_3dlm": paper001_3dlm}
+          "paper000_turntable": turntable_claims, "paper001_3dlm": paper001_3dlm}
 
 
 def section(name, ok_rows):

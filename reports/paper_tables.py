@@ -245,10 +245,10 @@ def paper000_turntable(rows):
     out = ["## Paper 000, Table II beside this study", "",
            "Paper: integrity and articulation of the 90 deg crosswise scan. Here: `integrity` "
            "(map recall of the observed surface), map precision as the stand-in for articulation, "
-           "and the frames dropped in real time. Paper values in brackets. The runs are real time: "
-           "which frames are kept depends on the speed and load of the machine (a frame takes "
-           "seconds on a loaded 2-core machine against 33 ms between frames), so these numbers "
-           "are not reproducible across machines.", ""]
+           "and the frames dropped in real time. Paper values in brackets. The runs are real time "
+           "on the clock the study names (with `clock: modelled` each frame costs its counted "
+           "work at the clock model's unit costs, so the same frames are kept on any machine; on "
+           "the wall clock they depend on the machine's speed and load).", ""]
     body = []
     for pipe, speeds in P000_TABLE_II.items():
         for rate in (45, 30, 15):
@@ -259,14 +259,17 @@ def paper000_turntable(rows):
             p_int, p_art = speeds[rate]
             integ = [num(r.get("integrity")) for r in sel]
             integ = [100 * v for v in integ if v is not None]
+            processed = [sum(1 for f in frames(r) if f.get("decision") != "dropped") for r in sel]
             body.append([pipe, rate, "%s (%s)" % (ms(integ), p_int),
                          "%s (%s)" % (ms([num(r.get("map_precision")) for r in sel]), p_art),
-                         ms([num(r.get("decisions_dropped_pct")) for r in sel]),
+                         ms([num(r.get("decisions_dropped_pct")) for r in sel]), ms(processed),
+                         ms([num(r.get("timing_frame_ms_mean")) / 1000.0 for r in sel
+                             if num(r.get("timing_frame_ms_mean")) is not None]),
                          ms([num(r.get("ate_rmse_m")) for r in sel])])
     if not body:
         return []
     out += table(["pipeline", "deg/s", "integrity [%] (paper)", "precision (paper: articulation)",
-                  "dropped [%]", "ATE RMSE [m]"], body)
+                  "dropped [%]", "frames processed", "frame time [s]", "ATE RMSE [m]"], body)
     return out
 
 
