@@ -261,7 +261,7 @@ TEST_F(BadInput, MessagesNameTheFileKeyOrArgument) {
     std::string message;
   } cases[] = {
       {"ate " + dataset_.string() + " " + gt, dataset_.string() + ": is a folder, expected a file"},
-      {"rpe " + gt + " " + gt + " --delta-unit m", "--delta-unit m: expected s (seconds) or f"},
+      {"rpe " + gt + " " + gt + " --delta-unit km", "--delta-unit km: expected s (seconds), f"},
       {"slam " + dataset_.string() + " -c slam/configs -o " + (dir / "r").string(),
        "slam/configs: is a folder, expected a file"},
       {"simulate scenes/scenarios/lab_desk_pair.yaml -o " + (dir / "big").string() +
