@@ -61,6 +61,8 @@ def _order(better, worse, higher_is_better, what):
     (mb, sb), (mw, sw) = _stats(better), _stats(worse)
     gap = (mb - mw) if higher_is_better else (mw - mb)
     spread = max(sb, sw)
+    if min(len(better), len(worse)) < 2:
+        return "not resolved", "%s: %.3g with one seed, no spread to judge it by" % (what, gap)
     if sorted(better) == sorted(worse):
         return "not reproduced", "%s: the same values in every seed" % what
     if spread == 0.0 and gap <= 0.0:

@@ -59,6 +59,12 @@ class TurntableClaims(unittest.TestCase):
         rs = rows(close, {"rgbd_icp_raw": 300, "rgbd_icp_random": 250, "rgbd_icp_bionic": 200})
         self.assertTrue(verdict(rs, "At 30 deg/s").startswith("not resolved"))
 
+    def test_one_seed_decides_no_order(self):
+        rs = rows(PAPER_LIKE, {"rgbd_icp_raw": 300, "rgbd_icp_random": 250, "rgbd_icp_bionic": 200},
+                  seeds=(0.0,))
+        self.assertTrue(verdict(rs, "At 30 deg/s").startswith("not resolved"))
+        self.assertIn("one seed", verdict(rs, "At 30 deg/s"))
+
     def test_no_runs_give_no_claims(self):
         self.assertEqual(paper000_claims.turntable_claims([]), [])
 
