@@ -11,6 +11,7 @@ option(RGBDLAB_BUILD_TESTS "Build the GoogleTest tests" ON)
 option(RGBDLAB_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(RGBDLAB_VECTOR_CLONES "Compile the hot per-pixel and search loops for AVX2 too (core/vector_clones.hpp)" ON)
 set(RGBDLAB_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+option(RGBDLAB_FUZZ "Build only the libFuzzer targets of tests/fuzz and what they need (clang)" OFF)
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
@@ -22,6 +23,20 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(Dependencies)
 include(CompilerOptions)
+
+# the fuzz build (ci/fuzz.sh): the readers' libraries instrumented for libFuzzer, ASan and UBSan,
+# built only as far as the fuzz targets need them
+if(RGBDLAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RGBDLAB_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(RGBDLAB_SANITIZE "fuzzer-no-link,address,undefined")
+  foreach(dir core scenes sim slam evaluation)
+    add_subdirectory(${dir} EXCLUDE_FROM_ALL)
+  endforeach()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(core)
 add_subdirectory(scenes)

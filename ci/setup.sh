@@ -2,7 +2,7 @@
 # Installs every dependency of rgbdlab from Debian's archive. Non-interactive and idempotent.
 set -euo pipefail
 packages=(
-  build-essential cmake ninja-build ccache pkg-config clang-format
+  build-essential cmake ninja-build ccache pkg-config clang-format clang libclang-rt-dev
   libeigen3-dev libpcl-dev libopencv-dev libembree-dev libtbb-dev
   libbullet-dev libbullet-extras-dev libyaml-cpp-dev nlohmann-json3-dev libceres-dev liboctomap-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libsqlite3-dev sqlite3 libpng-dev zlib1g-dev

@@ -12,7 +12,9 @@ function(rgbdlab_target_defaults target)
     target_compile_definitions(${target} PRIVATE RGBDLAB_NO_VECTOR_CLONES)
   endif()
   if(RGBDLAB_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=${RGBDLAB_SANITIZE} -fno-omit-frame-pointer)
+    # a finding stops the program (and fails its test) instead of printing and going on
+    target_compile_options(${target} PRIVATE -fsanitize=${RGBDLAB_SANITIZE} -fno-omit-frame-pointer
+                           -fno-sanitize-recover=all)
     target_link_options(${target} PRIVATE -fsanitize=${RGBDLAB_SANITIZE})
   endif()
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})   # "slam/icp.hpp"

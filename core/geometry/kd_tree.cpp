@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 #include <utility>
 
 #include "core/check.hpp"
@@ -40,10 +42,21 @@ class KnnHeap {
 
 }  // namespace
 
+void CheckKdTreeSize(size_t points, const std::string& what) {
+  if (points <= kMaxKdTreePoints) return;
+  char text[160];
+  std::snprintf(text,
+                sizeof(text),
+                ": %zu points, more than the limit of %.2g of a k-d tree over them "
+                "(docs/bad_input.md)",
+                points,
+                static_cast<double>(kMaxKdTreePoints));
+  throw std::length_error(what + text);
+}
+
 KdTree::KdTree(const PointCloud& points, int max_leaf_size) {
   RGBDLAB_CHECK(max_leaf_size >= 1, "KdTree: max_leaf_size must be >= 1");
-  RGBDLAB_CHECK(points.size() < static_cast<size_t>(std::numeric_limits<int>::max()),
-                "KdTree: too many points");
+  CheckKdTreeSize(points.size(), "KdTree");
   indices_.resize(points.size());
   std::iota(indices_.begin(), indices_.end(), 0);
   points_ = points;

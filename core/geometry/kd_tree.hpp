@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -7,6 +9,14 @@
 #include "core/types.hpp"
 
 namespace rgbdlab::geometry {
+
+/// Most points a KdTree is built over: with its copy of them, the indices and the nodes about
+/// 40 bytes a point, so 2 GB (docs/bad_input.md).
+inline constexpr size_t kMaxKdTreePoints = 50'000'000;
+
+/// Throws std::length_error "WHAT: N points, more than the limit of 5e+07 of a k-d tree over
+/// them (docs/bad_input.md)" when `points` exceeds kMaxKdTreePoints; `what` names their source.
+void CheckKdTreeSize(size_t points, const std::string& what);
 
 /// An exact k-d tree over 3D points for nearest, k-nearest and radius queries.
 ///
@@ -17,6 +27,7 @@ namespace rgbdlab::geometry {
 class KdTree {
  public:
   /// Builds the tree. @pre max_leaf_size >= 1. Non-finite points must not be present.
+  /// @throws std::length_error for more than kMaxKdTreePoints points (CheckKdTreeSize).
   explicit KdTree(const PointCloud& points, int max_leaf_size = 10);
 
   /// Number of points.

@@ -1,8 +1,10 @@
 #include "core/io/ply_io.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -88,6 +90,8 @@ class BodyReader {
   double Next(PlyType type, const std::string& what) {
     return ascii_ ? NextAscii(what) : NextBinary(type, what);
   }
+  /// Bytes not read yet.
+  size_t left() const { return bytes_.size() - pos_; }
 
  private:
   double NextAscii(const std::string& what) {
@@ -141,6 +145,44 @@ class BodyReader {
   size_t pos_;
   bool ascii_;
 };
+
+// refuses an element count that the bytes after the header cannot hold, before anything is
+// reserved for it: a row takes at least one byte per value in ascii, each value's size in binary
+void CheckElementCount(const std::string& path,
+                       const PlyElement& element,
+                       size_t bytes_left,
+                       bool ascii) {
+  size_t row_bytes = 0;
+  for (const PlyProperty& p : element.properties) {
+    row_bytes += ascii ? 1 : TypeSize(p.is_list ? p.count_type : p.type);
+  }
+  if (element.count <= bytes_left / std::max<size_t>(row_bytes, 1)) return;
+  Fail(path,
+       "PLY element '" + element.name + "' claims " + std::to_string(element.count) +
+           " items, more than the " + std::to_string(bytes_left) +
+           " bytes after the header can hold");
+}
+
+// a value of the file that must be a whole number in [lo, hi] (an index, an id), as an int
+int WholeNumber(
+    const std::string& path, double value, double lo, double hi, const std::string& what) {
+  if (!(value >= lo && value <= hi) || value != std::floor(value)) {
+    char text[96];
+    std::snprintf(text, sizeof(text), "%g is not a whole number in [%g, %g]", value, lo, hi);
+    Fail(path, "malformed PLY file: " + what + ": " + text);
+  }
+  return static_cast<int>(value);
+}
+
+// a colour channel of the file, which must lie in [0, 255]
+std::uint8_t ColorByte(const std::string& path, double value, const std::string& what) {
+  if (!(value >= 0.0 && value <= 255.0)) {
+    char text[48];
+    std::snprintf(text, sizeof(text), "colour %g is not in [0, 255]", value);
+    Fail(path, "malformed PLY file: " + what + ": " + text);
+  }
+  return static_cast<std::uint8_t>(value);
+}
 
 // parses the header; returns the offset of the first body byte
 size_t ParseHeader(const std::string& path,
@@ -330,6 +372,59 @@ void WritePlyMesh(const std::string& path,
   WriteFileAtomic(path, EncodePly(path, mesh));
 }
 
+namespace {
+
+// where an element's properties are, for the elements ReadPly() reads (-1: absent)
+struct Layout {
+  bool is_vertex = false;
+  bool is_face = false;
+  int x = -1, y = -1, z = -1, red = -1, green = -1, blue = -1, distance = -1;  // vertex
+  int indices = -1, object_id = -1;                                            // face
+};
+
+Layout LayoutOf(const std::string& path, const PlyElement& element) {
+  Layout l;
+  l.is_vertex = element.name == "vertex";
+  l.is_face = element.name == "face";
+  if (l.is_vertex) {
+    l.x = FindProperty(element, "x");
+    l.y = FindProperty(element, "y");
+    l.z = FindProperty(element, "z");
+    if (l.x < 0 || l.y < 0 || l.z < 0) Fail(path, "PLY element 'vertex' lacks x, y or z");
+    l.red = FindProperty(element, "red");
+    l.green = FindProperty(element, "green");
+    l.blue = FindProperty(element, "blue");
+    if (l.red < 0 || l.green < 0 || l.blue < 0) l.red = l.green = l.blue = -1;
+    l.distance = FindProperty(element, "distance");
+    if (l.distance >= 0 && element.properties[l.distance].is_list) l.distance = -1;
+  } else if (l.is_face) {
+    l.indices = FindProperty(element, "vertex_indices");
+    if (l.indices < 0) l.indices = FindProperty(element, "vertex_index");
+    if (l.indices < 0 || !element.properties[l.indices].is_list) {
+      Fail(path, "PLY element 'face' lacks a 'vertex_indices' list");
+    }
+    l.object_id = FindProperty(element, "object_id");
+    if (l.object_id >= 0 && element.properties[l.object_id].is_list) l.object_id = -1;
+  }
+  return l;
+}
+
+void CheckFaceIndices(const std::string& path, const PlyMesh& mesh) {
+  const auto num_vertices = static_cast<int>(mesh.vertices.size());
+  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const int index = mesh.triangles[i][k];
+      if (index < 0 || index >= num_vertices) {
+        Fail(path,
+             "malformed PLY file: face index " + std::to_string(index) + " out of range (" +
+                 std::to_string(num_vertices) + " vertices)");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 PlyMesh ReadPly(const std::string& path) {
   const std::string bytes = ReadTextFile(path);
   bool ascii = false;
@@ -340,34 +435,21 @@ PlyMesh ReadPly(const std::string& path) {
   PlyMesh mesh;
   bool have_vertices = false;
   for (const PlyElement& element : elements) {
-    const bool is_vertex = element.name == "vertex";
-    const bool is_face = element.name == "face";
-    int ix = -1, iy = -1, iz = -1, ir = -1, ig = -1, ib = -1, indices = -1, id = -1, idist = -1;
+    const Layout layout = LayoutOf(path, element);
+    const bool is_vertex = layout.is_vertex, is_face = layout.is_face;
+    const int ix = layout.x, iy = layout.y, iz = layout.z, ir = layout.red, ig = layout.green,
+              ib = layout.blue, idist = layout.distance, indices = layout.indices,
+              id = layout.object_id;
+    have_vertices = have_vertices || is_vertex;
+
+    if (element.properties.empty()) continue;  // rows without values take no bytes
+    CheckElementCount(path, element, reader.left(), ascii);
     if (is_vertex) {
-      ix = FindProperty(element, "x");
-      iy = FindProperty(element, "y");
-      iz = FindProperty(element, "z");
-      if (ix < 0 || iy < 0 || iz < 0) Fail(path, "PLY element 'vertex' lacks x, y or z");
-      ir = FindProperty(element, "red");
-      ig = FindProperty(element, "green");
-      ib = FindProperty(element, "blue");
-      if (ir < 0 || ig < 0 || ib < 0) ir = ig = ib = -1;
-      idist = FindProperty(element, "distance");
-      if (idist >= 0 && element.properties[idist].is_list) idist = -1;
       mesh.vertices.reserve(element.count);
       if (ir >= 0) mesh.colors.reserve(element.count);
-      have_vertices = true;
     } else if (is_face) {
-      indices = FindProperty(element, "vertex_indices");
-      if (indices < 0) indices = FindProperty(element, "vertex_index");
-      if (indices < 0 || !element.properties[indices].is_list) {
-        Fail(path, "PLY element 'face' lacks a 'vertex_indices' list");
-      }
-      id = FindProperty(element, "object_id");
-      if (id >= 0 && element.properties[id].is_list) id = -1;
       mesh.triangles.reserve(element.count);
     }
-
     std::vector<double> values(element.properties.size(), 0.0);
     std::vector<int> polygon;
     for (size_t row = 0; row < element.count; ++row) {
@@ -386,7 +468,10 @@ PlyMesh ReadPly(const std::string& path) {
         }
         for (int k = 0; k < static_cast<int>(count); ++k) {
           const double item = reader.Next(property.type, what);
-          if (static_cast<int>(p) == indices) polygon.push_back(static_cast<int>(item));
+          if (static_cast<int>(p) == indices) {
+            polygon.push_back(
+                WholeNumber(path, item, -2147483648.0, 2147483647.0, "index in " + what));
+          }
         }
       }
       if (is_vertex) {
@@ -394,9 +479,9 @@ PlyMesh ReadPly(const std::string& path) {
                                    static_cast<float>(values[iy]),
                                    static_cast<float>(values[iz]));
         if (ir >= 0) {
-          mesh.colors.emplace_back(static_cast<std::uint8_t>(values[ir]),
-                                   static_cast<std::uint8_t>(values[ig]),
-                                   static_cast<std::uint8_t>(values[ib]));
+          mesh.colors.emplace_back(ColorByte(path, values[ir], what),
+                                   ColorByte(path, values[ig], what),
+                                   ColorByte(path, values[ib], what));
         }
         if (idist >= 0) mesh.distances.push_back(static_cast<float>(values[idist]));
       } else if (is_face) {
@@ -404,23 +489,16 @@ PlyMesh ReadPly(const std::string& path) {
         // triangulate the polygon as a fan around its first vertex
         for (size_t k = 1; k + 1 < polygon.size(); ++k) {
           mesh.triangles.emplace_back(polygon[0], polygon[k], polygon[k + 1]);
-          if (id >= 0) mesh.face_ids.push_back(static_cast<std::uint16_t>(values[id]));
+          if (id >= 0) {
+            mesh.face_ids.push_back(static_cast<std::uint16_t>(
+                WholeNumber(path, values[id], 0, 65535, "object_id of " + what)));
+          }
         }
       }
     }
   }
   if (!have_vertices) Fail(path, "PLY file has no 'vertex' element");
-  const auto num_vertices = static_cast<int>(mesh.vertices.size());
-  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
-    for (int k = 0; k < 3; ++k) {
-      const int index = mesh.triangles[i][k];
-      if (index < 0 || index >= num_vertices) {
-        Fail(path,
-             "malformed PLY file: face index " + std::to_string(index) + " out of range (" +
-                 std::to_string(num_vertices) + " vertices)");
-      }
-    }
-  }
+  CheckFaceIndices(path, mesh);
   return mesh;
 }
 

@@ -520,6 +520,7 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
   const std::string map_path = PathIn(result_dir, "map.ply");
   if (fs::exists(PathIn(dataset_dir, "scene.ply")) && fs::exists(map_path)) {
     result.map_points = io::ReadPly(map_path).vertices;
+    geometry::CheckKdTreeSize(result.map_points->size(), map_path);  // the map score's tree
   }
   return EvaluateWithTruth(dataset_dir, truth, result, config);
 }

@@ -5,5 +5,6 @@ rgbdlab_add_library(evaluation_sweep
     local_backend.cpp
     results_store.cpp
     sweep_runner.cpp
+    sweep_lock.cpp
   DEPS rgbdlab::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS SQLite::SQLite3)

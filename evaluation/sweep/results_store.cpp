@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -139,6 +140,18 @@ std::string CsvField(const CellValue& v) {
   return out + "\"";
 }
 
+// run_id -> status of every row of the runs table
+std::map<std::string, std::string> ReadRuns(sqlite3* db, const std::string& path) {
+  Statement stmt(db, "SELECT run_id, status FROM runs", path);
+  std::map<std::string, std::string> runs;
+  while (sqlite3_step(stmt.get()) == SQLITE_ROW) {
+    const auto* status = sqlite3_column_text(stmt.get(), 1);
+    runs[reinterpret_cast<const char*>(sqlite3_column_text(stmt.get(), 0))] =
+        status != nullptr ? reinterpret_cast<const char*>(status) : "";
+  }
+  return runs;
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, CellValue>> FlattenMetrics(const nlohmann::json& metrics) {
@@ -221,14 +234,31 @@ std::vector<std::string> ResultsStore::Columns() const {
 }
 
 std::map<std::string, std::string> ResultsStore::RecordedRuns() const {
-  Statement stmt(db_, "SELECT run_id, status FROM runs", path_);
-  std::map<std::string, std::string> runs;
-  while (sqlite3_step(stmt.get()) == SQLITE_ROW) {
-    const auto* status = sqlite3_column_text(stmt.get(), 1);
-    runs[reinterpret_cast<const char*>(sqlite3_column_text(stmt.get(), 0))] =
-        status != nullptr ? reinterpret_cast<const char*>(status) : "";
+  return ReadRuns(db_, path_);
+}
+
+std::map<std::string, std::string> ResultsStore::ReadRecordedRuns(const std::string& path) {
+  if (!std::filesystem::exists(path)) return {};
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    const std::string error = db != nullptr ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    throw std::runtime_error(path + ": cannot open the results database: " + error);
   }
-  return runs;
+  sqlite3_busy_timeout(db, 10000);
+  try {
+    Statement table(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'runs'", path);
+    const int step = sqlite3_step(table.get());
+    if (step != SQLITE_ROW && step != SQLITE_DONE) {
+      throw std::runtime_error(path + ": cannot read the results database: " + sqlite3_errmsg(db));
+    }
+    auto runs = step == SQLITE_ROW ? ReadRuns(db, path) : std::map<std::string, std::string>{};
+    sqlite3_close(db);
+    return runs;
+  } catch (...) {
+    sqlite3_close(db);
+    throw;
+  }
 }
 
 void ResultsStore::Record(const RunRecord& record) {

@@ -64,6 +64,11 @@ class ResultsStore {
   /// run_id -> status of every recorded run.
   std::map<std::string, std::string> RecordedRuns() const;
 
+  /// RecordedRuns() of the database at `path`, opened read-only: the file is not created or
+  /// changed (empty when it or its runs table does not exist yet), so that a sweep can check a
+  /// folder before it writes anything. @throws std::exception naming the path on SQLite errors.
+  static std::map<std::string, std::string> ReadRecordedRuns(const std::string& path);
+
   /// Inserts or replaces the row of `record.run_id`, adding columns for new metrics fields.
   void Record(const RunRecord& record);
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 #include <system_error>
 
@@ -12,6 +13,7 @@
 #include "core/io/file_io.hpp"
 #include "evaluation/sweep/local_backend.hpp"
 #include "evaluation/sweep/results_store.hpp"
+#include "evaluation/sweep/sweep_lock.hpp"
 
 namespace rgbdlab::eval {
 namespace {
@@ -109,11 +111,11 @@ std::vector<std::string> PointCommandLine(const std::vector<SweepPoint>& points,
   return RunCommandLine(p, program, RunDir(sweep_dir, p.run_id), reuse);
 }
 
-SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  if (options.sweep_dir.empty()) throw std::invalid_argument("SweepOptions::sweep_dir is empty");
-  if (options.jobs < 1) throw std::invalid_argument("SweepOptions::jobs must be >= 1");
-  const std::vector<SweepPoint> points = ExpandSweep(spec);
+namespace {
+
+// the argument list of every point's process, in point order
+std::vector<std::vector<std::string>> PointCommands(const std::vector<SweepPoint>& points,
+                                                    const SweepOptions& options) {
   const std::string program = options.program.empty() ? DefaultProgram() : options.program;
   auto command = options.command;
   if (!command) {
@@ -126,72 +128,81 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     argvs.push_back(command(p, RunDir(options.sweep_dir, p.run_id)));
     if (argvs.back().empty()) throw std::invalid_argument("SweepOptions::command returned no argv");
   }
+  return argvs;
+}
 
-  // the folder, the database, and what is already done
-  std::error_code ec;
-  fs::create_directories(fs::path(options.sweep_dir) / "runs", ec);
-  if (ec) throw std::runtime_error(options.sweep_dir + ": cannot create folder: " + ec.message());
-  std::vector<std::string> param_keys;
-  for (const auto& axis : spec.matrix) param_keys.push_back(axis.key);
-  const std::string db_path = (fs::path(options.sweep_dir) / "results.sqlite").string();
-  const std::string csv_path = (fs::path(options.sweep_dir) / "results.csv").string();
-  ResultsStore store(db_path, param_keys);
-  const auto recorded = store.RecordedRuns();
+// the rows already in the folder, read without writing anything, and refused unless a resume
+// may keep every one of them: each recorded run is still a point, with the same command line
+std::map<std::string, std::string> CheckRecordedRuns(const SweepOptions& options,
+                                                     const std::string& db_path,
+                                                     const nlohmann::json& commands) {
+  const auto recorded = ResultsStore::ReadRecordedRuns(db_path);
   if (!recorded.empty() && !options.resume) {
     throw std::invalid_argument(db_path + " already holds " + std::to_string(recorded.size()) +
                                 " runs: pass --resume to finish the sweep, or use a new folder");
   }
-  const nlohmann::json commands = CommandsJson(points, argvs);
-  if (options.resume) {
-    // a recorded run whose command changed would be a row that no longer matches the spec
-    try {
-      const std::string meta_path = (fs::path(options.sweep_dir) / "commands.json").string();
-      if (fs::exists(meta_path)) {
-        const nlohmann::json old = nlohmann::json::parse(io::ReadTextFile(meta_path));
-        for (const auto& [id, status] : recorded) {
-          if (!commands.contains(id)) {
-            throw std::invalid_argument(options.sweep_dir + ": run " + id +
-                                        " is recorded but not in this sweep (the sweep file "
-                                        "changed); use a new folder");
-          }
-          if (old.contains(id) && old[id] != commands[id]) {
-            throw std::invalid_argument(
-                options.sweep_dir + ": run " + id +
-                " was recorded with a different command line (the sweep file changed); use a "
-                "new folder");
-          }
-        }
-      }
-    } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(options.sweep_dir + "/commands.json: " + e.what());
+  const std::string meta_path = (fs::path(options.sweep_dir) / "commands.json").string();
+  if (!options.resume || !fs::exists(meta_path)) return recorded;
+  nlohmann::json old;
+  try {
+    old = nlohmann::json::parse(io::ReadTextFile(meta_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(meta_path + ": " + e.what());
+  }
+  for (const auto& [id, status] : recorded) {
+    if (!commands.contains(id)) {
+      throw std::invalid_argument(options.sweep_dir + ": run " + id +
+                                  " is recorded but not in this sweep (the sweep file changed); "
+                                  "use a new folder");
+    }
+    if (old.is_object() && old.contains(id) && old[id] != commands[id]) {
+      throw std::invalid_argument(options.sweep_dir + ": run " + id +
+                                  " was recorded with a different command line (the sweep file "
+                                  "changed); use a new folder");
     }
   }
+  return recorded;
+}
+
+// commands.json, the copy of the sweep file and the study's metadata in the database
+void WriteStudyFiles(const SweepSpec& spec,
+                     const SweepOptions& options,
+                     const nlohmann::json& commands,
+                     const std::vector<std::string>& param_keys,
+                     size_t point_count,
+                     ResultsStore* store) {
   io::WriteFileAtomic((fs::path(options.sweep_dir) / "commands.json").string(),
                       commands.dump(1) + "\n");
   if (!spec.source_path.empty()) {
     io::WriteFileAtomic((fs::path(options.sweep_dir) / "sweep.yaml").string(),
                         io::ReadTextFile(spec.source_path));
   }
-  store.SetMeta("name", spec.name);
-  store.SetMeta("source", spec.source_path);
-  store.SetMeta("matrix_keys", nlohmann::json(param_keys).dump());
-  store.SetMeta("points", std::to_string(points.size()));
+  store->SetMeta("name", spec.name);
+  store->SetMeta("source", spec.source_path);
+  store->SetMeta("matrix_keys", nlohmann::json(param_keys).dump());
+  store->SetMeta("points", std::to_string(point_count));
+}
 
-  // the jobs: points without a row (or with a failed one, when retrying)
-  SweepSummary summary;
-  summary.points = static_cast<int>(points.size());
-  std::vector<size_t> todo;
+// the jobs of this invocation: points without a row (or with a failed one, when retrying), with
+// the folder an interrupted run left removed; todo[j] is job j's point
+std::vector<ProcessJob> PlanJobs(const std::vector<SweepPoint>& points,
+                                 const std::vector<std::vector<std::string>>& argvs,
+                                 const std::map<std::string, std::string>& recorded,
+                                 const SweepOptions& options,
+                                 std::vector<size_t>* todo,
+                                 SweepSummary* summary) {
   std::vector<ProcessJob> jobs;
   for (size_t i = 0; i < points.size(); ++i) {
     const auto it = recorded.find(points[i].run_id);
     const bool redo = it != recorded.end() && options.retry_failed && it->second != kStatusOk;
     if (it != recorded.end() && !redo) {
-      ++summary.skipped;
+      ++summary->skipped;
       continue;
     }
     // a run folder without a row is what an interrupted run left: start it afresh (the backend
     // creates the folder when the run starts)
     const fs::path run_dir = RunDir(options.sweep_dir, points[i].run_id);
+    std::error_code ec;
     fs::remove_all(run_dir, ec);
     if (ec) throw std::runtime_error(run_dir.string() + ": cannot remove: " + ec.message());
     ProcessJob job;
@@ -201,12 +212,104 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
     job.timeout_s = points[i].timeout_s;
     // the run that makes this one's dataset goes first, when it runs in this invocation
     if (const auto source = points[i].same_dataset_as) {
-      const auto it = std::find(todo.begin(), todo.end(), static_cast<size_t>(*source));
-      if (it != todo.end()) job.after = static_cast<size_t>(it - todo.begin());
+      const auto it = std::find(todo->begin(), todo->end(), static_cast<size_t>(*source));
+      if (it != todo->end()) job.after = static_cast<size_t>(it - todo->begin());
     }
     jobs.push_back(std::move(job));
-    todo.push_back(i);
+    todo->push_back(i);
   }
+  return jobs;
+}
+
+// the row of a finished run: ok when it exited 0 and its metrics.json parses, otherwise failed
+// (or timeout) with why
+RunRecord MakeRecord(const SweepPoint& p,
+                     const ProcessJob& job,
+                     const ProcessOutcome& outcome,
+                     const std::string& sweep_dir) {
+  RunRecord record;
+  record.run_id = p.run_id;
+  record.run_index = p.index;
+  record.scenario = p.scenario;
+  record.pipeline = p.pipeline;
+  record.seed = p.seed;
+  record.params = p.params;
+  record.wall_s = outcome.wall_s;
+
+  // metrics.json, when the run wrote one
+  const std::string metrics_path = RunMetricsPath(RunDir(sweep_dir, p.run_id));
+  std::string metrics_error;
+  if (fs::exists(metrics_path)) {
+    try {
+      record.metrics = FlattenMetrics(nlohmann::json::parse(io::ReadTextFile(metrics_path)));
+    } catch (const std::exception& e) {
+      metrics_error = metrics_path + " does not parse: " + e.what();
+    }
+  } else {
+    metrics_error = "no " + metrics_path;
+  }
+
+  const std::string reason = LastLogLine(job.log_path, job.log_header.size());
+  if (outcome.status == ProcessStatus::kTimedOut) {
+    record.status = kStatusTimeout;
+    record.message = DescribeOutcome(outcome, p.timeout_s);
+  } else if (outcome.status == ProcessStatus::kExited && outcome.exit_code == 0 &&
+             metrics_error.empty()) {
+    record.status = kStatusOk;
+  } else {
+    record.status = kStatusFailed;
+    record.message = DescribeOutcome(outcome, p.timeout_s);
+    if (outcome.status == ProcessStatus::kExited && outcome.exit_code == 0) {
+      record.message += ", but " + metrics_error;
+    } else if (!reason.empty()) {
+      record.message += ": " + reason;
+    }
+  }
+  return record;
+}
+
+// the summary's and the progress's counts after one more finished run
+void Count(const RunRecord& record, SweepSummary* summary, SweepProgress* progress) {
+  if (record.status == kStatusOk) ++summary->ok;
+  if (record.status == kStatusFailed) ++summary->failed;
+  if (record.status == kStatusTimeout) ++summary->timeout;
+  ++progress->done;
+  if (record.status != kStatusOk) ++progress->failed;
+  progress->last_run_id = record.run_id;
+  progress->last_status = record.status;
+  progress->last_message = record.message;
+}
+
+}  // namespace
+
+SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (options.sweep_dir.empty()) throw std::invalid_argument("SweepOptions::sweep_dir is empty");
+  if (options.jobs < 1) throw std::invalid_argument("SweepOptions::jobs must be >= 1");
+  const std::vector<SweepPoint> points = ExpandSweep(spec);
+  const std::vector<std::vector<std::string>> argvs = PointCommands(points, options);
+
+  // the folder, locked against a second sweep into it for as long as this one runs
+  const SweepLock lock(options.sweep_dir);
+
+  // every check before anything is written: a refused sweep leaves the folder as it was
+  const std::string db_path = (fs::path(options.sweep_dir) / "results.sqlite").string();
+  const std::string csv_path = (fs::path(options.sweep_dir) / "results.csv").string();
+  const nlohmann::json commands = CommandsJson(points, argvs);
+  const auto recorded = CheckRecordedRuns(options, db_path, commands);
+
+  // the database's schema, the study's files and the jobs, now that the checks have passed
+  std::error_code ec;
+  fs::create_directories(fs::path(options.sweep_dir) / "runs", ec);
+  if (ec) throw std::runtime_error(options.sweep_dir + ": cannot create folder: " + ec.message());
+  std::vector<std::string> param_keys;
+  for (const auto& axis : spec.matrix) param_keys.push_back(axis.key);
+  ResultsStore store(db_path, param_keys);
+  WriteStudyFiles(spec, options, commands, param_keys, points.size(), &store);
+  SweepSummary summary;
+  summary.points = static_cast<int>(points.size());
+  std::vector<size_t> todo;
+  const std::vector<ProcessJob> jobs = PlanJobs(points, argvs, recorded, options, &todo, &summary);
 
   // run them; each finished one becomes a row, and the csv follows the database
   io::WriteFileAtomic(csv_path, store.ToCsv());
@@ -217,56 +320,10 @@ SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options) {
   backend.kill_grace_s = options.kill_grace_s;
   backend.stop_requested = options.stop_requested;
   const bool finished = RunLocal(jobs, backend, [&](size_t j, const ProcessOutcome& outcome) {
-    const SweepPoint& p = points[todo[j]];
-    RunRecord record;
-    record.run_id = p.run_id;
-    record.run_index = p.index;
-    record.scenario = p.scenario;
-    record.pipeline = p.pipeline;
-    record.seed = p.seed;
-    record.params = p.params;
-    record.wall_s = outcome.wall_s;
-
-    // metrics.json, when the run wrote one
-    const std::string metrics_path = RunMetricsPath(RunDir(options.sweep_dir, p.run_id));
-    std::string metrics_error;
-    if (fs::exists(metrics_path)) {
-      try {
-        record.metrics = FlattenMetrics(nlohmann::json::parse(io::ReadTextFile(metrics_path)));
-      } catch (const std::exception& e) {
-        metrics_error = metrics_path + " does not parse: " + e.what();
-      }
-    } else {
-      metrics_error = "no " + metrics_path;
-    }
-
-    const std::string reason = LastLogLine(jobs[j].log_path, jobs[j].log_header.size());
-    if (outcome.status == ProcessStatus::kTimedOut) {
-      record.status = kStatusTimeout;
-      record.message = DescribeOutcome(outcome, p.timeout_s);
-    } else if (outcome.status == ProcessStatus::kExited && outcome.exit_code == 0 &&
-               metrics_error.empty()) {
-      record.status = kStatusOk;
-    } else {
-      record.status = kStatusFailed;
-      record.message = DescribeOutcome(outcome, p.timeout_s);
-      if (outcome.status == ProcessStatus::kExited && outcome.exit_code == 0) {
-        record.message += ", but " + metrics_error;
-      } else if (!reason.empty()) {
-        record.message += ": " + reason;
-      }
-    }
+    const RunRecord record = MakeRecord(points[todo[j]], jobs[j], outcome, options.sweep_dir);
     store.Record(record);
     io::WriteFileAtomic(csv_path, store.ToCsv());
-
-    if (record.status == kStatusOk) ++summary.ok;
-    if (record.status == kStatusFailed) ++summary.failed;
-    if (record.status == kStatusTimeout) ++summary.timeout;
-    ++progress.done;
-    if (record.status != kStatusOk) ++progress.failed;
-    progress.last_run_id = record.run_id;
-    progress.last_status = record.status;
-    progress.last_message = record.message;
+    Count(record, &summary, &progress);
     if (options.on_progress) options.on_progress(progress);
   });
   summary.interrupted = !finished;

@@ -10,6 +10,7 @@
 ///   results.sqlite      table runs (one row per finished run) and table sweep (study metadata)
 ///   results.csv         the runs table, rewritten atomically after every finished run
 ///   commands.json       run_id -> the argument list of its process (checked on --resume)
+///   sweep.lock          the folder's exclusive lock (SweepLock), with its holder's pid
 ///   runs/<run_id>/      the `rgbdlab run -o` folder: dataset/, result/ (with metrics.json),
 ///                       run.json, and log.txt: the command line, then its stdout and stderr
 /// ```
@@ -79,8 +80,10 @@ struct SweepSummary {
 
 /// Runs the sweep into options.sweep_dir. A run's row is written once its process has ended: ok
 /// when it exited 0 and its metrics.json parses, otherwise failed (or timeout) with a message.
-/// @throws std::exception for an invalid spec or options, a folder with rows but no resume, or
-/// errors of the results database.
+/// Takes the folder's SweepLock first, and checks the recorded rows read-only before it writes
+/// anything, so a refused sweep leaves the folder as it was.
+/// @throws std::exception for an invalid spec or options, a folder that another sweep holds, a
+/// folder with rows but no resume, a resume of a changed study, or errors of the database.
 SweepSummary RunSweep(const SweepSpec& spec, const SweepOptions& options);
 
 }  // namespace rgbdlab::eval

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace rgbdlab::slam {
@@ -38,8 +39,13 @@ std::size_t VoxelKeyHash::operator()(const Eigen::Vector3i& key) const {
   return static_cast<std::size_t>(z ^ (z >> 31));
 }
 
-VoxelMap::VoxelMap(const VoxelMapConfig& config) : config_(config) {
+VoxelMap::VoxelMap(const VoxelMapConfig& config, std::size_t max_voxels)
+    : config_(config), max_voxels_(max_voxels) {
   if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
+  if (max_voxels < 1 || max_voxels > kMaxVoxels) {
+    throw std::invalid_argument("VoxelMap: max_voxels must be in [1, " +
+                                std::to_string(kMaxVoxels) + "]");
+  }
 }
 
 void VoxelMap::Clear() {
@@ -62,12 +68,24 @@ VoxelMap::Voxel& VoxelMap::FindOrAdd(const Eigen::Vector3i& key) {
   for (std::size_t s = FirstSlot(key) & mask;; s = (s + 1) & mask) {
     Slot& slot = slots_[s];
     if (slot.index < 0) {
+      if (voxels_.size() >= max_voxels_) ThrowFull();
       slot = {key, static_cast<std::int32_t>(voxels_.size())};
       voxels_.push_back(Voxel{.key = key});
       return voxels_.back();
     }
     if (slot.key == key) return voxels_[static_cast<std::size_t>(slot.index)];
   }
+}
+
+void VoxelMap::ThrowFull() const {
+  char text[240];
+  std::snprintf(text,
+                sizeof(text),
+                "VoxelMapConfig::voxel_size_m %g m: the map would hold more than %zu voxels of "
+                "that size (the limit; docs/bad_input.md): use a larger voxel size",
+                config_.voxel_size_m,
+                max_voxels_);
+  throw std::length_error(text);
 }
 
 void VoxelMap::Grow() {

@@ -50,14 +50,21 @@ struct VoxelKeyHash {
 /// insertion" without re-filtering the whole map.
 class VoxelMap {
  public:
-  /// @throws std::exception if the config is invalid.
-  explicit VoxelMap(const VoxelMapConfig& config = {});
+  /// Most voxels a map holds: about 200 bytes each with its share of the hash table, so 1.7 GB
+  /// (docs/bad_input.md). A 2 cm map of the 30 m corridor holds about a million.
+  static constexpr std::size_t kMaxVoxels = std::size_t{1} << 23;
+
+  /// @param max_voxels the most voxels this map may hold (kMaxVoxels; tests give less).
+  /// @throws std::exception if the config is invalid or max_voxels is not in [1, kMaxVoxels].
+  explicit VoxelMap(const VoxelMapConfig& config = {}, std::size_t max_voxels = kMaxVoxels);
 
   /// Moves camera-frame points into the map frame with T_map_camera and adds them to their
   /// voxels. Voxel (i, j, k) holds the points with floor(p_map / voxel_size_m) = (i, j, k).
   /// Non-finite points, and points beyond 2^30 voxels from the origin, are ignored.
   /// @param colors empty, or one colour per point.
-  /// @throws std::exception if colors is neither empty nor of points' size.
+  /// @throws std::exception if colors is neither empty nor of points' size; std::length_error
+  ///         naming VoxelMapConfig::voxel_size_m before the map would hold more than max_voxels
+  ///         (it then keeps the voxels this call added before).
   void Insert(const PointCloud& points_camera,
               const std::vector<Rgb8>& colors,
               const Pose& T_map_camera);
@@ -101,8 +108,11 @@ class VoxelMap {
   Voxel& FindOrAdd(const Eigen::Vector3i& key);
   // doubles the table and re-enters every key
   void Grow();
+  // the error of a map that would pass max_voxels_
+  [[noreturn]] void ThrowFull() const;
 
   VoxelMapConfig config_;
+  std::size_t max_voxels_ = kMaxVoxels;
   // the voxels in the order they were first hit; a flat table of slots (linear probing, a
   // power-of-two size, at most half full) finds them: one allocation per doubling instead of one
   // per voxel, and a probe reads one cache line (std::unordered_map took 15% of a frame)

@@ -334,5 +334,96 @@ TEST_F(SweepRunnerTest, StopRequestKillsRunningJobsAndRecordsNothingForThem) {
   EXPECT_EQ(Table().size(), 1u);
 }
 
+// the bytes of every file under `dir`, by path relative to it
+std::map<std::string, std::string> FolderBytes(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    const std::string rel = fs::relative(entry.path(), dir).string();
+    files[rel] = entry.is_regular_file() ? io::ReadTextFile(entry.path().string()) : "<folder>";
+  }
+  return files;
+}
+
+TEST_F(SweepRunnerTest, ASecondSweepIntoTheFolderIsRefusedWithTheHoldersPid) {
+  const SweepSpec spec = Spec("slow", "1, 2, 3, 4, 5, 6");
+  const fs::path lock_file = fs::path(Options().sweep_dir) / "sweep.lock";
+
+  // the first sweep in a child process, which holds the folder's lock while its runs go on
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    try {
+      RunSweep(spec, Options(1));
+    } catch (...) {
+      ::_exit(1);
+    }
+    ::_exit(0);
+  }
+  const std::string holder = std::to_string(child);
+  for (int i = 0; i < 2400; ++i) {  // up to 60 s on a loaded machine
+    if (fs::exists(lock_file) && io::ReadTextFile(lock_file.string()) == holder + "\n") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  ASSERT_EQ(io::ReadTextFile(lock_file.string()), holder + "\n");
+
+  // a second sweep, resume or not, is refused while the first runs, and names the holder
+  SweepOptions resume = Options(2);
+  resume.resume = true;
+  for (const SweepOptions& second : {Options(2), resume}) {
+    try {
+      RunSweep(spec, second);
+      ADD_FAILURE() << "a second sweep into a locked folder ran";
+    } catch (const std::exception& e) {
+      EXPECT_THAT(e.what(), HasSubstr("another sweep (pid " + holder + ") is writing this folder"));
+    }
+  }
+
+  // the first sweep finished every run, each started once, with nothing removed under it
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(Starts().size(), 6u);
+  const auto table = Table();
+  ASSERT_EQ(table.size(), 6u);
+  for (const auto& [id, row] : table) {
+    EXPECT_EQ(std::get<std::string>(row.at("status")), "ok") << id;
+    EXPECT_TRUE(fs::exists(RunMetricsPath(RunDir(Options().sweep_dir, id)))) << id;
+  }
+
+  // the lock died with its holder: a resume now runs, and has nothing left to do
+  EXPECT_EQ(RunSweep(spec, resume).skipped, 6);
+}
+
+TEST_F(SweepRunnerTest, ARefusedSweepChangesNothingInTheFolder) {
+  RunSweep(Spec("ok", "1"), Options());
+  const fs::path sweep_dir = Options().sweep_dir;
+  const auto before = FolderBytes(sweep_dir);
+  ASSERT_TRUE(before.count("results.sqlite"));
+
+  // without --resume; and a resume whose new matrix key would add a column and renames the runs
+  EXPECT_THROW(RunSweep(Spec("ok", "1"), Options()), std::exception);
+  SweepOptions resume = Options();
+  resume.resume = true;
+  const SweepSpec changed = ParseSweepSpec(
+      "{scenarios: [s.yaml], pipelines: [p.yaml], matrix: {mode: [ok], extra: [a]}, seeds: [1]}",
+      "test.yaml",
+      "");
+  try {
+    RunSweep(changed, resume);
+    ADD_FAILURE() << "a resume of a changed study ran";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr("is recorded but not in this sweep"));
+  }
+  // every file has the same bytes, results.sqlite included; sweep.lock aside, which names the
+  // last sweep that held the folder
+  auto after = FolderBytes(sweep_dir);
+  after.erase("sweep.lock");
+  auto expected = before;
+  expected.erase("sweep.lock");
+  EXPECT_EQ(after, expected);
+  EXPECT_EQ(Starts().size(), 1u);
+}
+
 }  // namespace
 }  // namespace rgbdlab::eval

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -85,6 +86,18 @@ TEST(KdTree, HandlesEmptyAndTinyClouds) {
   two.Knn({0.9, 0, 0}, 5, &idx, &d2);
   ASSERT_EQ(idx.size(), 2u);
   EXPECT_EQ(idx[0], 1);
+}
+
+TEST(CheckKdTreeSize, RefusesMoreThanTheLimitNamingTheSourceAndTheNumbers) {
+  EXPECT_NO_THROW(CheckKdTreeSize(kMaxKdTreePoints, "RES/map.ply"));
+  try {
+    CheckKdTreeSize(kMaxKdTreePoints + 1, "RES/map.ply");
+    ADD_FAILURE() << "no error past the limit";
+  } catch (const std::length_error& e) {
+    EXPECT_STREQ(e.what(),
+                 "RES/map.ply: 50000001 points, more than the limit of 5e+07 of a k-d tree over "
+                 "them (docs/bad_input.md)");
+  }
 }
 
 }  // namespace

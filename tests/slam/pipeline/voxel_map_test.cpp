@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -130,6 +131,29 @@ TEST(VoxelMap, IgnoresNonFinitePointsAndChecksColourCount) {
                std::invalid_argument);
   map.Clear();
   EXPECT_TRUE(map.empty());
+}
+
+TEST(VoxelMap, RefusesToHoldMoreVoxelsThanItsLimitAndNamesTheKey) {
+  // 1 um voxels put every point of a 1 m cloud in its own voxel: the map grows with the input
+  VoxelMapConfig config;
+  config.voxel_size_m = 1e-6;
+  VoxelMap map(config, 1000);
+  const PointCloud points = RandomPoints(1000, 7, 1.0);
+  map.Insert(points, {}, Pose::Identity());
+  EXPECT_EQ(map.size(), 1000u);  // the limit itself is allowed
+  try {
+    map.Insert({{5.0, 5.0, 5.0}}, {}, Pose::Identity());
+    ADD_FAILURE() << "the map passed its limit";
+  } catch (const std::length_error& e) {
+    EXPECT_STREQ(e.what(),
+                 "VoxelMapConfig::voxel_size_m 1e-06 m: the map would hold more than 1000 voxels "
+                 "of that size (the limit; docs/bad_input.md): use a larger voxel size");
+  }
+  EXPECT_EQ(map.size(), 1000u);
+  map.Insert(points, {}, Pose::Identity());  // points in voxels it holds still go in
+  EXPECT_EQ(map.size(), 1000u);
+  EXPECT_THROW(VoxelMap(config, 0), std::invalid_argument);
+  EXPECT_THROW(VoxelMap(config, VoxelMap::kMaxVoxels + 1), std::invalid_argument);
 }
 
 TEST(VoxelMapConfig, DefaultsAreValid) {
