@@ -29,13 +29,18 @@ function(rgbdlab_add_library name)
   rgbdlab_target_defaults(rgbdlab_${name})
 endfunction()
 
-# one gtest binary per <name>.cpp
+# one gtest binary per <name>.cpp; BINARY: the test runs the rgbdlab command line, whose path it
+# gets as RGBDLAB_BINARY
 function(rgbdlab_add_test name)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "BINARY" "" "DEPS" ${ARGN})
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main GTest::gmock)
   rgbdlab_target_defaults(${name})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  if(ARG_BINARY)
+    target_compile_definitions(${name} PRIVATE RGBDLAB_BINARY="$<TARGET_FILE:rgbdlab>")
+    add_dependencies(${name} rgbdlab)
+  endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 

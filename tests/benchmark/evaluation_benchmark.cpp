@@ -10,28 +10,24 @@
 #include "evaluation/metrics/ate.hpp"
 #include "evaluation/metrics/map_score.hpp"
 #include "evaluation/metrics/rpe.hpp"
-#include "tests/evaluation/eval_ref.hpp"
+#include "tests/testing/eval_ref.hpp"
 #include "tests/testing/tiny_scenes.hpp"
 
 namespace rgbdlab::eval {
 namespace {
 
 struct Fr2Desk {
-  bool found = false;
   Trajectory gt;
   Trajectory est;
 };
 
-// the fr2/desk pair from <repo root>/../shared/eval_ref (tests/evaluation/eval_ref.hpp), read once
+// the fr2/desk pair of tests/data/eval_ref (tests/testing/eval_ref.hpp), read once
 const Fr2Desk& LoadFr2Desk() {
   static const Fr2Desk data = [] {
     Fr2Desk d;
-    const std::string ref = testing::EvalRefDir();
-    if (ref.empty()) return d;
-    const std::filesystem::path dir(ref);
+    const std::filesystem::path dir(testing::EvalRefDir());
     d.gt = io::ReadTumTrajectory((dir / "tum" / "fr2_desk_groundtruth.txt").string());
     d.est = io::ReadTumTrajectory((dir / "tum" / "fr2_desk_ORB.txt").string());
-    d.found = true;
     return d;
   }();
   return data;
@@ -39,10 +35,6 @@ const Fr2Desk& LoadFr2Desk() {
 
 void BM_AteFr2Desk(benchmark::State& state) {
   const Fr2Desk& data = LoadFr2Desk();
-  if (!data.found) {
-    state.SkipWithError("../shared/eval_ref not found (run from the repository root)");
-    return;
-  }
   const AteConfig config{.alignment = state.range(0) == 1 ? "sim3" : "se3"};
   for (auto _ : state) {
     const AteResult ate = ComputeAte(data.gt, data.est, config);
@@ -55,10 +47,6 @@ BENCHMARK(BM_AteFr2Desk)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_RpeFr2Desk(benchmark::State& state) {
   const Fr2Desk& data = LoadFr2Desk();
-  if (!data.found) {
-    state.SkipWithError("../shared/eval_ref not found (run from the repository root)");
-    return;
-  }
   const RpeConfig config{.delta_unit = state.range(0) == 1 ? "f" : "s"};
   for (auto _ : state) {
     const RpeResult rpe = ComputeRpe(data.gt, data.est, config);

@@ -36,7 +36,7 @@
 #include "core/geometry/kd_tree.hpp"
 #include "core/geometry/next_above.hpp"
 #include "core/lie.hpp"
-#include "tests/slam/synthetic_clouds.hpp"
+#include "tests/testing/synthetic_clouds.hpp"
 
 namespace rgbdlab::geometry {
 namespace {

@@ -42,7 +42,7 @@
 #include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/fast_icp.hpp"
 #include "slam/registration/icp.hpp"
-#include "tests/slam/synthetic_clouds.hpp"
+#include "tests/testing/synthetic_clouds.hpp"
 
 namespace rgbdlab::slam {
 namespace {

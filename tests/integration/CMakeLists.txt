@@ -1,9 +1,5 @@
-rgbdlab_add_test(simulate_test DEPS rgbdlab::core)
-target_compile_definitions(simulate_test PRIVATE RGBDLAB_BINARY="$<TARGET_FILE:rgbdlab>")
-add_dependencies(simulate_test rgbdlab)
-rgbdlab_add_test(run_test DEPS rgbdlab::core)
-target_compile_definitions(run_test PRIVATE RGBDLAB_BINARY="$<TARGET_FILE:rgbdlab>")
-add_dependencies(run_test rgbdlab)
+rgbdlab_add_test(simulate_test BINARY DEPS rgbdlab::core)
+rgbdlab_add_test(run_test BINARY DEPS rgbdlab::core)
 # Corridor regression (ci/regression.yaml thresholds; ci/regression.sh runs one short 3DLM run).
 add_test(NAME corridor_regression COMMAND bash ${PROJECT_SOURCE_DIR}/ci/regression.sh $<TARGET_FILE:rgbdlab>)
 set_tests_properties(corridor_regression PROPERTIES TIMEOUT 900)
@@ -14,11 +10,11 @@ foreach(check corridor_walk omni_loop)
     $<TARGET_FILE:rgbdlab> ${PROJECT_SOURCE_DIR}/ci/regression_${check}.yaml)
   set_tests_properties(${check}_regression PROPERTIES TIMEOUT 900)
 endforeach()
-rgbdlab_add_test(bad_input_test DEPS rgbdlab::core)
-target_compile_definitions(bad_input_test PRIVATE RGBDLAB_BINARY="$<TARGET_FILE:rgbdlab>")
-add_dependencies(bad_input_test rgbdlab)
+rgbdlab_add_test(bad_input_test BINARY DEPS rgbdlab::core)
 # The committed paper000_static report against a rerun of its study (ci/check_report.sh):
 # its deterministic numbers must come out to the printed digits.
 add_test(NAME report_paper000_static COMMAND bash ${PROJECT_SOURCE_DIR}/ci/check_report.sh
   $<TARGET_FILE:rgbdlab> paper000_static)
 set_tests_properties(report_paper000_static PROPERTIES TIMEOUT 900)
+# the ate and rpe subcommands through the real binary
+rgbdlab_add_test(trajectory_commands_test BINARY DEPS rgbdlab::evaluation_metrics)

@@ -78,12 +78,7 @@ std::vector<std::string> Decisions(const std::string& csv) {
   return decisions;
 }
 
-class Run : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (RunRgbdlab("slam --help").exit_code != 0) GTEST_SKIP() << "rgbdlab slam is not there yet";
-  }
-};
+class Run : public ::testing::Test {};
 
 TEST_F(Run, WritesDatasetAndResultWithMetricsDeterministically) {
   const fs::path root = TempDir("layout");

@@ -1,1 +1,6 @@
 rgbdlab_add_test(scene_test DEPS rgbdlab::scenes)
+rgbdlab_add_test(scene_errors_test DEPS rgbdlab::scenes)
+rgbdlab_add_test(primitives_test DEPS rgbdlab::scenes)
+rgbdlab_add_test(textures_test DEPS rgbdlab::scenes)
+rgbdlab_add_test(mesh_io_test DEPS rgbdlab::scenes)
+add_subdirectory(builders)

@@ -10,7 +10,7 @@
 
 #include "core/consistency.hpp"
 #include "core/random.hpp"
-#include "tests/slam/config_testing.hpp"
+#include "tests/testing/config_testing.hpp"
 
 namespace rgbdlab::slam {
 namespace {

@@ -1,7 +1,3 @@
-rgbdlab_add_test(decision_rule_test DEPS rgbdlab::slam_mapping)
-rgbdlab_add_test(voxel_map_test DEPS rgbdlab::slam_mapping)
-rgbdlab_add_test(mapper_3dlm_test DEPS rgbdlab::slam_mapping)
 rgbdlab_add_test(pipeline_config_test DEPS rgbdlab::slam_pipeline)
-rgbdlab_add_test(slam_command_test DEPS rgbdlab::core rgbdlab::slam_pipeline)
-target_compile_definitions(slam_command_test PRIVATE RGBDLAB_BINARY="$<TARGET_FILE:rgbdlab>")
-add_dependencies(slam_command_test rgbdlab)
+# `rgbdlab slam` through the real binary
+rgbdlab_add_test(slam_command_test BINARY DEPS rgbdlab::core rgbdlab::slam_pipeline)

@@ -289,7 +289,6 @@ TEST(SlamCommand, Runs3dlmOnAWalkWithAPerturbedLocalizer) {
 
 TEST(SlamCommand, Runs3dlmSacIaOnTheRobotScenario) {
   const std::string scenario = "scenes/scenarios/corridor_3dlm.yaml";
-  if (!fs::exists(scenario)) GTEST_SKIP() << scenario << " is not there yet";
   const fs::path dir = TempDir("robot_3dlm");
   const int kFrames = 6;
   const fs::path dataset = Simulate(dir, scenario, "--frames " + std::to_string(kFrames));

@@ -13,8 +13,8 @@
 #include "slam/preprocess/depth_to_cloud.hpp"
 #include "slam/registration/fast_icp.hpp"
 #include "slam/registration/rigid_fit.hpp"
-#include "tests/slam/config_testing.hpp"
-#include "tests/slam/synthetic_clouds.hpp"
+#include "tests/testing/config_testing.hpp"
+#include "tests/testing/synthetic_clouds.hpp"
 
 namespace rgbdlab::slam {
 namespace {
@@ -262,7 +262,6 @@ EmulatorFrames CaptureOffsetPair(const Eigen::Vector3d& direction,
 class EmulatorIcp : public ::testing::TestWithParam<std::tuple<int, bool>> {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kLabDesk)) GTEST_SKIP() << kLabDesk << " not found";
     const Eigen::Vector3d directions[3] = {{1, 0.3, 0.2}, {-0.2, 0.1, 1}, {0.3, -1, -0.5}};
     const Eigen::Vector3d axes[3] = {{0, 1, 0.1}, {0.2, -1, 0.3}, {1, 0.2, 0}};
     const auto [variant, device] = GetParam();

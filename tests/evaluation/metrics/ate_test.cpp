@@ -8,21 +8,20 @@
 #include <nlohmann/json.hpp>
 
 #include "core/config_io.hpp"
+#include "core/io/file_io.hpp"
 #include "core/io/trajectory_io.hpp"
-#include "evaluation/metrics/script_stamps.hpp"
-#include "tests/evaluation/eval_ref.hpp"
+#include "tests/testing/eval_ref.hpp"
 
 namespace rgbdlab::eval {
 namespace {
 
+using testing::AssociateLikeEvo;
+using testing::EvalRefDir;
+using testing::KittiText;
+using testing::LoadFr2DeskExpected;
 using testing::MatchesPrinted;
 
 constexpr int kPrintedDecimals = 6;  // expected.json rounds like the scripts' "%f"
-
-nlohmann::json LoadExpected(const std::string& dir) {
-  std::ifstream in(dir + "/expected.json");
-  return nlohmann::json::parse(in);
-}
 
 // checks every statistic that `expected` lists against `stats`, to the printed digits
 void ExpectStatsMatch(const ErrorStats& stats, const nlohmann::json& expected) {
@@ -259,9 +258,8 @@ TEST(AssociateEvo, KeepsRepeatedStampsAndTakesTheFirstOfThem) {
 }
 
 TEST(AteReference, Fr2DeskSe3MatchesEvaluateAte) {
-  RGBDLAB_REQUIRE_EVAL_REF(dir);
-  const nlohmann::json expected =
-      LoadExpected(dir)["tum_fr2_desk_ORB"]["tum_evaluate_ate_se3_maxdiff0.02"];
+  const std::string dir = EvalRefDir();
+  const nlohmann::json expected = LoadFr2DeskExpected()["tum_evaluate_ate_se3_maxdiff0.02"];
   const Trajectory gt = io::ReadTumTrajectory(dir + "/tum/fr2_desk_groundtruth.txt");
   const Trajectory est = io::ReadTumTrajectory(dir + "/tum/fr2_desk_ORB.txt");
   const AteResult ate = ComputeAte(gt, est);
@@ -274,9 +272,8 @@ TEST(AteReference, Fr2DeskSe3MatchesEvaluateAte) {
 }
 
 TEST(AteReference, Fr2DeskSim3MatchesEvaluateAteScale) {
-  RGBDLAB_REQUIRE_EVAL_REF(dir);
-  const nlohmann::json expected =
-      LoadExpected(dir)["tum_fr2_desk_ORB"]["tum_evaluate_ate_scale_sim3_maxdiff0.02"];
+  const std::string dir = EvalRefDir();
+  const nlohmann::json expected = LoadFr2DeskExpected()["tum_evaluate_ate_scale_sim3_maxdiff0.02"];
   const Trajectory gt = io::ReadTumTrajectory(dir + "/tum/fr2_desk_groundtruth.txt");
   const Trajectory est = io::ReadTumTrajectory(dir + "/tum/fr2_desk_ORB.txt");
   AteConfig config;
@@ -287,52 +284,35 @@ TEST(AteReference, Fr2DeskSim3MatchesEvaluateAteScale) {
   EXPECT_TRUE(MatchesPrinted(ate.scale, expected.at("scale"), kPrintedDecimals));
 }
 
-TEST(AteReference, Kitti00MatchesEvoApe) {
-  // KITTI poses are stamped by index, so association pairs pose i with pose i, and evo's APE
-  // translation part equals the TUM ATE of the positions
-  RGBDLAB_REQUIRE_EVAL_REF(dir);
-  const nlohmann::json expected = LoadExpected(dir)["kitti_00_ORB"];
-  const Trajectory gt = io::ReadKittiTrajectory(dir + "/kitti/KITTI_00_gt.txt");
-  const Trajectory est = io::ReadKittiTrajectory(dir + "/kitti/KITTI_00_ORB.txt");
+TEST(AteReference, KittiFilesOfTheEvoPairsMatchEvoApe) {
+  // KITTI poses are stamped by index, so association pairs pose i with pose i: the fr2/desk pairs
+  // that evo associates (t_max_diff 0.01 s), written as KITTI files, give evo's APE numbers
+  const nlohmann::json expected = LoadFr2DeskExpected();
+  const std::string dir = EvalRefDir();
+  const auto [gt_matched, est_matched] =
+      AssociateLikeEvo(io::ReadTumTrajectory(dir + "/tum/fr2_desk_groundtruth.txt"),
+                       io::ReadTumTrajectory(dir + "/tum/fr2_desk_ORB.txt"),
+                       0.01);
+  const std::string folder = ::testing::TempDir();
+  io::WriteFileAtomic(folder + "/gt_kitti.txt", KittiText(gt_matched));
+  io::WriteFileAtomic(folder + "/est_kitti.txt", KittiText(est_matched));
+  const Trajectory gt = io::ReadKittiTrajectory(folder + "/gt_kitti.txt");
+  const Trajectory est = io::ReadKittiTrajectory(folder + "/est_kitti.txt");
   const AteResult aligned = ComputeAte(gt, est);
   ASSERT_TRUE(aligned.ok());
-  ExpectStatsMatch(aligned.error_m, expected["evo_ape_align_se3"]);
+  ExpectStatsMatch(aligned.error_m, expected["evo_t_max_diff_0.01_ape_align_se3"]);
   AteConfig none;
   none.alignment = "none";
   const AteResult unaligned = ComputeAte(gt, est, none);
   ASSERT_TRUE(unaligned.ok());
-  ExpectStatsMatch(unaligned.error_m, expected["evo_ape_not_aligned"]);
-}
-
-// evo's associate_trajectories, for the cross-check below: each pose of the shorter trajectory
-// (here the estimate) takes the truth pose with the nearest float64 stamp (the first on a tie, as
-// np.argmin), kept when at most max_diff_s away; a truth pose may be taken twice. The pairs are
-// restamped 0, 1, 2 ... s so that ComputeAte pairs them one to one.
-std::pair<Trajectory, Trajectory> AssociateLikeEvo(const Trajectory& gt,
-                                                   const Trajectory& est,
-                                                   double max_diff_s) {
-  std::vector<double> gt_s(gt.size());
-  for (size_t i = 0; i < gt.size(); ++i) gt_s[i] = ScriptSeconds(gt.stamps_ns[i]);
-  Trajectory gt_matched;
-  Trajectory est_matched;
-  for (size_t j = 0; j < est.size(); ++j) {
-    const double t = ScriptSeconds(est.stamps_ns[j]);
-    const size_t hi = std::lower_bound(gt_s.begin(), gt_s.end(), t) - gt_s.begin();
-    size_t best = hi < gt_s.size() ? hi : gt_s.size() - 1;
-    if (hi > 0 && std::abs(gt_s[hi - 1] - t) <= std::abs(gt_s[best] - t)) best = hi - 1;
-    if (std::abs(gt_s[best] - t) > max_diff_s) continue;
-    const TimestampNs stamp_ns = static_cast<TimestampNs>(gt_matched.size()) * 1'000'000'000;
-    gt_matched.Append(stamp_ns, gt.T_parent_body[best]);
-    est_matched.Append(stamp_ns, est.T_parent_body[j]);
-  }
-  return {gt_matched, est_matched};
+  ExpectStatsMatch(unaligned.error_m, expected["evo_t_max_diff_0.01_ape_not_aligned"]);
 }
 
 // evo_ape on fr2/desk: the alignment and error part of ComputeAte reproduce evo's numbers once
 // the stamps are associated evo's way
 TEST(AteReference, Fr2DeskMatchesEvoApeWithEvoAssociation) {
-  RGBDLAB_REQUIRE_EVAL_REF(dir);
-  const nlohmann::json expected = LoadExpected(dir)["tum_fr2_desk_ORB"];
+  const std::string dir = EvalRefDir();
+  const nlohmann::json expected = LoadFr2DeskExpected();
   const Trajectory gt = io::ReadTumTrajectory(dir + "/tum/fr2_desk_groundtruth.txt");
   const Trajectory est = io::ReadTumTrajectory(dir + "/tum/fr2_desk_ORB.txt");
   for (const std::string max_diff : {"0.01", "0.02"}) {
@@ -353,8 +333,8 @@ TEST(AteReference, Fr2DeskMatchesEvoApeWithEvoAssociation) {
 // the evo preset itself, against evo_ape --align's published numbers and the pairs of the
 // association above
 TEST(AteReference, Fr2DeskEvoPresetMatchesEvoApe) {
-  RGBDLAB_REQUIRE_EVAL_REF(dir);
-  const nlohmann::json expected = LoadExpected(dir)["tum_fr2_desk_ORB"];
+  const std::string dir = EvalRefDir();
+  const nlohmann::json expected = LoadFr2DeskExpected();
   const Trajectory gt = io::ReadTumTrajectory(dir + "/tum/fr2_desk_groundtruth.txt");
   const Trajectory est = io::ReadTumTrajectory(dir + "/tum/fr2_desk_ORB.txt");
   const AteResult ate = ComputeAte(gt, est, AtePreset("evo"));

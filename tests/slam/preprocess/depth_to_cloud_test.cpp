@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/slam/config_testing.hpp"
-#include "tests/slam/synthetic_clouds.hpp"
+#include "tests/testing/config_testing.hpp"
+#include "tests/testing/synthetic_clouds.hpp"
 
 namespace rgbdlab::slam {
 namespace {

@@ -1,8 +1,6 @@
 // ReadPly on files that claim what they do not hold: the errors the fuzzer's findings (tests/fuzz/
 // regressions/fuzz_ply) now get, and a round trip of what the writer writes.
 
-#include "core/io/ply_io.hpp"
-
 #include <filesystem>
 #include <string>
 
@@ -10,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/io/file_io.hpp"
+#include "core/io/ply_io.hpp"
 
 namespace rgbdlab::io {
 namespace {
@@ -20,7 +19,7 @@ using ::testing::HasSubstr;
 class PlyIoTest : public ::testing::Test {
  protected:
   std::string Write(const std::string& name, const std::string& bytes) {
-    const fs::path dir = fs::path(::testing::TempDir()) / "ply_io_test";
+    const fs::path dir = fs::path(::testing::TempDir()) / "ply_reader_errors_test";
     fs::create_directories(dir);
     const std::string path = (dir / name).string();
     WriteFileAtomic(path, bytes);

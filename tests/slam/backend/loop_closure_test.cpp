@@ -15,9 +15,9 @@
 #include "sim/sensors/kinect.hpp"
 #include "sim/world/world_model.hpp"
 #include "slam/backend/graph_backend.hpp"
-#include "tests/slam/config_testing.hpp"
-#include "tests/slam/synthetic_clouds.hpp"
+#include "tests/testing/config_testing.hpp"
 #include "tests/testing/rgbd_frames.hpp"
+#include "tests/testing/synthetic_clouds.hpp"
 
 namespace rgbdlab::slam {
 namespace {

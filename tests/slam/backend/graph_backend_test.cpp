@@ -12,8 +12,8 @@
 #include "core/random.hpp"
 #include "sim/sensors/kinect.hpp"
 #include "sim/world/world_model.hpp"
-#include "tests/slam/synthetic_clouds.hpp"
 #include "tests/testing/rgbd_frames.hpp"
+#include "tests/testing/synthetic_clouds.hpp"
 
 namespace rgbdlab::slam {
 namespace {

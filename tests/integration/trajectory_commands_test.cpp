@@ -14,7 +14,8 @@
 #include <sys/wait.h>
 
 #include "core/io/file_io.hpp"
-#include "tests/evaluation/eval_ref.hpp"
+#include "core/io/trajectory_io.hpp"
+#include "tests/testing/eval_ref.hpp"
 
 namespace rgbdlab::eval {
 namespace {
@@ -153,7 +154,7 @@ TEST(AteCommand, NoOverlapIsAnError) {
 }
 
 TEST(AteCommand, Fr2DeskPrintsTheScriptsLines) {
-  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const std::string dir = testing::EvalRefDir();
   const std::string gt = dir + "/tum/fr2_desk_groundtruth.txt";
   const std::string est = dir + "/tum/fr2_desk_ORB.txt";
   EXPECT_EQ(RunCommand(kAte, {gt, est}),
@@ -173,7 +174,7 @@ TEST(AteCommand, Fr2DeskPrintsTheScriptsLines) {
 }
 
 TEST(RpeCommand, Fr2DeskPrintsTheScriptsLines) {
-  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const std::string dir = testing::EvalRefDir();
   const std::string gt = dir + "/tum/fr2_desk_groundtruth.txt";
   const std::string est = dir + "/tum/fr2_desk_ORB.txt";
   EXPECT_EQ(RunCommand(kRpe, {gt, est}),
@@ -199,7 +200,7 @@ TEST(RpeCommand, Fr2DeskPrintsTheScriptsLines) {
 }
 
 TEST(AteCommand, Fr2DeskEvoPresetPrintsEvosNumbers) {
-  RGBDLAB_REQUIRE_EVAL_REF(dir);
+  const std::string dir = testing::EvalRefDir();
   const std::string gt = dir + "/tum/fr2_desk_groundtruth.txt";
   const std::string est = dir + "/tum/fr2_desk_ORB.txt";
   const std::string ate = RunCommand(kAte, {gt, est, "--preset", "evo"});
@@ -224,9 +225,11 @@ TEST(AteCommand, Fr2DeskEvoPresetPrintsEvosNumbers) {
 }
 
 TEST(RpeCommand, Kitti00TenMetresMatchesEvoRpe) {
-  RGBDLAB_REQUIRE_EVAL_REF(dir);
-  const std::string gt = dir + "/kitti/KITTI_00_gt.txt";
-  const std::string est = dir + "/kitti/KITTI_00_ORB.txt";
+  const std::string kitti = testing::SharedKittiDir();
+  if (kitti.empty())
+    GTEST_SKIP() << "no ../shared/eval_ref/kitti (not in the repository: CC BY-NC-SA)";
+  const std::string gt = kitti + "/KITTI_00_gt.txt";
+  const std::string est = kitti + "/KITTI_00_ORB.txt";
   const std::string text = RunCommand(
       kRpe,
       {gt, est, "--format", "kitti", "--preset", "evo", "--delta", "10", "--delta-unit", "m"});
@@ -234,15 +237,32 @@ TEST(RpeCommand, Kitti00TenMetresMatchesEvoRpe) {
   EXPECT_THAT(text, HasSubstr("translational_error.rmse 0.226261 m\n"));
 }
 
-TEST(AteCommand, Kitti00MatchesEvoApe) {
-  RGBDLAB_REQUIRE_EVAL_REF(dir);
-  const std::string gt = dir + "/kitti/KITTI_00_gt.txt";
-  const std::string est = dir + "/kitti/KITTI_00_ORB.txt";
+// `line` as the scripts print it: "NAME VALUE UNIT" with VALUE in "%f"
+std::string PrintedLine(const std::string& name, double value, const std::string& unit) {
+  char number[64];
+  std::snprintf(number, sizeof(number), "%f", value);
+  return name + " " + number + " " + unit + "\n";
+}
+
+TEST(AteCommand, KittiFilesOfTheEvoPairsMatchEvoApe) {
+  // the fr2/desk pairs that evo associates (t_max_diff 0.01 s) as KITTI files, paired by index
+  const std::string dir = testing::EvalRefDir();
+  const auto [gt_matched, est_matched] =
+      testing::AssociateLikeEvo(io::ReadTumTrajectory(dir + "/tum/fr2_desk_groundtruth.txt"),
+                                io::ReadTumTrajectory(dir + "/tum/fr2_desk_ORB.txt"),
+                                0.01);
+  const std::string gt = TempFile("gt_kitti.txt", testing::KittiText(gt_matched));
+  const std::string est = TempFile("est_kitti.txt", testing::KittiText(est_matched));
+  const nlohmann::json expected = testing::LoadFr2DeskExpected();
+  const nlohmann::json& se3 = expected["evo_t_max_diff_0.01_ape_align_se3"];
   const std::string text = RunCommand(kAte, {gt, est, "--format", "kitti"});
-  EXPECT_THAT(text, HasSubstr("compared_pose_pairs 4541 pairs\n"));
-  EXPECT_THAT(text, HasSubstr("absolute_translational_error.rmse 1.303450 m\n"));
+  EXPECT_THAT(text,
+              HasSubstr("compared_pose_pairs " + std::to_string(se3["n"].get<int>()) + " pairs\n"));
+  EXPECT_THAT(text, HasSubstr(PrintedLine("absolute_translational_error.rmse", se3["rmse"], "m")));
   EXPECT_THAT(RunCommand(kAte, {gt, est, "--format", "kitti", "--no-align"}),
-              HasSubstr("absolute_translational_error.rmse 7.790289 m\n"));
+              HasSubstr(PrintedLine("absolute_translational_error.rmse",
+                                    expected["evo_t_max_diff_0.01_ape_not_aligned"]["rmse"],
+                                    "m")));
   // a KITTI file read as TUM is a clear error
   EXPECT_THAT(ErrorOf(kAte, {gt, est}), HasSubstr(gt + ":1: expected 8 columns"));
 }

@@ -9,7 +9,7 @@
 
 #include "core/config_io.hpp"
 #include "core/io/trajectory_io.hpp"
-#include "tests/evaluation/eval_ref.hpp"
+#include "tests/testing/eval_ref.hpp"
 
 namespace rgbdlab::eval {
 namespace {
@@ -217,9 +217,7 @@ class RpeReference : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = testing::EvalRefDir();
-    if (dir_.empty()) GTEST_SKIP() << "../shared/eval_ref not found beside the repository";
-    std::ifstream in(dir_ + "/expected.json");
-    expected_ = nlohmann::json::parse(in)["tum_fr2_desk_ORB"];
+    expected_ = testing::LoadFr2DeskExpected();
     gt_ = io::ReadTumTrajectory(dir_ + "/tum/fr2_desk_groundtruth.txt");
     est_ = io::ReadTumTrajectory(dir_ + "/tum/fr2_desk_ORB.txt");
   }
@@ -260,11 +258,12 @@ TEST_F(RpeReference, Fr2DeskEvoPresetMatchesEvoRpe) {
 TEST_F(RpeReference, Kitti00TenMetresMatchesEvoRpe) {
   // evo_rpe kitti --delta 10 --delta_unit m; KITTI poses are stamped 1 s apart, so evo's
   // association pairs pose i with pose i
-  std::ifstream in(dir_ + "/expected.json");
-  const nlohmann::json expected =
-      nlohmann::json::parse(in)["kitti_00_ORB"]["evo_rpe_delta10m_trans"];
-  const Trajectory gt = io::ReadKittiTrajectory(dir_ + "/kitti/KITTI_00_gt.txt");
-  const Trajectory est = io::ReadKittiTrajectory(dir_ + "/kitti/KITTI_00_ORB.txt");
+  const std::string kitti = testing::SharedKittiDir();
+  if (kitti.empty())
+    GTEST_SKIP() << "no ../shared/eval_ref/kitti (not in the repository: CC BY-NC-SA)";
+  const nlohmann::json expected = testing::LoadSharedKittiExpected()["evo_rpe_delta10m_trans"];
+  const Trajectory gt = io::ReadKittiTrajectory(kitti + "/KITTI_00_gt.txt");
+  const Trajectory est = io::ReadKittiTrajectory(kitti + "/KITTI_00_ORB.txt");
   RpeConfig config = RpePreset("evo");
   config.delta = 10.0;
   config.delta_unit = "m";

@@ -17,8 +17,8 @@
 #include <octomap/OcTree.h>
 
 #include "slam/pipeline/pipeline.hpp"
-#include "tests/slam/config_testing.hpp"
-#include "tests/slam/synthetic_clouds.hpp"
+#include "tests/testing/config_testing.hpp"
+#include "tests/testing/synthetic_clouds.hpp"
 
 namespace rgbdlab::slam {
 namespace {

@@ -4,8 +4,8 @@
 
 #include "slam/mapping/sac_ia_stage.hpp"
 #include "slam/registration/icp.hpp"
-#include "tests/slam/config_testing.hpp"
-#include "tests/slam/synthetic_clouds.hpp"
+#include "tests/testing/config_testing.hpp"
+#include "tests/testing/synthetic_clouds.hpp"
 
 namespace rgbdlab::slam {
 namespace {

@@ -20,8 +20,8 @@
 #include "slam/filters/pass_through.hpp"
 #include "slam/filters/random_sampling.hpp"
 #include "slam/filters/voxel_grid.hpp"
-#include "tests/slam/config_testing.hpp"
-#include "tests/slam/synthetic_clouds.hpp"
+#include "tests/testing/config_testing.hpp"
+#include "tests/testing/synthetic_clouds.hpp"
 
 namespace rgbdlab::slam {
 namespace {

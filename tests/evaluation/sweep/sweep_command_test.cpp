@@ -32,9 +32,6 @@ int Shell(const std::string& command) {
 class SweepCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (Shell(std::string(kBinary) + " run --help > /dev/null 2>&1") != 0) {
-      GTEST_SKIP() << "rgbdlab run is not available yet";
-    }
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::path(::testing::TempDir()) / "sweep_command_test" / info->name();
     fs::remove_all(dir_);
@@ -99,10 +96,7 @@ TEST_F(SweepCommandTest, SweepRunsEveryPointAndReportWritesTheReport) {
             0);
   EXPECT_THAT(io::ReadTextFile((dir_ / "resume_log.txt").string()), HasSubstr("2 already done"));
 
-  // the report, where Python has matplotlib
-  if (Shell("/usr/bin/python3 -c 'import matplotlib, numpy' > /dev/null 2>&1") != 0) {
-    GTEST_SKIP() << "no python3-matplotlib: report not checked";
-  }
+  // the report (python3-matplotlib, which ci/setup.sh installs)
   const std::string report = (dir_ / "report").string();
   ASSERT_EQ(Shell(std::string(kBinary) + " report " + out + " -o " + report), 0);
   const std::string md = io::ReadTextFile(report + "/report.md");

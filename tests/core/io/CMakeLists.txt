@@ -1,0 +1,7 @@
+rgbdlab_add_test(trajectory_io_test DEPS rgbdlab::core)
+rgbdlab_add_test(dataset_test DEPS rgbdlab::core)
+rgbdlab_add_test(output_folder_test DEPS rgbdlab::core)
+rgbdlab_add_test(image_io_test DEPS rgbdlab::core)
+rgbdlab_add_test(accelerometer_io_test DEPS rgbdlab::core)
+rgbdlab_add_test(ply_io_test DEPS rgbdlab::core rgbdlab::scenes)
+rgbdlab_add_test(ply_reader_errors_test DEPS rgbdlab::core)

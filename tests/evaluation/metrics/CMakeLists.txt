@@ -1,0 +1,5 @@
+rgbdlab_add_test(ate_test DEPS rgbdlab::evaluation_metrics)
+rgbdlab_add_test(rpe_test DEPS rgbdlab::evaluation_metrics)
+rgbdlab_add_test(metrics_json_test DEPS rgbdlab::evaluation_metrics)
+rgbdlab_add_test(map_score_test DEPS rgbdlab::evaluation_metrics)
+rgbdlab_add_test(overlap_test DEPS rgbdlab::evaluation_metrics)

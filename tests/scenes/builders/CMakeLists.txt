@@ -1,0 +1,1 @@
+rgbdlab_add_test(builders_test DEPS rgbdlab::scenes)

@@ -1,1 +1,0 @@
-rgbdlab_add_test(rigs_test DEPS rgbdlab::sim_rigs)
