@@ -24,7 +24,7 @@ fuzz_one() {
     [[ -n $seed ]] && cp -r "$seed" "$out/seeds/"
   done <"build-fuzz/fuzz/$name.seeds"
   if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 "build-fuzz/fuzz/$name" \
-    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+    -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$out/crashes/" "$out/corpus" "$out/seeds" >"$out/log.txt" 2>&1; then
     local execs cov
     execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$out/log.txt" | grep -o '[0-9]*$')

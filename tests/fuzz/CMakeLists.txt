@@ -4,7 +4,7 @@
 # build each is a replay binary that ctest runs over the same seeds and the crash inputs kept in
 # regressions/<target>/, so a fixed crash stays fixed in the plain and the sanitizer build.
 function(rgbdlab_add_fuzz_target name)
-  cmake_parse_arguments(ARG "" "" "DEPS;SEEDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;SEEDS;REPLAY_SEEDS" ${ARGN})
   # seeds: the committed ones of seeds/<target>/ and the shipped files of the format
   set(inputs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/${name})
@@ -21,6 +21,10 @@ function(rgbdlab_add_fuzz_target name)
     file(WRITE ${PROJECT_BINARY_DIR}/fuzz/${name}.seeds "${lines}\n")
   else()
     add_executable(${name} ${name}.cpp replay_main.cpp)
+    foreach(pattern ${ARG_REPLAY_SEEDS})
+      file(GLOB found ${PROJECT_SOURCE_DIR}/${pattern})
+      list(APPEND inputs ${found})
+    endforeach()
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
       list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     endif()
@@ -34,7 +38,9 @@ endfunction()
 
 rgbdlab_add_fuzz_target(fuzz_scenario_yaml DEPS rgbdlab::sim
   SEEDS scenes/scenarios/*.yaml)
-rgbdlab_add_fuzz_target(fuzz_scene_yaml DEPS rgbdlab::scenes SEEDS scenes/*.yaml)
+# the shipped scenes take 45-115 s each to build under the fuzzer's instrumentation: the fuzzer
+# starts from a small scene, the replay (plain and sanitizer builds) reads the shipped ones too
+rgbdlab_add_fuzz_target(fuzz_scene_yaml DEPS rgbdlab::scenes REPLAY_SEEDS scenes/*.yaml)
 rgbdlab_add_fuzz_target(fuzz_pipeline_yaml DEPS rgbdlab::slam_pipeline SEEDS slam/configs/*.yaml)
 rgbdlab_add_fuzz_target(fuzz_sweep_yaml DEPS rgbdlab::evaluation_sweep
   SEEDS evaluation/studies/*.yaml)
