@@ -1,6 +1,7 @@
 rgbdlab_add_library(core
   SOURCES
     types.cpp
+    time.cpp
     consistency.cpp
     config_io.cpp
     io/file_io.cpp

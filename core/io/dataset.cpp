@@ -13,6 +13,7 @@
 #include "core/io/image_io.hpp"
 #include "core/io/output_folder.hpp"
 #include "core/io/trajectory_io.hpp"
+#include "core/time.hpp"
 
 namespace rgbdlab::io {
 
@@ -203,24 +204,14 @@ std::vector<ImageEntry> ReadImageList(const std::string& path) {
 
 namespace {
 
-// index of the stamp nearest to t in sorted stamps, or -1 if none lies within max_ns
-long Nearest(const std::vector<TimestampNs>& stamps, TimestampNs t, TimestampNs max_ns) {
-  if (stamps.empty()) return -1;
-  const auto it = std::lower_bound(stamps.begin(), stamps.end(), t);
-  long best = -1;
-  TimestampNs best_d = max_ns + 1;
-  for (auto c : {it, it == stamps.begin() ? it : it - 1}) {
-    if (c == stamps.end()) continue;
-    const TimestampNs d = std::abs(*c - t);
-    if (d < best_d) {
-      best_d = d;
-      best = static_cast<long>(c - stamps.begin());
-    }
-  }
-  return best_d <= max_ns ? best : -1;
-}
-
 constexpr TimestampNs kMaxAssociationNs = 20'000'000;  // TUM associate.py --max_difference 0.02
+
+// index of the stamp nearest to t in sorted stamps, or -1 if none lies within kMaxAssociationNs
+long Nearest(const std::vector<TimestampNs>& stamps, TimestampNs t) {
+  const std::optional<NearestStamp> nearest = NearestInTime(stamps, t);
+  if (!nearest || nearest->difference_ns > kMaxAssociationNs) return -1;
+  return static_cast<long>(nearest->index);
+}
 
 }  // namespace
 
@@ -280,17 +271,17 @@ std::optional<SensorFrame> DatasetReader::Next() {
         std::to_string(frame.intrinsics.width) + "x" + std::to_string(frame.intrinsics.height));
   }
   if (!rgb_.empty()) {
-    if (const long i = Nearest(rgb_stamps_, d.stamp_ns, kMaxAssociationNs); i >= 0) {
+    if (const long i = Nearest(rgb_stamps_, d.stamp_ns); i >= 0) {
       frame.rgb = ReadRgbPng((root / rgb_[i].file).string());
     }
   }
-  if (const long i = Nearest(odometry_.stamps_ns, d.stamp_ns, kMaxAssociationNs); i >= 0) {
+  if (const long i = Nearest(odometry_.stamps_ns, d.stamp_ns); i >= 0) {
     frame.T_odom_body = odometry_.T_parent_body[i];
   }
-  if (const long i = Nearest(localizer_.stamps_ns, d.stamp_ns, kMaxAssociationNs); i >= 0) {
+  if (const long i = Nearest(localizer_.stamps_ns, d.stamp_ns); i >= 0) {
     frame.T_map_body_localizer = localizer_.T_parent_body[i];
   }
-  if (const long i = Nearest(accelerometer_.stamps_ns, d.stamp_ns, kMaxAssociationNs); i >= 0) {
+  if (const long i = Nearest(accelerometer_.stamps_ns, d.stamp_ns); i >= 0) {
     frame.accel_camera_mps2 = accelerometer_.accel_mps2[i];
   }
   return frame;

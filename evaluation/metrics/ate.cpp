@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <numbers>
 #include <stdexcept>
 
 #include <Eigen/SVD>
 
+#include "core/time.hpp"
 #include "evaluation/metrics/script_stamps.hpp"
 
 namespace rgbdlab::eval {
@@ -238,23 +238,14 @@ const Pose* PoseNearestInTime(const Trajectory& truth,
                               TimestampNs stamp_ns,
                               const AteConfig& config) {
   const TimestampNs target_ns = stamp_ns + std::llround(config.offset_s * 1e9);
-  const auto& stamps = truth.stamps_ns;
-  const auto it = std::lower_bound(stamps.begin(), stamps.end(), target_ns);
-  size_t best = stamps.size();
-  TimestampNs best_diff_ns = std::numeric_limits<TimestampNs>::max();
-  for (auto c : {it, it == stamps.begin() ? it : it - 1}) {
-    if (c == stamps.end()) continue;
-    const TimestampNs diff_ns = std::llabs(*c - target_ns);
-    if (diff_ns < best_diff_ns) {
-      best_diff_ns = diff_ns;
-      best = static_cast<size_t>(c - stamps.begin());
-    }
-  }
-  if (best == stamps.size()) return nullptr;
-  if (best_diff_ns != 0 && !(static_cast<double>(best_diff_ns) * 1e-9 < config.max_difference_s)) {
+  const std::optional<NearestStamp> nearest = NearestInTime(truth.stamps_ns, target_ns);
+  if (!nearest) return nullptr;
+  // the exact stamp, else within max_difference_s (exclusive, as AssociateTum pairs poses)
+  const TimestampNs diff_ns = nearest->difference_ns;
+  if (diff_ns != 0 && !(static_cast<double>(diff_ns) * 1e-9 < config.max_difference_s)) {
     return nullptr;
   }
-  return &truth.T_parent_body[best];
+  return &truth.T_parent_body[nearest->index];
 }
 
 }  // namespace rgbdlab::eval

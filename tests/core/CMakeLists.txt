@@ -1,5 +1,6 @@
 rgbdlab_add_test(config_io_test DEPS rgbdlab::core)
 rgbdlab_add_test(vector_clones_test DEPS rgbdlab::core)
 rgbdlab_add_test(consistency_test DEPS rgbdlab::core)
+rgbdlab_add_test(time_test DEPS rgbdlab::core)
 add_subdirectory(io)
 add_subdirectory(geometry)
