@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include <Eigen/Cholesky>
+
 #include "core/check.hpp"
 #include "core/lie.hpp"
 
@@ -56,7 +58,8 @@ GraphBackend::~GraphBackend() {
   if (running_.valid()) running_.wait();
 }
 
-void GraphBackend::AddKeyframe(const std::vector<Keyframe>& keyframes) {
+void GraphBackend::AddKeyframe(const std::vector<Keyframe>& keyframes,
+                               const std::optional<KeyframeMotion>& motion) {
   RGBDLAB_CHECK(keyframes.size() == poses_.size() + 1,
                 "GraphBackend::AddKeyframe takes each keyframe once, in order");
   const int id = static_cast<int>(poses_.size());
@@ -95,6 +98,7 @@ void GraphBackend::AddKeyframe(const std::vector<Keyframe>& keyframes) {
       wheel.kind = EdgeKind::kWheelOdometry;
       edges_.push_back({wheel, -1});
     }
+    if (motion) AddFusionEdge(id, *motion);
   }
 
   // an optimisation that has run its keyframes joins the graph; one that a closure asked for
@@ -136,9 +140,24 @@ void GraphBackend::AddKeyframe(const std::vector<Keyframe>& keyframes) {
   }
 }
 
+void GraphBackend::AddFusionEdge(int id, const KeyframeMotion& motion) {
+  // the second estimator's edge, weighted by the inverse of its covariance
+  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(motion.covariance);
+  if (llt.info() != Eigen::Success) return;
+  PoseGraphEdge fused;
+  fused.from = id - 1;
+  fused.to = id;
+  fused.T_from_to = motion.T_previous_keyframe;
+  fused.information = llt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  fused.information = 0.5 * (fused.information + fused.information.transpose()).eval();
+  fused.kind = EdgeKind::kFusion;
+  edges_.push_back({fused, -1});
+  unsolved_fusion_ = true;
+}
+
 void GraphBackend::Finish() {
   if (running_.valid()) JoinOptimisation();
-  if (pending_) {
+  if (pending_ || unsolved_fusion_) {
     StartOptimisation();
     JoinOptimisation();
   }
@@ -146,6 +165,7 @@ void GraphBackend::Finish() {
 
 void GraphBackend::StartOptimisation() {
   pending_ = false;
+  unsolved_fusion_ = false;
   running_since_ = static_cast<int>(poses_.size()) - 1;
   running_ = std::async(std::launch::async, &GraphBackend::Optimise, poses_, edges_, config_);
 }

@@ -72,6 +72,14 @@ struct BackendConfig {
   }
 };
 
+/// A keyframe's pose relative to the keyframe before it as a second estimator apart from the front
+/// end measured it (the EKF on the wheels and the accelerometer), with its covariance in
+/// PoseGraphEdge's residual coordinates (translation x y z [m], then rotation x y z [rad]).
+struct KeyframeMotion {
+  Pose T_previous_keyframe = Pose::Identity();
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
+};
+
 /// A pose graph over keyframes with loop closure.
 class GraphBackend {
  public:
@@ -82,12 +90,16 @@ class GraphBackend {
   GraphBackend& operator=(const GraphBackend&) = delete;
 
   /// Adds keyframes.back() (the odometry's newest keyframe; the ones before it were added
-  /// earlier) as a node with its odometry edge, verifies its loop candidates, and starts an
-  /// optimisation when it closed a loop.
+  /// earlier) as a node with its odometry edge, and `motion` as a kFusion edge beside it (its
+  /// information the inverse of its covariance; none when that is not positive definite),
+  /// verifies its loop candidates, and starts an optimisation when it closed a loop.
   /// @pre keyframes.size() == number of keyframes added so far + 1.
-  void AddKeyframe(const std::vector<Keyframe>& keyframes);
+  void AddKeyframe(const std::vector<Keyframe>& keyframes,
+                   const std::optional<KeyframeMotion>& motion = std::nullopt);
 
-  /// Waits for a running optimisation and runs the last one the graph needs.
+  /// Waits for a running optimisation and runs the last one the graph needs: after a closure
+  /// since the last one started, or after kFusion edges since then (a graph of two kinds of
+  /// sequential edges is worth solving without a closure).
   void Finish();
 
   /// The keyframes' camera poses in the map frame, optimised where an optimisation has joined.
@@ -113,6 +125,8 @@ class GraphBackend {
   static Solution Optimise(std::vector<Pose> poses,
                            std::vector<Edge> edges,
                            const BackendConfig& config);
+  // a kFusion edge from keyframe id - 1 to id, when the motion's covariance is positive definite
+  void AddFusionEdge(int id, const KeyframeMotion& motion);
   void StartOptimisation();
   void JoinOptimisation();
 
@@ -122,8 +136,9 @@ class GraphBackend {
   std::vector<LoopClosure> loops_;
   std::vector<double> path_m_;  // path length along the odometry up to each keyframe [m]
   std::future<Solution> running_;
-  int running_since_ = -1;  // keyframes when it started
-  bool pending_ = false;    // a closure arrived since the running optimisation started
+  int running_since_ = -1;        // keyframes when it started
+  bool pending_ = false;          // a closure arrived since the running optimisation started
+  bool unsolved_fusion_ = false;  // a kFusion edge arrived since the last optimisation started
   int optimisations_ = 0;
   double optimise_ms_ = 0.0;
 };

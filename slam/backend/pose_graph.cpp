@@ -110,6 +110,8 @@ const char* ToString(EdgeKind kind) {
       return "loop";
     case EdgeKind::kWheelOdometry:
       return "wheel_odometry";
+    case EdgeKind::kFusion:
+      return "fusion";
   }
   return "unknown";
 }

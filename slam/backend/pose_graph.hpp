@@ -20,9 +20,10 @@ enum class EdgeKind {
   kOdometry,       ///< Between consecutive keyframes, from the visual odometry.
   kLoop,           ///< A loop closure: the only kind that gets the robust loss.
   kWheelOdometry,  ///< Between consecutive keyframes, from the wheel encoders.
+  kFusion,         ///< Between consecutive keyframes, from the EKF (slam/fusion).
 };
 
-/// A name for logs and results tables: "odometry", "loop" or "wheel_odometry".
+/// A name for logs and results tables: "odometry", "loop", "wheel_odometry" or "fusion".
 const char* ToString(EdgeKind kind);
 
 /// A relative-pose measurement between two nodes.

@@ -111,6 +111,7 @@ void Ekf::Initialize(TimestampNs stamp_ns, const EkfState& x0, const EkfMatrix& 
   x_[kEkfYaw] = WrapAngle(x_[kEkfYaw]);
   P_ = P0;
   initialized_ = true;
+  clone_.reset();
 }
 
 void Ekf::Initialize(TimestampNs stamp_ns, const Pose& T_map_body) {
@@ -121,6 +122,17 @@ void Ekf::Initialize(TimestampNs stamp_ns, const Pose& T_map_body) {
 }
 
 EkfStepSummary Ekf::Step(TimestampNs stamp_ns, const EkfMeasurements& m) {
+  EkfStepSummary summary = Propagate(stamp_ns, m.odometry_v_omega);
+  // update with the other measurements that were made
+  if (m.T_map_body_visual) {
+    summary.visual = UpdateVisualPose(*m.T_map_body_visual, m.visual_path_m, m.visual_turned_deg);
+  }
+  if (m.accel_body_mps2) summary.accelerometer = UpdateAccelerometer(*m.accel_body_mps2);
+  return summary;
+}
+
+EkfStepSummary Ekf::Propagate(TimestampNs stamp_ns,
+                              const std::optional<Eigen::Vector2d>& odometry_v_omega) {
   RGBDLAB_CHECK(initialized_, "Ekf::Step before Initialize");
   RGBDLAB_CHECK(stamp_ns >= stamp_ns_, "Ekf::Step: time went backwards");
   EkfStepSummary summary;
@@ -131,19 +143,18 @@ EkfStepSummary Ekf::Step(TimestampNs stamp_ns, const EkfMeasurements& m) {
   // updates the state at t_k-1, before the prediction (after it, every change of speed would
   // reach the position and the yaw one step late: 10 degrees at the end of a 20 deg/s turn at
   // 2 Hz); odometry needs an interval to be a speed
-  if (m.odometry_v_omega && summary.T_s > 0.0) {
-    summary.odometry = UpdateOdometry(*m.odometry_v_omega, summary.T_s);
+  if (odometry_v_omega && summary.T_s > 0.0) {
+    summary.odometry = UpdateOdometry(*odometry_v_omega, summary.T_s);
   }
 
   // predict over the non-uniform sample time T_k
   Predict(summary.T_s);
-
-  // update with the other measurements that were made
-  if (m.T_map_body_visual) {
-    summary.visual = UpdateVisualPose(*m.T_map_body_visual, m.visual_path_m, m.visual_turned_deg);
-  }
-  if (m.accel_body_mps2) summary.accelerometer = UpdateAccelerometer(*m.accel_body_mps2);
   return summary;
+}
+
+void Ekf::ClonePose() {
+  RGBDLAB_CHECK(initialized_, "Ekf::ClonePose before Initialize");
+  clone_ = EkfClone{stamp_ns_, x_.head<6>(), P_.topLeftCorner<6, 6>(), P_.leftCols<6>()};
 }
 
 void Ekf::Predict(double T_s) {
@@ -152,6 +163,8 @@ void Ekf::Predict(double T_s) {
   const EkfMatrix F = CoordinatedTurnJacobian(x_, T_s);
   x_ = CoordinatedTurnStep(x_, T_s);
   P_ = F * P_ * F.transpose() + ProcessNoise(config_, T_s);
+  // the clone stays where it was: only its correlation with x moves, Cov(f(x), c) = F Cov(x, c)
+  if (clone_) clone_->cross = F * clone_->cross;
 }
 
 template <int M>
@@ -172,6 +185,18 @@ EkfUpdateSummary Ekf::LinearUpdate(const Eigen::Matrix<double, M, 1>& innovation
     return summary;
   }
   const Eigen::Matrix<double, kEkfStateDim, M> K = llt.solve(PCt.transpose()).transpose();
+
+  // the clone's part of the gain of the filter of (x, clone), whose C is (C, 0): K_c =
+  // Cov(c, x) C^T S^-1; then c += K_c nu, Cov(c) -= K_c S K_c^T, Cov(x, c) -= K C Cov(x, c)
+  if (clone_) {
+    const Eigen::Matrix<double, M, 6> C_cross = C * clone_->cross;
+    const Eigen::Matrix<double, 6, M> K_c = llt.solve(C_cross).transpose();
+    clone_->pose += K_c * innovation;
+    clone_->pose[kEkfYaw] = WrapAngle(clone_->pose[kEkfYaw]);
+    clone_->covariance -= K_c * C_cross;
+    clone_->covariance = 0.5 * (clone_->covariance + clone_->covariance.transpose()).eval();
+    clone_->cross -= K * C_cross;
+  }
 
   x_ += K * innovation;
   x_[kEkfYaw] = WrapAngle(x_[kEkfYaw]);
@@ -228,6 +253,68 @@ EkfUpdateSummary Ekf::UpdateAccelerometer(const Eigen::Vector3d& accel_body_mps2
 
 Pose Ekf::T_map_body() const {
   return PoseOfState(x_);
+}
+
+namespace {
+
+// the pose of (X, Y, Z, roll, pitch, yaw)
+Pose PoseOfPose6(const EkfPose& p) {
+  Pose T = Pose::Identity();
+  T.linear() = RotationFromRollPitchYaw(p.tail<3>());
+  T.translation() = p.head<3>();
+  return T;
+}
+
+// the pose graph's residual of the camera motion from (from, to) against the measurement
+// T_meas: (R_from^T (p_to - p_from) - p_meas, Log(R_meas^T R_from^T R_to))
+Eigen::Matrix<double, 6, 1> MotionResidual(const EkfPose& from,
+                                           const EkfPose& to,
+                                           const Pose& T_body_camera,
+                                           const Pose& T_meas) {
+  const Pose T_from_to =
+      (PoseOfPose6(from) * T_body_camera).inverse() * (PoseOfPose6(to) * T_body_camera);
+  Eigen::Matrix<double, 6, 1> r;
+  r.head<3>() = T_from_to.translation() - T_meas.translation();
+  const Eigen::AngleAxisd log(T_meas.linear().transpose() * T_from_to.linear());
+  r.tail<3>() = log.angle() * log.axis();
+  return r;
+}
+
+}  // namespace
+
+EkfCameraMotion CameraMotionSinceClone(const Ekf& ekf, const Pose& T_body_camera) {
+  RGBDLAB_CHECK(ekf.clone().has_value(), "CameraMotionSinceClone needs a clone");
+  const EkfClone& clone = *ekf.clone();
+  const EkfPose now = ekf.state().head<6>();
+  EkfCameraMotion motion;
+  motion.T_from_to =
+      (PoseOfPose6(clone.pose) * T_body_camera).inverse() * (PoseOfPose6(now) * T_body_camera);
+
+  // J = d residual / d (clone, now) by central differences
+  constexpr double kStep = 1e-6;
+  Eigen::Matrix<double, 6, 12> J;
+  for (int i = 0; i < 12; ++i) {
+    EkfPose from_plus = clone.pose, from_minus = clone.pose, to_plus = now, to_minus = now;
+    if (i < 6) {
+      from_plus[i] += kStep;
+      from_minus[i] -= kStep;
+    } else {
+      to_plus[i - 6] += kStep;
+      to_minus[i - 6] -= kStep;
+    }
+    J.col(i) = (MotionResidual(from_plus, to_plus, T_body_camera, motion.T_from_to) -
+                MotionResidual(from_minus, to_minus, T_body_camera, motion.T_from_to)) /
+               (2.0 * kStep);
+  }
+  // the joint covariance of (clone, pose now)
+  Eigen::Matrix<double, 12, 12> sigma;
+  sigma.topLeftCorner<6, 6>() = clone.covariance;
+  sigma.bottomRightCorner<6, 6>() = ekf.covariance().topLeftCorner<6, 6>();
+  sigma.topRightCorner<6, 6>() = clone.cross.topRows<6>().transpose();
+  sigma.bottomLeftCorner<6, 6>() = clone.cross.topRows<6>();
+  motion.covariance = J * sigma * J.transpose();
+  motion.covariance = 0.5 * (motion.covariance + motion.covariance.transpose()).eval();
+  return motion;
 }
 
 EkfState EkfStateError(const EkfState& estimate, const EkfState& truth) {

@@ -163,6 +163,20 @@ struct EkfStepSummary {
   EkfUpdateSummary accelerometer;
 };
 
+/// The pose part (X, Y, Z, roll, pitch, yaw) of an EkfState.
+using EkfPose = Eigen::Matrix<double, 6, 1>;
+using EkfPoseMatrix = Eigen::Matrix<double, 6, 6>;
+
+/// A copy of the filter's pose at an earlier step (Ekf::ClonePose), with what a filter whose state
+/// were (x, the copy) would hold of it.
+struct EkfClone {
+  TimestampNs stamp_ns = 0;                          ///< The step it was taken at.
+  EkfPose pose = EkfPose::Zero();                    ///< Its estimate, updated since.
+  EkfPoseMatrix covariance = EkfPoseMatrix::Zero();  ///< Its covariance.
+  /// The cross-covariance of the state now and the copy, Cov(x, clone) (8 x 6).
+  Eigen::Matrix<double, kEkfStateDim, 6> cross = Eigen::Matrix<double, kEkfStateDim, 6>::Zero();
+};
+
 /// The EKF. Holds the state estimate, its covariance and the time of the last step.
 class Ekf {
  public:
@@ -180,6 +194,19 @@ class Ekf {
   /// update it, each where present.
   /// @pre initialized() and stamp_ns >= the last step's time (aborts otherwise).
   EkfStepSummary Step(TimestampNs stamp_ns, const EkfMeasurements& measurements);
+  /// The first part of Step(): the time step to `stamp_ns` with the wheel odometry's speed
+  /// (when given) and the prediction; the other updates are the caller's. Same @pre as Step().
+  EkfStepSummary Propagate(TimestampNs stamp_ns,
+                           const std::optional<Eigen::Vector2d>& odometry_v_omega);
+
+  /// Stochastic cloning (Roumeliotis and Burdick 2002): keeps a copy of the pose now, and from
+  /// then on gives it the predictions and updates that a filter of the state (x, copy) would
+  /// (the copy does not move; the updates correct it through its correlation with x), so that
+  /// the motion since then has its proper covariance. Replaces the clone before.
+  /// @pre initialized().
+  void ClonePose();
+  /// The clone, when ClonePose() was called since Initialize().
+  const std::optional<EkfClone>& clone() const { return clone_; }
 
   /// x <- f(x), P <- F P F^T + Q over `T_s` (paper 003 eq. (3)). @pre T_s >= 0.
   void Predict(double T_s);
@@ -215,7 +242,23 @@ class Ekf {
   EkfState x_ = EkfState::Zero();
   EkfMatrix P_ = EkfMatrix::Identity();
   double visual_max_nis_ = 0.0;  // the visual gate, from visual_gate_probability
+  std::optional<EkfClone> clone_;
 };
+
+/// The motion of a camera (at T_body_camera on the body) from the pose of the filter's clone to
+/// its pose now, with its covariance in PoseGraphEdge's residual coordinates: translation x y z
+/// in the earlier camera's frame [m], then the rotation's angle-axis x y z [rad].
+struct EkfCameraMotion {
+  Pose T_from_to = Pose::Identity();
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
+/// The camera's motion since the clone of `ekf`, its covariance J Sigma J^T from the joint
+/// covariance Sigma of (clone, pose now) and the Jacobian J of that residual with respect to both
+/// poses (central differences: the residual chains two Euler-angle poses and a camera mount, and
+/// a numerical J of it is shorter than the written-out one and as exact to 1e-8).
+/// @pre ekf.clone() is set (aborts otherwise).
+EkfCameraMotion CameraMotionSinceClone(const Ekf& ekf, const Pose& T_body_camera);
 
 /// The estimation error of an EKF state against the truth, estimate - truth, with the angle
 /// differences (roll, pitch, yaw) wrapped to [-pi, pi).

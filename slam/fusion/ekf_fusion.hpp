@@ -73,6 +73,22 @@ class EkfFusion {
   /// Returns the camera pose of the filter in the fusion map.
   Pose Process(const SensorFrame& frame, const std::optional<Pose>& T_vomap_camera);
 
+  /// The first half of Process() for a front end that registers from a guess (3DLM): steps the
+  /// filter to the frame's time with what the frame carries besides vision (the wheels, then the
+  /// accelerometer) and returns the body pose the filter predicts there, in the fusion map. The
+  /// first frame starts the filter at rest at the origin. @pre every Predict() is followed by
+  /// Update() for the same frame before the next one (aborts otherwise).
+  Pose Predict(const SensorFrame& frame);
+  /// The second half: applies the front end's pose for the frame that Predict() stepped to (as
+  /// Process() does; std::nullopt when it made none), records the filter and returns its camera
+  /// pose in the fusion map.
+  Pose Update(const SensorFrame& frame, const std::optional<Pose>& T_vomap_camera);
+
+  /// Clones the filter's pose now (Ekf::ClonePose): a back end's keyframe at this frame.
+  void ClonePose() { ekf_.ClonePose(); }
+  /// The filter's Ekf (its state, covariance and clone).
+  const Ekf& ekf() const { return ekf_; }
+
   /// One record per processed frame.
   const std::vector<FusionRecord>& records() const { return records_; }
   const FusionConfig& config() const { return config_; }
@@ -89,6 +105,20 @@ class EkfFusion {
   double chain_turned_deg_ = 0.0;  // ... and its turning [deg]
   TimestampNs stamp_last_ns_ = 0;
   std::vector<FusionRecord> records_;
+  std::optional<EkfStepSummary> predicted_;  // Predict()'s step, until Update() records it
+
+  // the wheels' (v, omega) since the frame before, where both frames have odometry
+  std::optional<Eigen::Vector2d> OdometryOf(const SensorFrame& frame, double T_s) const;
+  // the accelerometer in body axes, when the frame has a reading
+  std::optional<Eigen::Vector3d> AccelerometerOf(const SensorFrame& frame) const;
+  // the front end's motion since the frame before, chained on the visual measurement there
+  void ChainVisual(const SensorFrame& frame,
+                   const std::optional<Pose>& T_vomap_camera,
+                   EkfMeasurements* measurements);
+  // restarts the chain where needed, keeps what the next frame needs, records the filter
+  Pose Finish(const SensorFrame& frame,
+              const std::optional<Pose>& T_vomap_camera,
+              const EkfStepSummary& step);
 };
 
 }  // namespace rgbdlab::slam

@@ -63,7 +63,12 @@ Mapper3dlm::Mapper3dlm(const Mapper3dlmConfig& config,
   trajectory_.parent_frame = "map";
 }
 
-Pose Mapper3dlm::PriorPose(const SensorFrame& frame) {
+Pose TiltOffset(double tilt_offset_deg) {
+  const double omega_rad = tilt_offset_deg * std::numbers::pi / 180.0;
+  return Pose(Eigen::AngleAxisd(omega_rad, Eigen::Vector3d::UnitX()));
+}
+
+Pose Mapper3dlm::SourceBodyPose(const SensorFrame& frame) {
   // the source is fixed by the first frame: localizer, else odometry
   if (prior_source_ == PriorSource::kUnknown) {
     if (frame.T_map_body_localizer) {
@@ -84,10 +89,12 @@ Pose Mapper3dlm::PriorPose(const SensorFrame& frame) {
         (prior_source_ == PriorSource::kLocalizer ? "localizer" : "odometry") +
         " pose, which the run's first frame had; the 3dlm pipeline needs one for every frame");
   }
+  return *T_map_body;
+}
+
+Pose Mapper3dlm::PriorPose(const SensorFrame& frame, const Pose& T_map_body) const {
   // T_K^G = T_R^G T_K^R T_offset (3DLM Figures 4.10 and 4.11)
-  const double omega_rad = config_.tilt_offset_deg * std::numbers::pi / 180.0;
-  const Pose T_offset(Eigen::AngleAxisd(omega_rad, Eigen::Vector3d::UnitX()));
-  return *T_map_body * frame.T_body_camera * T_offset;
+  return T_map_body * frame.T_body_camera * TiltOffset(config_.tilt_offset_deg);
 }
 
 IcpResult Mapper3dlm::Register(const PointCloud& cloud_map, WorkCounts* work) {
@@ -151,13 +158,15 @@ void Mapper3dlm::AddKeyframe(const SensorFrame& frame,
   keyframes_.push_back(std::move(keyframe));
 }
 
-FrameStats Mapper3dlm::Process(const SensorFrame& frame) {
+FrameStats Mapper3dlm::Process(const SensorFrame& frame,
+                               const std::optional<Pose>& T_map_body_prior) {
   FrameStats stats;
   stats.index = frame.index;
   stats.stamp_ns = frame.stamp_ns;
 
-  // pose prior from the localizer (3DLM 4.2.2)
-  const Pose T_map_camera_prior = PriorPose(frame);
+  // pose prior from the localizer (3DLM 4.2.2), or the caller's
+  const Pose T_map_camera_prior =
+      PriorPose(frame, T_map_body_prior ? *T_map_body_prior : SourceBodyPose(frame));
 
   // filter the camera-frame cloud (3DLM 4.1)
   const PointCloud points = DepthToCloud(frame, config_.depth_to_cloud);

@@ -57,6 +57,9 @@ struct Mapper3dlmConfig {
   }
 };
 
+/// T_offset of 3DLM Figure 4.11: a rotation of `tilt_offset_deg` about the camera's x axis.
+Pose TiltOffset(double tilt_offset_deg);
+
 /// 3DLM's offline map reconstruction, one cloud at a time (3DLM Figure 4.3).
 ///
 /// Each frame's cloud is filtered in the camera frame, moved to the map frame with its pose prior
@@ -67,7 +70,8 @@ struct Mapper3dlmConfig {
 /// pose and counts as accepted (fitness and iterations -1).
 ///
 /// The prior is the localizer pose (T_map_body_localizer). A run whose first frame has none uses
-/// wheel odometry (T_odom_body, so map = odom) for all its frames instead. The trajectory holds
+/// wheel odometry (T_odom_body, so map = odom) for all its frames instead. A caller may give its
+/// own body pose instead (the pipeline's EKF). The trajectory holds
 /// the registered pose of accepted frames and the prior of forced and rejected ones.
 ///
 /// For a back end, every cloud that enters the map can also be kept as a Keyframe (its pose
@@ -81,9 +85,17 @@ class Mapper3dlm {
   explicit Mapper3dlm(const Mapper3dlmConfig& config,
                       std::optional<FeatureAlignmentConfig> keyframe_features = std::nullopt);
 
-  /// Processes one frame (time_ms is left to the caller).
-  /// @throws std::exception if the frame has no pose of the prior's source.
-  FrameStats Process(const SensorFrame& frame);
+  /// Processes one frame (time_ms is left to the caller). T_map_body_prior, when given, replaces
+  /// the localizer or odometry pose as the body pose that the prior starts from (an EKF's
+  /// prediction, in this map's frame).
+  /// @throws std::exception if it is not given and the frame has no pose of the prior's source.
+  FrameStats Process(const SensorFrame& frame,
+                     const std::optional<Pose>& T_map_body_prior = std::nullopt);
+
+  /// The body pose of the prior's source for this frame (the localizer's, else the odometry's;
+  /// the run's first frame chooses): where a filter that replaces it starts in this map.
+  /// @throws std::exception if the frame has no pose of that source.
+  Pose SourceBodyPose(const SensorFrame& frame);
 
   /// Camera poses in the map frame, one per processed (not skipped) frame.
   const Trajectory& trajectory() const { return trajectory_; }
@@ -97,8 +109,8 @@ class Mapper3dlm {
  private:
   enum class PriorSource { kUnknown, kLocalizer, kOdometry };
 
-  // T_map_camera before registration (3DLM 4.2.2)
-  Pose PriorPose(const SensorFrame& frame);
+  // T_map_camera before registration of a body at T_map_body (3DLM 4.2.2)
+  Pose PriorPose(const SensorFrame& frame, const Pose& T_map_body) const;
   // ICP, then SAC-IA + ICP when configured and ICP alone is not acceptable (3DLM 4.2.3-4.2.4)
   IcpResult Register(const PointCloud& cloud_map, WorkCounts* work);
   // keeps the frame's cloud, which entered the map at T_map_camera, as the next keyframe

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/check.hpp"
 #include "slam/mapping/occupancy_map.hpp"
 
 namespace rgbdlab::slam {
@@ -17,8 +18,15 @@ std::optional<std::string> PipelineConfig::Validate() const {
   if (auto e = mapper_3dlm.Validate()) return "PipelineConfig::mapper_3dlm: " + *e;
   if (auto e = backend.Validate()) return "PipelineConfig::backend: " + *e;
   if (auto e = fusion.Validate()) return "PipelineConfig::fusion: " + *e;
-  if (fusion.enabled && (type != "rgbd_icp" || backend.enabled)) {
-    return "PipelineConfig::fusion: enabled needs type \"rgbd_icp\" without the back end";
+  // with a back end, the front end's motion is already the graph's odometry edges, and the
+  // wheels the EKF's edges: neither may enter twice
+  if (fusion.enabled && backend.enabled && fusion.visual) {
+    return "PipelineConfig::fusion: visual must be false with the back end (the front end's "
+           "motion is the graph's own odometry edge; the EKF's edge would count it twice)";
+  }
+  if (fusion.enabled && backend.enabled && backend.wheel_odometry) {
+    return "PipelineConfig::backend: wheel_odometry must be false with fusion (the EKF's edges "
+           "carry the wheels)";
   }
   return std::nullopt;
 }
@@ -52,33 +60,71 @@ Pipeline::~Pipeline() = default;
 
 FrameStats Pipeline::Process(const SensorFrame& frame) {
   const auto start = std::chrono::steady_clock::now();
-  FrameStats stats = mapper_3dlm_ ? mapper_3dlm_->Process(frame) : rgbd_icp_->Process(frame);
-  // a new keyframe goes to the back end
+  FrameStats stats;
+  if (mapper_3dlm_) {
+    stats = Process3dlm(frame);
+  } else {
+    stats = rgbd_icp_->Process(frame);
+    // the EKF with the front end's pose where it made one with its features
+    if (fusion_) {
+      std::optional<Pose> T_vomap_camera;
+      if (stats.decision == FrameDecision::kAccepted &&
+          stats.feature_inliers >= config_.fusion.visual_min_feature_inliers) {
+        T_vomap_camera = rgbd_icp_->trajectory().T_parent_body.back();
+      }
+      fused_.Append(frame.stamp_ns, fusion_->Process(frame, T_vomap_camera));
+    }
+  }
+  // a new keyframe goes to the back end, with the EKF's motion since the keyframe before
   if (backend_ && keyframes().size() > backend_->poses().size()) {
     const size_t tried = backend_->loops().size();
-    backend_->AddKeyframe(keyframes());
+    backend_->AddKeyframe(keyframes(), FusionMotion(frame));
     stats.work.loop_candidates += static_cast<std::int64_t>(backend_->loops().size() - tried);
     for (size_t i = tried; i < backend_->loops().size(); ++i) {
       stats.loop_closures += backend_->loops()[i].accepted ? 1 : 0;
     }
-  }
-  // the EKF with the front end's pose where it made one with its features
-  if (fusion_) {
-    std::optional<Pose> T_vomap_camera;
-    if (stats.decision == FrameDecision::kAccepted &&
-        stats.feature_inliers >= config_.fusion.visual_min_feature_inliers) {
-      T_vomap_camera = rgbd_icp_->trajectory().T_parent_body.back();
-    }
-    fused_.Append(frame.stamp_ns, fusion_->Process(frame, T_vomap_camera));
   }
   stats.time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return stats;
 }
 
+FrameStats Pipeline::Process3dlm(const SensorFrame& frame) {
+  if (!fusion_) return mapper_3dlm_->Process(frame);
+  // the EKF's prediction is the prior that 3DLM's ICP starts from; the fusion map's origin is
+  // the first frame's prior in 3DLM's map
+  if (!T_map3dlm_fusion_) T_map3dlm_fusion_ = mapper_3dlm_->SourceBodyPose(frame);
+  const Pose T_fusion_body = fusion_->Predict(frame);
+  const FrameStats stats = mapper_3dlm_->Process(frame, *T_map3dlm_fusion_ * T_fusion_body);
+  // an accepted cloud's registered pose is the filter's visual pose (the first cloud's, its prior,
+  // only starts the chain of EkfFusion)
+  std::optional<Pose> T_vomap_camera;
+  if (stats.decision == FrameDecision::kAccepted) {
+    T_vomap_camera = mapper_3dlm_->trajectory().T_parent_body.back() *
+                     TiltOffset(config_.mapper_3dlm.tilt_offset_deg).inverse();
+  }
+  fusion_->Update(frame, T_vomap_camera);
+  return stats;
+}
+
+std::optional<KeyframeMotion> Pipeline::FusionMotion(const SensorFrame& frame) {
+  if (!fusion_) return std::nullopt;
+  RGBDLAB_CHECK(keyframes().back().stamp_ns == frame.stamp_ns,
+                "Pipeline: a new keyframe is the frame just processed");
+  std::optional<KeyframeMotion> motion;
+  if (fusion_->ekf().clone()) {
+    const EkfCameraMotion since = CameraMotionSinceClone(fusion_->ekf(), frame.T_body_camera);
+    motion = KeyframeMotion{since.T_from_to, since.covariance};
+  }
+  fusion_->ClonePose();
+  return motion;
+}
+
 Estimate Pipeline::Finish() {
   Estimate estimate;
-  if (fusion_) return FusedEstimate();
+  // the EKF's pose is the estimate of the ekf_* pipelines; it is a prior of 3DLM and the back end
+  if (fusion_ && rgbd_icp_ && !backend_) return FusedEstimate();
+  if (fusion_) estimate.fusion = fusion_->records();
   if (!backend_) {
     estimate.trajectory = mapper_3dlm_ ? mapper_3dlm_->trajectory() : rgbd_icp_->trajectory();
     estimate.map = mapper_3dlm_ ? mapper_3dlm_->map().Export() : rgbd_icp_->map().Export();

@@ -30,8 +30,12 @@ struct PipelineConfig {
   /// The pose graph with loop closure, when enabled: over rgbd_icp's keyframes (the rgbd_slam
   /// pipelines), or over the clouds that 3DLM puts into its map.
   BackendConfig backend;
-  /// Paper 003's EKF around rgbd_icp, when enabled (the ekf_* pipelines): its pose is the
-  /// estimate; rgbd_icp only, without the back end.
+  /// Paper 003's EKF, when enabled. Around rgbd_icp (the ekf_* pipelines) its pose is the
+  /// estimate. Under 3DLM its prediction (wheels, accelerometer) is the prior that ICP starts
+  /// from (3dlm_icp_ekf), and with `fusion.visual` the accepted registrations update it. With the
+  /// back end its motion between keyframes is a graph edge beside the front end's (rgbd_slam_ekf;
+  /// `fusion.visual` and `backend.wheel_odometry` must then be false, so that nothing counts
+  /// twice).
   FusionConfig fusion;
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
@@ -68,7 +72,8 @@ struct Estimate {
   /// binary .bt format (BuildOccupancyMapBt with BackendConfig::occupancy; RESULT/map.bt);
   /// empty without one.
   std::string occupancy_bt;
-  /// With the EKF: the filter after each frame (RESULT/covariance.csv); empty without it.
+  /// With the EKF (as the estimate or as a prior): the filter after each frame
+  /// (RESULT/covariance.csv); empty without it.
   std::vector<FusionRecord> fusion;
 };
 
@@ -98,6 +103,11 @@ class Pipeline {
   PipelineConfig config_;
   // the EKF's trajectory and the map at its poses
   Estimate FusedEstimate() const;
+  // 3DLM's step, from the EKF's predicted pose when there is an EKF
+  FrameStats Process3dlm(const SensorFrame& frame);
+  // with the EKF, at a new keyframe: the EKF's camera motion since the keyframe before (none for
+  // the first), and the clone of its pose for the next
+  std::optional<KeyframeMotion> FusionMotion(const SensorFrame& frame);
   // the front end's keyframes and frames (a back end's input)
   const std::vector<Keyframe>& keyframes() const;
   const std::vector<FramePose>& frames() const;
@@ -107,6 +117,7 @@ class Pipeline {
   std::unique_ptr<GraphBackend> backend_;      // set when backend.enabled
   std::unique_ptr<EkfFusion> fusion_;          // set when fusion.enabled
   Trajectory fused_;                           // the EKF's camera poses, one per frame
+  std::optional<Pose> T_map3dlm_fusion_;       // 3DLM: the fusion map's origin in 3DLM's map
 };
 
 }  // namespace rgbdlab::slam

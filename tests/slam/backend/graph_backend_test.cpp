@@ -281,5 +281,41 @@ TEST(GraphBackend, GivesTheSameBytesTwiceAndOnOneThread) {
   }
 }
 
+TEST(GraphBackend, AFusionEdgeMeetsTheOdometryAtTheWeightedMeanOnceFinished) {
+  // three keyframes 1 m apart by the odometry (its default 5 mm, 0.2 degrees: no fit
+  // information), 1.02 m apart by a second estimator with the same sigmas: no closure, so only
+  // Finish() solves, and the translation residuals are linear, so the optimum is the mean, 1.01 m
+  constexpr double kSigmaM = 0.005;
+  const double sigma_rad = 0.2 * kDeg;
+  std::vector<Keyframe> keyframes(1);
+  GraphBackend backend(BackendConfig{});
+  backend.AddKeyframe(keyframes);
+  KeyframeMotion motion;
+  motion.T_previous_keyframe.translation() = Eigen::Vector3d(0.0, 0.0, 1.02);
+  motion.covariance = IsotropicInformation(kSigmaM, sigma_rad).inverse();
+  for (int i = 1; i < 3; ++i) {
+    Keyframe keyframe;
+    keyframe.frame_index = static_cast<std::uint64_t>(i);
+    keyframe.T_previous_keyframe.translation() = Eigen::Vector3d(0.0, 0.0, 1.0);
+    keyframe.T_map_camera = keyframes.back().T_map_camera * keyframe.T_previous_keyframe;
+    keyframes.push_back(keyframe);
+    backend.AddKeyframe(keyframes, motion);
+  }
+  EXPECT_NEAR(backend.poses()[2].translation().z(), 2.0, 1e-12);  // the odometry until solved
+  backend.Finish();
+  EXPECT_EQ(backend.optimisations(), 1);
+  EXPECT_NEAR(backend.poses()[1].translation().z(), 1.01, 1e-6);
+  EXPECT_NEAR(backend.poses()[2].translation().z(), 2.02, 1e-6);
+  EXPECT_NEAR(backend.poses()[2].translation().head<2>().norm(), 0.0, 1e-9);
+  // a motion whose covariance is not positive definite gives no edge
+  GraphBackend without(BackendConfig{});
+  KeyframeMotion singular = motion;
+  singular.covariance.setZero();
+  without.AddKeyframe({keyframes[0]});
+  without.AddKeyframe({keyframes[0], keyframes[1]}, singular);
+  without.Finish();
+  EXPECT_EQ(without.optimisations(), 0);
+}
+
 }  // namespace
 }  // namespace rgbdlab::slam

@@ -160,6 +160,7 @@ TEST(EdgeKind, NamesEveryKind) {
   EXPECT_STREQ(ToString(EdgeKind::kOdometry), "odometry");
   EXPECT_STREQ(ToString(EdgeKind::kLoop), "loop");
   EXPECT_STREQ(ToString(EdgeKind::kWheelOdometry), "wheel_odometry");
+  EXPECT_STREQ(ToString(EdgeKind::kFusion), "fusion");
 }
 
 TEST(IsotropicInformation, IsTheInverseVariancePerAxis) {

@@ -81,11 +81,26 @@ TEST(PipelineConfig, RejectsInvalid) {
   EXPECT_THAT(ErrorAfter("backend.loops.min_keyframe_gap=0"), HasSubstr("min_keyframe_gap"));
   EXPECT_THAT(ErrorAfter("fusion.ekf.visual_position_sigma_m=0"),
               HasSubstr("PipelineConfig::fusion"));
-  PipelineConfig fusion_with_backend;  // the EKF is not yet a prior of the pose graph
+  // the EKF beside the back end: without vision (the graph's own edges) and without the graph's
+  // raw wheel edges (the EKF's), so that nothing counts twice
+  PipelineConfig fusion_with_backend;
   fusion_with_backend.fusion.enabled = true;
   fusion_with_backend.backend.enabled = true;
   ASSERT_TRUE(fusion_with_backend.Validate().has_value());
-  EXPECT_THAT(*fusion_with_backend.Validate(), HasSubstr("PipelineConfig::fusion"));
+  EXPECT_THAT(*fusion_with_backend.Validate(), HasSubstr("PipelineConfig::fusion: visual"));
+  fusion_with_backend.fusion.visual = false;
+  EXPECT_EQ(fusion_with_backend.Validate(), std::nullopt);
+  fusion_with_backend.backend.wheel_odometry = true;
+  ASSERT_TRUE(fusion_with_backend.Validate().has_value());
+  EXPECT_THAT(*fusion_with_backend.Validate(),
+              HasSubstr("PipelineConfig::backend: wheel_odometry"));
+  PipelineConfig fusion_under_3dlm;  // the EKF's prediction as 3DLM's prior
+  fusion_under_3dlm.type = "3dlm";
+  fusion_under_3dlm.fusion.enabled = true;
+  EXPECT_EQ(fusion_under_3dlm.Validate(), std::nullopt);
+  fusion_under_3dlm.backend.enabled = true;
+  fusion_under_3dlm.fusion.visual = false;
+  EXPECT_EQ(fusion_under_3dlm.Validate(), std::nullopt);
   PipelineConfig backend_under_3dlm;  // the back end over 3DLM's clouds is an option
   backend_under_3dlm.type = "3dlm";
   backend_under_3dlm.backend.enabled = true;
@@ -158,6 +173,22 @@ TEST(PipelineConfig, LoadsEveryShippedConfig) {
     EXPECT_FALSE(config.backend.enabled) << path;
     EXPECT_NO_THROW(Pipeline{config}) << path;
   }
+  // the EKF as a prior: of 3DLM's ICP, and beside the back end's graph
+  const auto icp_ekf = LoadYaml<PipelineConfig>("slam/configs/3dlm_icp_ekf.yaml");
+  EXPECT_EQ(icp_ekf.type, "3dlm");
+  EXPECT_TRUE(icp_ekf.fusion.enabled && icp_ekf.fusion.wheel_odometry);
+  EXPECT_TRUE(icp_ekf.fusion.accelerometer);
+  EXPECT_FALSE(icp_ekf.fusion.visual);
+  EXPECT_FALSE(icp_ekf.backend.enabled);
+  EXPECT_NO_THROW(Pipeline{icp_ekf});
+  const auto slam_ekf = LoadYaml<PipelineConfig>("slam/configs/rgbd_slam_ekf.yaml");
+  EXPECT_EQ(slam_ekf.type, "rgbd_icp");
+  EXPECT_TRUE(slam_ekf.backend.enabled && slam_ekf.fusion.enabled);
+  EXPECT_FALSE(slam_ekf.fusion.visual);
+  EXPECT_FALSE(slam_ekf.backend.wheel_odometry);
+  EXPECT_EQ(SaveYaml(slam_ekf.rgbd_icp),
+            SaveYaml(LoadYaml<PipelineConfig>("slam/configs/rgbd_slam_raw.yaml").rgbd_icp));
+  EXPECT_NO_THROW(Pipeline{slam_ekf});
   const auto icp = LoadYaml<PipelineConfig>("slam/configs/3dlm_icp.yaml");
   EXPECT_EQ(icp.type, "3dlm");
   EXPECT_EQ(icp.mapper_3dlm.registration, "icp");
