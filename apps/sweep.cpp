@@ -51,7 +51,7 @@ extern "C" void OnSignal(int) {
 }
 
 // loads each distinct scenario and pipeline of the sweep with its overrides, so that a typo in a
-// key is an error now and not a failed row in every run
+// key is one error before any run and not a failed row in every run
 void CheckConfigs(const std::vector<eval::SweepPoint>& points) {
   std::set<std::vector<std::string>> seen;
   for (const auto& p : points) {

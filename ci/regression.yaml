@@ -6,8 +6,7 @@
 # Each threshold is a margin beyond the value measured when it was set (`measured`, 2026-12-13,
 # commit 6c7848e, build/bin/rgbdlab in Release); the run is deterministic (two runs gave identical
 # trajectory.txt, map.ply and metrics apart from timing), so the margins absorb changes of
-# compiler / library floating point and small simulator changes, not run-to-run noise (the Kinect
-# rendering rework in progress at 04:49 moved ATE to 0.0177863 and integrity to 0.259011). When a
+# compiler / library floating point and small simulator changes, not run-to-run noise. When a
 # change improves a metric on purpose, move the threshold and the measured value together, with
 # the reason in the commit.
 # Runtime of ci/regression.sh: 31-36 s alone on the loaded 2-core development machine (about

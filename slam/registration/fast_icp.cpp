@@ -126,10 +126,9 @@ IcpTarget::IcpTarget(const PointCloud& points, const FastIcpConfig& config) {
   for (const Eigen::Vector3d& p : points) {
     if (p.allFinite()) points_.push_back(p);
   }
-  // leaves of 16 points took about 5 % less time than 10 on the 4-15 cm searches the tree then
-  // answered (6 was slower, 24 no faster). The same distances, but of two points at exactly the
-  // same distance (the depth's grid makes such ties) another may win: 8 of the 16 runs of the 3DLM
-  // study changed, 7 in their last digits and one SAC-IA run by more
+  // leaves of 16 points: about 5 % faster than 10 on ICP's 4-15 cm searches (6 is slower, 24 no
+  // faster). The leaf size decides which of two points at exactly the same distance wins (the
+  // depth's grid makes such ties), so it is part of the results' bytes
   constexpr int kLeafSize = 16;
   tree_ = std::make_shared<const geometry::KdTree>(points_, kLeafSize);
   near_ = std::make_shared<const geometry::CellTable>(points_, kTableCellM);

@@ -1,5 +1,5 @@
 // Robot physics speed: simulated seconds per wall second on the 3DLM corridor, without the camera.
-// Goal (issue 3): the P3-DX at 240 Hz runs at least 200x real time on one core. The omni robot
+// Goal: the P3-DX at 240 Hz runs at least 200x real time on one core. The omni robot
 // (kinematic base, one collision query per tick) is the baseline in the same run.
 
 #include <memory>

@@ -14,8 +14,8 @@ namespace rgbdlab::sim {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kSpeedTolFrac = 0.05;  // issue 3: achieved speed within 5 %
-constexpr double kOdomTolM = 0.01;      // issue 3: odometry within 1 cm over 10 m
+constexpr double kSpeedTolFrac = 0.05;  // the goal: achieved speed within 5 %
+constexpr double kOdomTolM = 0.01;      // the goal: odometry within 1 cm over 10 m
 constexpr double kSampleHz = 30.0;      // the Kinect rate
 
 /// Everything a test looks at, sampled at 30 Hz until the rig finishes.
