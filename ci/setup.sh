@@ -5,7 +5,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config clang-format clang libclang-rt-dev
   libeigen3-dev libpcl-dev libopencv-dev libembree-dev libtbb-dev
   libbullet-dev libbullet-extras-dev libyaml-cpp-dev nlohmann-json3-dev libceres-dev liboctomap-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libsqlite3-dev sqlite3 libpng-dev zlib1g-dev
+  opencv-data libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libsqlite3-dev sqlite3 libpng-dev zlib1g-dev
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   python3 python3-matplotlib python3-numpy
 )

@@ -1,7 +1,7 @@
 # Every third-party package comes from a Debian -dev package (ci/setup.sh). No FetchContent.
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)                                   # Eigen3::Eigen
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d objdetect dnn)
 find_package(yaml-cpp REQUIRED)                                               # yaml-cpp
 find_package(nlohmann_json 3 REQUIRED)                                        # nlohmann_json::nlohmann_json
 find_package(embree 3 REQUIRED)                                               # embree

@@ -65,7 +65,15 @@ rgbdlab_add_library(slam_fusion
   SOURCES fusion/coordinated_turn.cpp fusion/ekf.cpp fusion/ekf_fusion.cpp
   DEPS rgbdlab::core)
 
+# dynamic objects (paper 002): person detectors (OpenCV's Haar cascades, HOG + SVM, a CNN through
+# OpenCV DNN; OpenCV stays private) and a geometric one, and their elimination before the mapper
+rgbdlab_add_library(slam_dynamic
+  SOURCES dynamic/appearance_detectors.cpp dynamic/geometric_detector.cpp dynamic/dynamic_stage.cpp
+  DEPS rgbdlab::core rgbdlab::slam_registration
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_objdetect opencv_dnn)
+
 rgbdlab_add_library(slam_pipeline
   SOURCES pipeline/pipeline.cpp
-  DEPS rgbdlab::slam_mapping rgbdlab::slam_odometry rgbdlab::slam_backend rgbdlab::slam_fusion)
+  DEPS rgbdlab::slam_mapping rgbdlab::slam_odometry rgbdlab::slam_backend rgbdlab::slam_fusion
+    rgbdlab::slam_dynamic)
 

@@ -18,6 +18,7 @@ std::optional<std::string> PipelineConfig::Validate() const {
   if (auto e = mapper_3dlm.Validate()) return "PipelineConfig::mapper_3dlm: " + *e;
   if (auto e = backend.Validate()) return "PipelineConfig::backend: " + *e;
   if (auto e = fusion.Validate()) return "PipelineConfig::fusion: " + *e;
+  if (auto e = dynamic.Validate()) return "PipelineConfig::dynamic: " + *e;
   // with a back end, the front end's motion is already the graph's odometry edges, and the
   // wheels the EKF's edges: neither may enter twice
   if (fusion.enabled && backend.enabled && fusion.visual) {
@@ -46,6 +47,11 @@ Pipeline::Pipeline(const PipelineConfig& config) : config_(config) {
     fusion_ = std::make_unique<EkfFusion>(config_.fusion);
     fused_.parent_frame = "map";
   }
+  if (config_.dynamic.enabled) dynamic_ = std::make_unique<DynamicStage>(config_.dynamic);
+}
+
+const Trajectory& Pipeline::front_end_trajectory() const {
+  return mapper_3dlm_ ? mapper_3dlm_->trajectory() : rgbd_icp_->trajectory();
 }
 
 const std::vector<Keyframe>& Pipeline::keyframes() const {
@@ -58,8 +64,26 @@ const std::vector<FramePose>& Pipeline::frames() const {
 
 Pipeline::~Pipeline() = default;
 
-FrameStats Pipeline::Process(const SensorFrame& frame) {
+FrameStats Pipeline::Process(const SensorFrame& input) {
   const auto start = std::chrono::steady_clock::now();
+  // dynamic objects: the frame dropped, or their pixels masked, before the front end sees it
+  SensorFrame masked;
+  bool is_masked = false;
+  if (dynamic_) {
+    DynamicRecord& record = dynamic_records_.emplace_back();
+    if (!dynamic_->Apply(input, &record, &masked)) {
+      FrameStats dropped;
+      dropped.index = input.index;
+      dropped.stamp_ns = input.stamp_ns;
+      dropped.time_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count();
+      return dropped;
+    }
+    is_masked = !record.mask.empty();
+  }
+  const SensorFrame& frame = is_masked ? masked : input;
+  const size_t placed = front_end_trajectory().size();
   FrameStats stats;
   if (mapper_3dlm_) {
     stats = Process3dlm(frame);
@@ -74,6 +98,9 @@ FrameStats Pipeline::Process(const SensorFrame& frame) {
       }
       fused_.Append(frame.stamp_ns, fusion_->Process(frame, T_vomap_camera));
     }
+  }
+  if (dynamic_ && front_end_trajectory().size() > placed) {
+    dynamic_->Observe(input, front_end_trajectory().T_parent_body.back());
   }
   // a new keyframe goes to the back end, with the EKF's motion since the keyframe before
   if (backend_ && keyframes().size() > backend_->poses().size()) {
@@ -122,11 +149,16 @@ std::optional<KeyframeMotion> Pipeline::FusionMotion(const SensorFrame& frame) {
 
 Estimate Pipeline::Finish() {
   Estimate estimate;
+  estimate.dynamic = dynamic_records_;
   // the EKF's pose is the estimate of the ekf_* pipelines; it is a prior of 3DLM and the back end
-  if (fusion_ && rgbd_icp_ && !backend_) return FusedEstimate();
+  if (fusion_ && rgbd_icp_ && !backend_) {
+    estimate = FusedEstimate();
+    estimate.dynamic = dynamic_records_;
+    return estimate;
+  }
   if (fusion_) estimate.fusion = fusion_->records();
   if (!backend_) {
-    estimate.trajectory = mapper_3dlm_ ? mapper_3dlm_->trajectory() : rgbd_icp_->trajectory();
+    estimate.trajectory = front_end_trajectory();
     estimate.map = mapper_3dlm_ ? mapper_3dlm_->map().Export() : rgbd_icp_->map().Export();
     return estimate;
   }

@@ -11,6 +11,7 @@
 #include "core/nvp.hpp"
 #include "core/types.hpp"
 #include "slam/backend/graph_backend.hpp"
+#include "slam/dynamic/dynamic_stage.hpp"
 #include "slam/fusion/ekf_fusion.hpp"
 #include "slam/mapping/frame_stats.hpp"
 #include "slam/mapping/mapper_3dlm.hpp"
@@ -37,6 +38,9 @@ struct PipelineConfig {
   /// `fusion.visual` and `backend.wheel_odometry` must then be false, so that nothing counts
   /// twice).
   FusionConfig fusion;
+  /// Paper 002's dynamic-object elimination before the front end, when enabled (the dyn_*
+  /// pipelines): a person detector, then the frame dropped or the detected pixels masked.
+  DynamicConfig dynamic;
 
   /// Returns a message naming the first violated precondition, or std::nullopt if valid.
   std::optional<std::string> Validate() const;
@@ -47,6 +51,7 @@ struct PipelineConfig {
     a->Visit(RGBDLAB_NVP(mapper_3dlm));
     a->Visit(RGBDLAB_NVP(backend));
     a->Visit(RGBDLAB_NVP(fusion));
+    a->Visit(RGBDLAB_NVP(dynamic));
   }
 };
 
@@ -75,6 +80,9 @@ struct Estimate {
   /// With the EKF (as the estimate or as a prior): the filter after each frame
   /// (RESULT/covariance.csv); empty without it.
   std::vector<FusionRecord> fusion;
+  /// With dynamic-object elimination: what it did to each input frame (RESULT/dynamic.csv);
+  /// empty without it.
+  std::vector<DynamicRecord> dynamic;
 };
 
 /// Runs the pipeline that a PipelineConfig names, one frame at a time.
@@ -118,6 +126,10 @@ class Pipeline {
   std::unique_ptr<EkfFusion> fusion_;          // set when fusion.enabled
   Trajectory fused_;                           // the EKF's camera poses, one per frame
   std::optional<Pose> T_map3dlm_fusion_;       // 3DLM: the fusion map's origin in 3DLM's map
+  std::unique_ptr<DynamicStage> dynamic_;      // set when dynamic.enabled
+  std::vector<DynamicRecord> dynamic_records_;
+  // the front end's camera poses so far
+  const Trajectory& front_end_trajectory() const;
 };
 
 }  // namespace rgbdlab::slam
