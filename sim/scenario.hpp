@@ -39,6 +39,9 @@ struct ScenarioConfig {
   SensorSetup sensor;
   RigConfig rig;
   RobotConfig robot;  ///< Used when rig.type is robot.
+  /// False takes the scene's dynamic objects (the walking people) out: the same run with
+  /// nobody in the room.
+  bool dynamic_objects = true;
 
   std::optional<std::string> Validate() const;
   template <typename Archive>
@@ -49,6 +52,7 @@ struct ScenarioConfig {
     a->Visit(RGBDLAB_NVP(sensor));
     a->Visit(RGBDLAB_NVP(rig));
     a->Visit(RGBDLAB_NVP(robot));
+    a->Visit(RGBDLAB_NVP(dynamic_objects));
   }
 };
 

@@ -26,6 +26,9 @@ int FramesOver(double duration_s, double hz) {
 Simulator::Simulator(ScenarioConfig config, int threads) : config_(std::move(config)) {
   if (const auto error = config_.Validate()) throw std::invalid_argument(*error);
   scene_ = scenes::LoadScene(config_.scene);
+  if (!config_.dynamic_objects) {
+    std::erase_if(scene_.objects, [](const scenes::SceneObject& o) { return o.dynamic; });
+  }
   world_ = std::make_unique<WorldModel>(scene_);
   kinect_ = std::make_unique<KinectSensor>(config_.sensor.kinect, *world_, threads);
   stride_ = static_cast<int>(
