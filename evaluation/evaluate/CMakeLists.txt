@@ -5,6 +5,7 @@ rgbdlab_add_library(evaluation_evaluate
     frames_csv.cpp
     loops_csv.cpp
     covariance_csv.cpp
+    dynamic_csv.cpp
     evaluate.cpp
     evaluation_output.cpp
   DEPS rgbdlab::core rgbdlab::evaluation_metrics nlohmann_json::nlohmann_json

@@ -399,6 +399,15 @@ Evaluation EvaluateWithTruth(const std::string& dataset_dir,
     evaluation.fusion = ComputeFusionStats(*covariance, truth_body, config.ate);
   }
 
+  // the elimination's detections and masks against the truth labels
+  if (result.dynamic) {
+    const std::string objects = PathIn(dataset_dir, "objects.yaml");
+    evaluation.dynamic =
+        ScoreDynamic(dataset_dir,
+                     *result.dynamic,
+                     fs::exists(objects) ? ReadDynamicIds(objects) : std::vector<int>{});
+  }
+
   // the map frame: a result may say it (RESULT/result.json)
   const std::string map_frame =
       config.map_frame == "auto" && !result.map_frame.empty() ? result.map_frame : config.map_frame;
@@ -502,6 +511,7 @@ Evaluation EvaluateFolders(const std::string& dataset_dir,
   if (fs::exists(loops_path)) result.loops = ReadLoopsCsv(loops_path);
   const std::string covariance_path = PathIn(result_dir, "covariance.csv");
   if (fs::exists(covariance_path)) result.covariance = ReadCovarianceCsv(covariance_path);
+  if (fs::exists(PathIn(result_dir, "dynamic.csv"))) result.dynamic = ReadDynamicResult(result_dir);
   const std::string result_json = PathIn(result_dir, "result.json");
   if (config.map_frame == "auto" && fs::exists(result_json)) {
     const auto j = nlohmann::json::parse(io::ReadTextFile(result_json), nullptr, false);

@@ -38,6 +38,7 @@
 #include "core/nvp.hpp"
 #include "core/types.hpp"
 #include "evaluation/evaluate/covariance_csv.hpp"
+#include "evaluation/evaluate/dynamic_csv.hpp"
 #include "evaluation/evaluate/frames_csv.hpp"
 #include "evaluation/evaluate/loops_csv.hpp"
 #include "evaluation/metrics/ate.hpp"
@@ -110,6 +111,9 @@ struct Evaluation {
   /// The EKF's consistency from RESULT/covariance.csv against DATASET/groundtruth_base.txt;
   /// empty when the result has no covariance.csv (a pipeline without the EKF).
   std::optional<FusionStats> fusion;
+  /// The dynamic-object elimination of RESULT/dynamic.csv against truth/labels; empty without
+  /// dynamic.csv (a pipeline without it).
+  std::optional<DynamicStats> dynamic;
   /// The scored map in the world frame, one point per map->distances_m; empty without `map`.
   PointCloud map_points_world;
 };
@@ -159,6 +163,8 @@ struct ResultContents {
   std::optional<std::vector<LoopRow>> loops;
   /// RESULT/covariance.csv; empty without one (a pipeline without the EKF).
   std::optional<std::vector<CovarianceRow>> covariance;
+  /// RESULT/dynamic.csv with its masks; empty without one (a pipeline without elimination).
+  std::optional<std::vector<DynamicRow>> dynamic;
   /// RESULT/result.json's "map_frame" ("world" or "map"), or "" when the result does not say.
   std::string map_frame;
   /// "modelled" when RESULT/clock_model.yaml exists (`rgbdlab run --clock modelled` wrote it),

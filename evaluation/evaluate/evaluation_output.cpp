@@ -37,6 +37,30 @@ nlohmann::json NumberOrNull(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
 
+// metrics.json `dynamic`: the detector's boxes against the true ones (paper 002, Table I), what
+// the elimination removed; -1 (not computed) is null
+nlohmann::ordered_json DynamicToJson(const DynamicStats& d) {
+  const auto value = [](double v) {
+    return v < 0 ? nlohmann::json(nullptr) : NumberOrNull(v);
+  };
+  nlohmann::ordered_json out;
+  out["frames"] = d.detection.frames;
+  out["precision"] = value(d.detection.precision);
+  out["recall"] = value(d.detection.recall);
+  out["map_50"] = value(d.detection.average_precision);
+  out["frame_accuracy"] = value(d.detection.frame_accuracy);
+  out["detector_ms_mean"] = value(d.detector_ms_mean);
+  out["frames_dropped"] = d.frames_dropped;
+  out["static_pixels_masked"] = d.static_pixels_masked;
+  out["static_pixels_masked_share"] = value(d.static_pixels_masked_share);
+  out["dynamic_pixels_mapped"] = d.dynamic_pixels_mapped;
+  out["dynamic_pixels_mapped_share"] = value(d.dynamic_pixels_mapped_share);
+  out["truth_boxes"] = d.detection.truth_boxes;
+  out["detections"] = d.detection.detections;
+  out["true_positives"] = d.detection.true_positives;
+  return out;
+}
+
 }  // namespace
 
 nlohmann::ordered_json EvaluationToJson(const Evaluation& e) {
@@ -119,6 +143,7 @@ nlohmann::ordered_json EvaluationToJson(const Evaluation& e) {
   } else {
     j["fusion"] = nullptr;
   }
+  j["dynamic"] = e.dynamic ? DynamicToJson(*e.dynamic) : nlohmann::ordered_json(nullptr);
   return j;
 }
 

@@ -11,6 +11,7 @@
 
 #include "core/config_io.hpp"
 #include "core/io/file_io.hpp"
+#include "core/io/image_io.hpp"
 #include "core/io/ply_io.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "evaluation/evaluate/covariance_csv.hpp"
@@ -38,6 +39,41 @@ std::string CovarianceCsv(const std::vector<slam::FusionRecord>& records) {
     rows.push_back(row);
   }
   return eval::FormatCovarianceCsv(rows);
+}
+
+// the elimination's records as dynamic.csv's rows, with their masks
+std::vector<eval::DynamicRow> DynamicRows(const std::vector<slam::DynamicRecord>& records) {
+  std::vector<eval::DynamicRow> rows;
+  rows.reserve(records.size());
+  for (const slam::DynamicRecord& r : records) {
+    eval::DynamicRow row;
+    row.stamp_ns = r.stamp_ns;
+    row.dropped = r.dropped;
+    row.masked_pixels = r.masked_pixels;
+    row.detector_ms = r.detector_ms;
+    for (const slam::DetectionBox& b : r.boxes) {
+      row.boxes.push_back({b.x, b.y, b.width, b.height, b.score});
+    }
+    if (r.masked_pixels > 0) row.mask = r.mask;
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// dynamic.csv and a 16-bit PNG (1 = masked) of each frame with masked pixels
+void WriteDynamicFiles(const StagedFolder& folder,
+                       const std::vector<slam::DynamicRecord>& records) {
+  const std::vector<eval::DynamicRow> rows = DynamicRows(records);
+  io::WriteFileAtomic(folder.File("dynamic.csv"), FormatDynamicCsv(rows));
+  fs::create_directories(folder.File("dynamic_masks"));
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].mask.empty()) continue;
+    LabelImage mask;
+    mask.width = records[i].mask_width;
+    mask.height = records[i].mask_height;
+    mask.ids.assign(rows[i].mask.begin(), rows[i].mask.end());
+    io::WriteFileAtomic(folder.File(DynamicMaskPath(rows[i].stamp_ns)), io::EncodeLabelPng(mask));
+  }
 }
 
 }  // namespace
@@ -173,6 +209,7 @@ void WriteResultFiles(const StagedFolder& folder,
   if (!estimate.fusion.empty()) {
     io::WriteFileAtomic(folder.File("covariance.csv"), CovarianceCsv(estimate.fusion));
   }
+  if (!estimate.dynamic.empty()) WriteDynamicFiles(folder, estimate.dynamic);
   io::WriteFileAtomic(folder.File("pipeline.yaml"),
                       "# " + config_path + " with every default filled in\n" + SaveYaml(config));
 }
@@ -193,6 +230,11 @@ ResultContents ResultAsWritten(const slam::Estimate& estimate,
   if (estimate.has_backend) result.loops = ParseLoopsCsv(LoopsCsv(estimate.loops), "loops.csv");
   if (!estimate.fusion.empty()) {
     result.covariance = ParseCovarianceCsv(CovarianceCsv(estimate.fusion), "covariance.csv");
+  }
+  if (!estimate.dynamic.empty()) {
+    std::vector<DynamicRow> written = DynamicRows(estimate.dynamic);
+    result.dynamic = ParseDynamicCsv(FormatDynamicCsv(written), "dynamic.csv");
+    for (size_t i = 0; i < written.size(); ++i) (*result.dynamic)[i].mask = written[i].mask;
   }
   return result;
 }

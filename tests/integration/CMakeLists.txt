@@ -18,3 +18,4 @@ add_test(NAME report_paper000_static COMMAND bash ${PROJECT_SOURCE_DIR}/ci/check
 set_tests_properties(report_paper000_static PROPERTIES TIMEOUT 900)
 # the ate and rpe subcommands through the real binary
 rgbdlab_add_test(trajectory_commands_test BINARY DEPS rgbdlab::evaluation_metrics)
+rgbdlab_add_test(dynamic_run_test BINARY DEPS rgbdlab::core)

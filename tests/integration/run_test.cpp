@@ -107,9 +107,10 @@ TEST_F(Run, WritesDatasetAndResultWithMetricsDeterministically) {
 
   const nlohmann::json j =
       nlohmann::json::parse(io::ReadTextFile((out / "result" / "metrics.json").string()));
-  EXPECT_EQ(j.size(), 9u);                    // INTERFACE.md's six, overlap, loop_closures, fusion
+  EXPECT_EQ(j.size(), 10u);  // INTERFACE.md's six, overlap, loop_closures, fusion, dynamic
   EXPECT_TRUE(j["loop_closures"].is_null());  // no back end
   EXPECT_TRUE(j["fusion"].is_null());         // no EKF
+  EXPECT_TRUE(j["dynamic"].is_null());        // no elimination
   EXPECT_EQ(j["overlap"]["pairs"], kFrames - 1);
   EXPECT_TRUE(fs::exists(out / "result" / "map_error.ply"));
   EXPECT_EQ(j["decisions"]["frames"], kFrames);

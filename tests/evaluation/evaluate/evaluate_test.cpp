@@ -332,13 +332,15 @@ TEST(EvaluateFolders, TumLikeDatasetGetsTrajectoryMetricsAndNullMapFields) {
                           "timing",
                           "overlap",
                           "loop_closures",
-                          "fusion"}) {
+                          "fusion",
+                          "dynamic"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  EXPECT_EQ(j.size(), 9u);
+  EXPECT_EQ(j.size(), 10u);
   // no loops.csv: no back end, no loop closures; no covariance.csv: no EKF
   EXPECT_TRUE(j["loop_closures"].is_null());
   EXPECT_TRUE(j["fusion"].is_null());
+  EXPECT_TRUE(j["dynamic"].is_null());  // no dynamic.csv: no elimination
   // no truth depth: no overlap
   EXPECT_THAT(e.overlap_message, HasSubstr("truth/depth"));
   EXPECT_EQ(j["overlap"]["pairs"], 0);
