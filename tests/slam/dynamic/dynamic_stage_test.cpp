@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/slam/config_testing.hpp"
+#include "tests/testing/config_testing.hpp"
 
 namespace rgbdlab::slam {
 namespace {
