@@ -8,6 +8,8 @@ add_executable(rgbdlab
   slam.cpp
   evaluate.cpp
   run.cpp
+  export.cpp
+  record.cpp
 )
 target_link_libraries(rgbdlab PRIVATE
   rgbdlab::core rgbdlab::sim rgbdlab::evaluation_metrics rgbdlab::slam_pipeline rgbdlab::evaluation_evaluate rgbdlab::evaluation_run)

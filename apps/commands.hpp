@@ -20,5 +20,7 @@ int SweepMain(const CommandArgs& args);
 int ReportMain(const CommandArgs& args);
 int RenderMain(const CommandArgs& args);
 int CalibrateMain(const CommandArgs& args);
+int ExportMain(const CommandArgs& args);
+int RecordMain(const CommandArgs& args);
 
 }  // namespace rgbdlab::apps

@@ -22,8 +22,12 @@ constexpr Command kCommands[] = {
     {"simulate",
      "run a scenario and write a TUM dataset folder with truth",
      rgbdlab::apps::SimulateMain},
-    {"ate", "absolute trajectory error, as TUM evaluate_ate.py", rgbdlab::apps::AteMain},
-    {"rpe", "relative pose error, as TUM evaluate_rpe.py --fixed_delta", rgbdlab::apps::RpeMain},
+    {"ate",
+     "absolute trajectory error, as TUM evaluate_ate.py (or --preset evo)",
+     rgbdlab::apps::AteMain},
+    {"rpe",
+     "relative pose error, as TUM evaluate_rpe.py --fixed_delta (or --preset evo)",
+     rgbdlab::apps::RpeMain},
     {"slam", "run a SLAM pipeline over a dataset folder", rgbdlab::apps::SlamMain},
     {"evaluate",
      "score a result folder against a dataset folder: metrics.json",
@@ -39,6 +43,10 @@ constexpr Command kCommands[] = {
     {"calibrate",
      "fit the modelled clock's unit costs on this machine",
      rgbdlab::apps::CalibrateMain},
+    {"export",
+     "write a dataset for another system: tum, orbslam2, rtabmap, fakenect",
+     rgbdlab::apps::ExportMain},
+    {"record", "record a Kinect v1 (libfreenect) into a dataset folder", rgbdlab::apps::RecordMain},
 };
 
 void PrintUsage(std::FILE* out) {

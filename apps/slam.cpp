@@ -2,6 +2,7 @@
 // folder.
 
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 #include "apps/progress.hpp"
 #include "core/config_io.hpp"
 #include "core/io/dataset.hpp"
+#include "core/io/freenect_source.hpp"
 #include "core/io/output_folder.hpp"
 #include "evaluation/run/result_folder.hpp"
 #include "evaluation/run/run_loop.hpp"
@@ -28,14 +30,32 @@ const std::vector<OptionSpec> kOptions = {
      true,
      true,
      "override a config key, e.g. --set mapper_3dlm.icp.max_iterations=50"},
+    {"--source",
+     "",
+     true,
+     false,
+     "where frames come from: a DATASET folder (the positional), or freenect (a Kinect v1)"},
+    {"--frames", "", true, false, "with --source freenect: frames to process (default: all)"},
 };
+
+// a device by its name, else a dataset folder (its fallbacks printed as warnings)
+std::unique_ptr<io::FrameSource> OpenSource(const std::string& name, const Args& args) {
+  if (name == "freenect") {
+    return std::make_unique<io::FreenectSource>(0, args.GetCount("--frames", 0, 0, 100'000'000));
+  }
+  auto reader = std::make_unique<io::DatasetReader>(name);
+  for (const std::string& warning : reader->warnings()) {
+    std::fprintf(stderr, "rgbdlab slam: warning: %s\n", warning.c_str());
+  }
+  return reader;
+}
 
 }  // namespace
 
 int SlamMain(const CommandArgs& argv) {
   const std::string synopsis =
-      "rgbdlab slam DATASET -c PIPELINE.yaml -o RESULT [--set key=value]...";
-  const auto args = ParseArgs(argv, kOptions, 1, 1);
+      "rgbdlab slam DATASET|--source freenect -c PIPELINE.yaml -o RESULT [--set key=value]...";
+  const auto args = ParseArgs(argv, kOptions, 0, 1);
   if (!args) {
     std::printf(
         "%s",
@@ -64,16 +84,24 @@ int SlamMain(const CommandArgs& argv) {
   if (!config_path) throw std::invalid_argument("-c PIPELINE.yaml is required (see --help)");
   const auto output = args->Get("-o");
   if (!output) throw std::invalid_argument("-o RESULT is required (see --help)");
-  const std::string dataset = args->positionals[0];
-  io::CheckOutputFolder(*output, io::OutputKind::kResult, {dataset}, {*config_path});
+  // the frame source: a dataset folder, or a device
+  const std::string source_name =
+      args->Get("--source").value_or(args->positionals.empty() ? "" : args->positionals[0]);
+  if (source_name.empty())
+    throw std::invalid_argument("DATASET or --source is required (see --help)");
+  if (args->Has("--source") && !args->positionals.empty() && args->positionals[0] != source_name) {
+    throw std::invalid_argument("give DATASET or --source, not both");
+  }
+  const bool device = source_name == "freenect";
+  io::CheckOutputFolder(*output,
+                        io::OutputKind::kResult,
+                        device ? std::vector<std::string>{} : std::vector{source_name},
+                        {*config_path});
 
-  // load the pipeline config with the command line's overrides, then open the dataset
+  // load the pipeline config with the command line's overrides, then open the source
   const auto config = LoadYaml<slam::PipelineConfig>(*config_path, args->GetAll("--set"));
   slam::Pipeline pipeline(config);
-  io::DatasetReader reader(dataset);
-  for (const std::string& warning : reader.warnings()) {
-    std::fprintf(stderr, "rgbdlab slam: warning: %s\n", warning.c_str());
-  }
+  const std::unique_ptr<io::FrameSource> source = OpenSource(source_name, *args);
   eval::StagedFolder result(*output, io::OutputKind::kResult);
 
   // run: every frame of the dataset through the pipeline
@@ -83,9 +111,9 @@ int SlamMain(const CommandArgs& argv) {
     if (!progress) progress.emplace("slam: frames", expected);
     progress->Update(done);
   };
-  const eval::RunResult run = eval::RunPipeline(reader, pipeline, options);
+  const eval::RunResult run = eval::RunPipeline(*source, pipeline, options);
   if (progress) progress->Finish();
-  if (run.frames.empty()) throw std::runtime_error(reader.folder() + ": the dataset has no frames");
+  if (run.frames.empty()) throw std::runtime_error(source_name + ": the source gave no frames");
 
   // the result folder of INTERFACE.md
   eval::WriteResultFiles(result, run.estimate, run.frames, config, *config_path);

@@ -8,6 +8,7 @@ packages=(
   opencv-data libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libsqlite3-dev sqlite3 libpng-dev zlib1g-dev
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   python3 python3-matplotlib python3-numpy
+  libfreenect-dev libfreenect-bin python3-open3d python3-yaml
 )
 missing=()
 for p in "${packages[@]}"; do

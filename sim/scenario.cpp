@@ -21,10 +21,22 @@ std::optional<std::string> SensorSetup::Validate() const {
   return std::nullopt;
 }
 
+std::optional<std::string> DatasetSetup::Validate() const {
+  if (!(start_time >= 0.0 && start_time < 1e10)) {
+    return "dataset.start_time must be a number of seconds in [0, 1e10)";
+  }
+  return std::nullopt;
+}
+
+TimestampNs DatasetSetup::start_ns() const {
+  return std::llround(start_time * 1e6) * 1000;
+}
+
 std::optional<std::string> ScenarioConfig::Validate() const {
   if (scene.empty()) return "scenario key 'scene' is required (path of a scene YAML file)";
   if (frames < 0) return "ScenarioConfig::frames must be >= 0";
   if (auto e = sensor.Validate()) return e;
+  if (auto e = dataset.Validate()) return e;
   if (auto e = rig.Validate()) return "rig: " + *e;
   if (rig.type == "robot") {
     if (auto e = robot.Validate()) return "robot: " + *e;

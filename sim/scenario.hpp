@@ -31,6 +31,22 @@ struct SensorSetup {
   }
 };
 
+/// The `dataset:` block: how the written dataset is stamped.
+struct DatasetSetup {
+  /// Stamp of the first frame [s]: 0, or a Unix time such as 1311868164.363181 for tools that
+  /// expect one (ROS, RTAB-Map); rounded to the microsecond. The simulation itself runs from 0.
+  /// @pre finite, in [0, 1e10).
+  double start_time = 0.0;
+
+  std::optional<std::string> Validate() const;
+  /// start_time in nanoseconds, rounded to the microsecond.
+  TimestampNs start_ns() const;
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(RGBDLAB_NVP(start_time));
+  }
+};
+
 /// A whole scenario file.
 struct ScenarioConfig {
   std::string scene;       ///< Scene YAML, relative to the scenario file (or absolute).
@@ -42,6 +58,7 @@ struct ScenarioConfig {
   /// False takes the scene's dynamic objects (the walking people) out: the same run with
   /// nobody in the room.
   bool dynamic_objects = true;
+  DatasetSetup dataset;
 
   std::optional<std::string> Validate() const;
   template <typename Archive>
@@ -53,6 +70,7 @@ struct ScenarioConfig {
     a->Visit(RGBDLAB_NVP(rig));
     a->Visit(RGBDLAB_NVP(robot));
     a->Visit(RGBDLAB_NVP(dynamic_objects));
+    a->Visit(RGBDLAB_NVP(dataset));
   }
 };
 

@@ -87,6 +87,7 @@ io::DatasetCalibration Simulator::calibration() const {
   c.rgb_intrinsics = k.rgb_intrinsics;
   c.depth_registered = k.register_depth;
   c.T_rgb_ir = k.T_ir_rgb.inverse();
+  c.baseline_m = k.projector_baseline_m;
   const Pose T_body_kinect = robot_ ? robot_->T_body_kinect() : config_.rig.T_body_kinect;
   c.T_base_camera = T_body_kinect * kinect_->T_ir_camera();
   return c;
@@ -128,7 +129,7 @@ std::optional<Frame> Simulator::Next() {
 
   SensorFrame& s = frame.sensors;
   s.index = static_cast<std::uint64_t>(next_);
-  s.stamp_ns = t_ns;
+  s.stamp_ns = config_.dataset.start_ns() + t_ns;
   s.intrinsics = capture.intrinsics;
   s.depth = std::move(capture.depth);
   s.rgb = std::move(capture.rgb);

@@ -33,7 +33,7 @@ class Simulator {
 
   /// Frames the run will emit, or 0 when only the rig knows (a robot on its path).
   int expected_frames() const { return expected_frames_; }
-  /// Sensor time of kept frame j [ns].
+  /// Sensor time of kept frame j since the start [ns] (its stamp less dataset.start_time).
   TimestampNs FrameTimeNs(int j) const;
 
   const ScenarioConfig& config() const { return config_; }

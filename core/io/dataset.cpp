@@ -31,19 +31,21 @@ std::optional<std::string> DatasetCalibration::Validate() const {
   if (auto e = ir_intrinsics.Validate()) return "ir_intrinsics: " + *e;
   if (auto e = rgb_intrinsics.Validate()) return "rgb_intrinsics: " + *e;
   if (!(depth_scale > 0.0)) return "DatasetCalibration::depth_scale must be > 0";
+  if (!(baseline_m > 0.0)) return "DatasetCalibration::baseline_m must be > 0";
   return std::nullopt;
 }
 
 // ---------------------------------------------------------------------------------------------
 // writer
 
-namespace {
-
 std::string CalibrationYaml(const DatasetCalibration& calibration) {
-  return "# rgbdlab dataset calibration (INTERFACE.md)\n" + SaveYaml(calibration);
+  return "%YAML:1.0\n---\n# rgbdlab dataset calibration (INTERFACE.md)\n" + SaveYaml(calibration);
 }
 
-// the calibration that calibration.yaml's YAML gives
+namespace {
+
+// the calibration that calibration.yaml's YAML gives (yaml-cpp ignores the %YAML:1.0 line: a
+// directive it does not know)
 DatasetCalibration ReadCalibration(const YAML::Node& yaml, const std::string& where) {
   DatasetCalibration calibration;
   ReadConfig(yaml, where, &calibration);
@@ -52,11 +54,16 @@ DatasetCalibration ReadCalibration(const YAML::Node& yaml, const std::string& wh
 
 }  // namespace
 
-DatasetWriter::DatasetWriter(std::string path, DatasetCalibration calibration)
+DatasetCalibration LoadDatasetCalibration(const std::string& path) {
+  return ReadCalibration(LoadYamlFile(path), path);
+}
+
+DatasetWriter::DatasetWriter(std::string path, DatasetCalibration calibration, bool with_truth)
     : path_(std::move(path)),
       calibration_(std::move(calibration)),
       recorded_calibration_(ReadCalibration(
-          ParseYaml(CalibrationYaml(calibration_), "calibration.yaml"), "calibration.yaml")) {
+          ParseYaml(CalibrationYaml(calibration_), "calibration.yaml"), "calibration.yaml")),
+      with_truth_(with_truth) {
   if (path_.empty()) throw std::invalid_argument("dataset path is empty");
   while (path_.size() > 1 && path_.back() == '/') path_.pop_back();
   CheckOutputFolder(path_, OutputKind::kDataset);
@@ -65,6 +72,7 @@ DatasetWriter::DatasetWriter(std::string path, DatasetCalibration calibration)
   std::error_code ec;
   fs::remove_all(staging_, ec);
   for (const char* sub : {"rgb", "depth", "truth/depth", "truth/labels"}) {
+    if (!with_truth_ && std::string(sub).rfind("truth", 0) == 0) continue;
     fs::create_directories(fs::path(staging_) / sub, ec);
     if (ec) throw std::runtime_error(staging_ + ": cannot create folder: " + ec.message());
   }
@@ -138,10 +146,13 @@ void DatasetWriter::Finish() {
   };
   WriteFile("rgb.txt", list("color", rgb_lines_));
   WriteFile("depth.txt", list("depth", depth_lines_));
-  WriteFile("groundtruth.txt",
-            FormatTumTrajectory(truth_camera_, "true pose of the depth camera in the world frame"));
-  WriteFile("groundtruth_base.txt",
-            FormatTumTrajectory(truth_base_, "true pose of the robot base in the world frame"));
+  if (with_truth_) {
+    WriteFile(
+        "groundtruth.txt",
+        FormatTumTrajectory(truth_camera_, "true pose of the depth camera in the world frame"));
+    WriteFile("groundtruth_base.txt",
+              FormatTumTrajectory(truth_base_, "true pose of the robot base in the world frame"));
+  }
   if (!odometry_.empty()) {
     WriteFile("odometry.txt", FormatTumTrajectory(odometry_, "robot base from wheel odometry"));
   }
@@ -202,18 +213,11 @@ std::vector<ImageEntry> ReadImageList(const std::string& path) {
   return entries;
 }
 
-namespace {
-
-constexpr TimestampNs kMaxAssociationNs = 20'000'000;  // TUM associate.py --max_difference 0.02
-
-// index of the stamp nearest to t in sorted stamps, or -1 if none lies within kMaxAssociationNs
-long Nearest(const std::vector<TimestampNs>& stamps, TimestampNs t) {
-  const std::optional<NearestStamp> nearest = NearestInTime(stamps, t);
-  if (!nearest || nearest->difference_ns > kMaxAssociationNs) return -1;
+long NearestWithin(const std::vector<TimestampNs>& stamps, TimestampNs t_ns, TimestampNs max_ns) {
+  const std::optional<NearestStamp> nearest = NearestInTime(stamps, t_ns);
+  if (!nearest || nearest->difference_ns > max_ns) return -1;
   return static_cast<long>(nearest->index);
 }
-
-}  // namespace
 
 DatasetReader::DatasetReader(std::string folder) : folder_(std::move(folder)) {
   const fs::path root(folder_);
@@ -230,7 +234,7 @@ DatasetReader::DatasetReader(std::string folder) : folder_(std::move(folder)) {
   const fs::path calibration = root / "calibration.yaml";
   calibration_ = DatasetCalibration::TumDefault();
   if (fs::exists(calibration)) {
-    calibration_ = ReadCalibration(LoadYamlFile(calibration.string()), calibration.string());
+    calibration_ = LoadDatasetCalibration(calibration.string());
   } else {
     default_calibration_ = true;
     warnings_.push_back(calibration.string() +
@@ -271,17 +275,18 @@ std::optional<SensorFrame> DatasetReader::Next() {
         std::to_string(frame.intrinsics.width) + "x" + std::to_string(frame.intrinsics.height));
   }
   if (!rgb_.empty()) {
-    if (const long i = Nearest(rgb_stamps_, d.stamp_ns); i >= 0) {
+    if (const long i = NearestWithin(rgb_stamps_, d.stamp_ns, kMaxAssociationNs); i >= 0) {
       frame.rgb = ReadRgbPng((root / rgb_[i].file).string());
     }
   }
-  if (const long i = Nearest(odometry_.stamps_ns, d.stamp_ns); i >= 0) {
+  if (const long i = NearestWithin(odometry_.stamps_ns, d.stamp_ns, kMaxAssociationNs); i >= 0) {
     frame.T_odom_body = odometry_.T_parent_body[i];
   }
-  if (const long i = Nearest(localizer_.stamps_ns, d.stamp_ns); i >= 0) {
+  if (const long i = NearestWithin(localizer_.stamps_ns, d.stamp_ns, kMaxAssociationNs); i >= 0) {
     frame.T_map_body_localizer = localizer_.T_parent_body[i];
   }
-  if (const long i = Nearest(accelerometer_.stamps_ns, d.stamp_ns); i >= 0) {
+  if (const long i = NearestWithin(accelerometer_.stamps_ns, d.stamp_ns, kMaxAssociationNs);
+      i >= 0) {
     frame.accel_camera_mps2 = accelerometer_.accel_mps2[i];
   }
   return frame;

@@ -22,6 +22,9 @@ struct DatasetCalibration {
   bool depth_registered = true;      ///< Depth PNGs re-projected into the RGB camera (TUM default).
   Pose T_rgb_ir = Pose::Identity();  ///< Takes IR-camera points into the RGB camera.
   Pose T_base_camera = Pose::Identity();  ///< Pose of the depth PNGs' camera on the body.
+  /// Distance of the IR projector from the IR camera [m] (Kinect v1: 7.5 cm, Khoshelham and
+  /// Elberink 2012): ORB-SLAM2's Camera.bf is this times fx. @pre > 0.
+  double baseline_m = 0.075;
 
   /// Intrinsics of the camera that the depth PNGs are expressed in.
   const CameraIntrinsics& depth_intrinsics() const {
@@ -40,8 +43,25 @@ struct DatasetCalibration {
     a->Visit(RGBDLAB_NVP(depth_registered));
     a->Visit(RGBDLAB_NVP(T_rgb_ir));
     a->Visit(RGBDLAB_NVP(T_base_camera));
+    a->Visit(RGBDLAB_NVP(baseline_m));
   }
 };
+
+/// The text of calibration.yaml: a `%YAML:1.0` line and a document start, so that OpenCV's
+/// FileStorage (ORB-SLAM2's and RTAB-Map's reader) opens it, then DatasetCalibration's keys.
+std::string CalibrationYaml(const DatasetCalibration& calibration);
+
+/// Reads a calibration.yaml, with or without the `%YAML:1.0` line (files written before it), and
+/// missing keys at their defaults. @throws std::exception naming the file and key.
+DatasetCalibration LoadDatasetCalibration(const std::string& path);
+
+/// Index of the stamp in sorted `stamps` nearest to `t_ns` (NearestInTime), or -1 when none lies
+/// within `max_ns` (inclusive).
+long NearestWithin(const std::vector<TimestampNs>& stamps, TimestampNs t_ns, TimestampNs max_ns);
+
+/// How far apart DatasetReader lets a depth image and the RGB image, pose or sample paired with it
+/// be [ns] (TUM's associate.py --max_difference 0.02).
+inline constexpr TimestampNs kMaxAssociationNs = 20'000'000;
 
 /// Writes a dataset folder. Everything goes to a staging folder beside `path`, which replaces
 /// `path` only in Finish(): a run that fails halfway leaves an existing dataset untouched. `path`
@@ -51,7 +71,9 @@ class DatasetWriter {
   /// Removes the staging folders that killed runs left beside `path` (io::RemoveStaleStaging).
   /// @throws std::invalid_argument naming `path` if the output rule refuses it;
   ///         std::exception if the staging folder cannot be created.
-  DatasetWriter(std::string path, DatasetCalibration calibration);
+  /// `with_truth` false (a recording of a real device) writes neither groundtruth.txt,
+  /// groundtruth_base.txt nor truth/.
+  DatasetWriter(std::string path, DatasetCalibration calibration, bool with_truth = true);
   ~DatasetWriter();  ///< Removes the staging folder unless Finish() ran.
   DatasetWriter(const DatasetWriter&) = delete;
   DatasetWriter& operator=(const DatasetWriter&) = delete;
@@ -83,6 +105,7 @@ class DatasetWriter {
   DatasetCalibration calibration_;
   DatasetCalibration recorded_calibration_;  ///< As calibration.yaml gives it back.
   bool finished_ = false;
+  bool with_truth_ = true;
   std::vector<std::string> rgb_lines_;
   std::vector<std::string> depth_lines_;
   Trajectory truth_camera_;

@@ -23,6 +23,8 @@ std::vector<const char*> OwnFiles(OutputKind kind) {
       return {"trajectory.txt", "frames.csv", "pipeline.yaml"};
     case OutputKind::kReport:
       return {"report.md"};
+    case OutputKind::kExport:
+      return {};  // exports came with the marker: an unmarked folder is not one
   }
   return {};
 }
@@ -68,6 +70,8 @@ const char* ToString(OutputKind kind) {
       return "result";
     case OutputKind::kReport:
       return "report";
+    case OutputKind::kExport:
+      return "export";
   }
   return "?";
 }
@@ -120,7 +124,13 @@ void CheckOutputFolder(const std::string& output,
                                 " folder of rgbdlab (its .rgbdlab marker says so), not a " + what +
                                 "; choose another path");
   }
-  for (const char* file : OwnFiles(kind)) {
+  const std::vector<const char*> own = OwnFiles(kind);
+  if (own.empty()) {
+    throw std::invalid_argument("-o " + output + ": is a folder that rgbdlab did not write (no " +
+                                kOutputMarker + " marker); rgbdlab replaces only an " + what +
+                                " it wrote (choose a new path or remove it)");
+  }
+  for (const char* file : own) {
     if (!fs::exists(fs::path(output) / file, ec)) {
       throw std::invalid_argument("-o " + output + ": is a folder that rgbdlab did not write (no " +
                                   kOutputMarker + " marker, no " + file +

@@ -17,12 +17,13 @@ enum class OutputKind {
   kDataset,  ///< `simulate` (and `run`'s RUN/dataset): depth.txt, calibration.yaml, meta.json.
   kResult,   ///< `slam` (and `run`'s RUN/result): trajectory.txt, frames.csv, pipeline.yaml.
   kReport,   ///< `report`: report.md.
+  kExport,   ///< `export`: another system's layout (its marker alone tells it).
 };
 
 /// The marker file's name inside every folder rgbdlab writes.
 inline constexpr const char* kOutputMarker = ".rgbdlab";
 
-/// "dataset", "result" or "report": the word the marker file holds.
+/// "dataset", "result", "report" or "export": the word the marker file holds.
 const char* ToString(OutputKind kind);
 
 /// Refuses `output` unless it is a new path, an empty folder, or a folder of `kind` that rgbdlab

@@ -82,11 +82,7 @@ std::string FormatNsAsSeconds(TimestampNs ns) {
                 negative ? "-" : "",
                 static_cast<unsigned long long>(abs_ns / 1'000'000'000),
                 static_cast<unsigned long long>(abs_ns % 1'000'000'000));
-  std::string text(buffer);
-  // trim trailing zeros, keeping at least 6 decimals (the TUM convention)
-  const size_t dot = text.find('.');
-  while (text.size() > dot + 7 && text.back() == '0') text.pop_back();
-  return text;
+  return buffer;
 }
 
 namespace {

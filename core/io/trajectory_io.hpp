@@ -37,7 +37,8 @@ void WriteTumTrajectory(const std::string& path,
 /// @return false if the text is not a number or lies beyond int64 nanoseconds (+-292 years).
 bool ParseSecondsToNs(const std::string& text, TimestampNs* out);
 
-/// Formats nanoseconds as decimal seconds with at least 6 decimals (more where needed).
+/// Formats nanoseconds as decimal seconds with 9 decimals, exact and of one width for stamps of
+/// one magnitude ("1305031102.175304000", "0.033333333"): every stamp rgbdlab writes.
 std::string FormatNsAsSeconds(TimestampNs ns);
 
 }  // namespace rgbdlab::io

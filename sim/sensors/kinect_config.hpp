@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "core/kinect_disparity.hpp"
 #include "core/nvp.hpp"
 #include "core/types.hpp"
 
@@ -25,12 +26,15 @@ namespace rgbdlab::sim {
 struct KinectQuantisationConfig {
   bool enabled = true;  ///< Snap depth to the raw-disparity grid and to whole millimetres.
   /// Step of 1/Z per raw disparity unit [1/m] ([OpenNI]: 1/8 px over f*b). @pre > 0.
-  double step_inv_m = 2.894e-3;
+  double step_inv_m = KinectDisparityLaw{}.step_inv_m;
   /// 1/Z at raw disparity 0 [1/m]; 1/Z = offset_inv_m - raw * step_inv_m ([Burrus]). @pre > 0.
-  double offset_inv_m = 3.3309495161;
+  double offset_inv_m = KinectDisparityLaw{}.offset_inv_m;
   /// Raw value that means "no measurement" (2^11 - 1); valid raws are [0, raw_invalid). @pre > 0.
-  int raw_invalid = 2047;
+  int raw_invalid = KinectDisparityLaw{}.raw_invalid;
   bool round_to_mm = true;  ///< Report whole millimetres ([OpenNI] depth maps are uint16 mm).
+
+  /// The law with these constants (core/kinect_disparity.hpp).
+  KinectDisparityLaw law() const { return {step_inv_m, offset_inv_m, raw_invalid}; }
 
   std::optional<std::string> Validate() const;
   template <typename Archive>

@@ -92,9 +92,7 @@ inline double InverseDepthSigma(double sigma_z_m, double z_m) {
 /// The raw disparity of an inverse depth [1/m], rounded half away from zero; may be outside
 /// [0, raw_invalid).
 inline long RawDisparity(const KinectQuantisationConfig& q, double inv_depth_per_m) {
-  const double raw = (q.offset_inv_m - inv_depth_per_m) * (1.0 / q.step_inv_m);
-  if (!(std::abs(raw) < 1e15)) return raw > 0.0 ? q.raw_invalid : -1;
-  return static_cast<long>(raw < 0.0 ? raw - 0.5 : raw + 0.5);
+  return RawDisparityOf(q.law(), inv_depth_per_m);
 }
 
 /// RawDisparity(), or `raw_invalid` where that is outside [0, raw_invalid): without a branch, so
@@ -111,11 +109,7 @@ inline int RawDisparityOrInvalid(const KinectQuantisationConfig& q, double inv_d
 /// The depth [m] the device reports for a raw disparity in [0, raw_invalid) (whole millimetres
 /// when `round_to_mm`), or 0 when its inverse depth is not positive.
 inline double DepthOfRawDisparity(const KinectQuantisationConfig& q, long raw) {
-  const double inv = q.offset_inv_m - static_cast<double>(raw) * q.step_inv_m;
-  if (!(inv > 0.0)) return 0.0;
-  const double z_m = 1.0 / inv;
-  // whole millimetres, half up (z > 0)
-  return q.round_to_mm ? static_cast<double>(static_cast<long>(z_m * 1000.0 + 0.5)) * 1e-3 : z_m;
+  return rgbdlab::DepthOfRawDisparity(q.law(), raw, q.round_to_mm);
 }
 
 /// Snaps an inverse depth [1/m] to the raw 11-bit disparity grid and returns the depth [m] the

@@ -19,3 +19,7 @@ set_tests_properties(report_paper000_static PROPERTIES TIMEOUT 900)
 # the ate and rpe subcommands through the real binary
 rgbdlab_add_test(trajectory_commands_test BINARY DEPS rgbdlab::evaluation_metrics)
 rgbdlab_add_test(dynamic_run_test BINARY DEPS rgbdlab::core)
+# a simulated run through the real libfreenect under fakenect (Debian libfreenect-bin)
+rgbdlab_add_test(fakenect_test BINARY DEPS rgbdlab::core)
+pkg_get_variable(freenect_libdir libfreenect libdir)
+target_compile_definitions(fakenect_test PRIVATE FAKENECT_LIBDIR="${freenect_libdir}/fakenect")

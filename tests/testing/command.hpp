@@ -17,9 +17,9 @@ struct CommandResult {
   std::string output;  ///< stdout and stderr together.
 };
 
-/// Runs `rgbdlab ARGS` through the shell and waits for it.
-inline CommandResult RunRgbdlab(const std::string& args) {
-  const std::string command = std::string(RGBDLAB_BINARY) + " " + args + " 2>&1";
+/// Runs a shell command line (stdout and stderr together) and waits for it.
+inline CommandResult RunShell(const std::string& line) {
+  const std::string command = line + " 2>&1";
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return {-1, "popen failed"};
@@ -28,6 +28,11 @@ inline CommandResult RunRgbdlab(const std::string& args) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+/// Runs `rgbdlab ARGS` through the shell and waits for it.
+inline CommandResult RunRgbdlab(const std::string& args) {
+  return RunShell(std::string(RGBDLAB_BINARY) + " " + args);
 }
 
 }  // namespace rgbdlab::test

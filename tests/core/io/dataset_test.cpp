@@ -171,12 +171,12 @@ TEST(Dataset, BadFilesAreErrorsNamingTheFile) {
     writer.Finish();
   }
   // a truncated depth PNG
-  const std::string png = (dir / "depth/1.000000.png").string();
+  const std::string png = (dir / "depth/1.000000000.png").string();
   const std::string bytes = ReadTextFile(png);
   WriteFileAtomic(png, bytes.substr(0, bytes.size() / 2));
   DatasetReader reader(dir.string());
   EXPECT_THAT([&] { reader.Next(); },
-              testing::ThrowsMessage<std::runtime_error>(testing::HasSubstr("1.000000.png")));
+              testing::ThrowsMessage<std::runtime_error>(testing::HasSubstr("1.000000000.png")));
   // a malformed list line
   WriteFileAtomic((dir / "depth.txt").string(), "# x\n1.0\n");
   EXPECT_THAT([&] { DatasetReader again(dir.string()); },

@@ -26,7 +26,9 @@ TEST(ParseSecondsToNs, IsExactForTumStamps) {
   ASSERT_TRUE(ParseSecondsToNs("-0.5", &ns));
   EXPECT_EQ(ns, -500000000);
   EXPECT_FALSE(ParseSecondsToNs("abc", &ns));
-  EXPECT_EQ(FormatNsAsSeconds(1305031102175304000), "1305031102.175304");
+  EXPECT_EQ(FormatNsAsSeconds(1305031102175304000), "1305031102.175304000");
+  EXPECT_EQ(FormatNsAsSeconds(0), "0.000000000");
+  EXPECT_EQ(FormatNsAsSeconds(-500000000), "-0.500000000");
   EXPECT_EQ(FormatNsAsSeconds(33333333), "0.033333333");
 }
 
