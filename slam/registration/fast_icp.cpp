@@ -163,11 +163,13 @@ IcpTarget::IcpTarget(const OrganizedCloud& cloud,
       cloud.surface_points.size() != cloud.points.size()) {
     throw std::invalid_argument("IcpTarget: the organised cloud does not match the intrinsics");
   }
-  // the pixels with a normal, at their surface points (the terraces of the disparity smoothed),
-  // in pixel order: each row's count, their prefix sums, then the rows filled in parallel
+  // the pixels with a normal, at their measured points, in pixel order: each row's count, their
+  // prefix sums, then the rows filled in parallel. Not the window-smoothed surface points: where a
+  // window spans a crease or an edge they leave the surface, and the alignment's minimum with them
+  // (8x the rotation error on exact depth, a pitch drift of 1.2 degrees per lap of the omni loop)
   const int W = cloud.width;
   const auto has_normal = [&](size_t i) {
-    return !cloud.normals[i].isZero() && cloud.surface_points[i].allFinite();
+    return !cloud.normals[i].isZero() && cloud.points[i].allFinite();
   };
   std::vector<int> row_start(static_cast<size_t>(cloud.height) + 1, 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, cloud.height), [&](const auto& rows) {
@@ -192,7 +194,7 @@ IcpTarget::IcpTarget(const OrganizedCloud& cloud,
           continue;
         }
         pixel_index_[i] = k;
-        points_[k] = cloud.surface_points[i];
+        points_[k] = cloud.points[i];
         normals_[k] = cloud.normals[i];
         ++k;
       }

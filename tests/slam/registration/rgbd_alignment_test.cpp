@@ -1,5 +1,6 @@
 #include "slam/registration/rgbd_alignment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -34,6 +35,8 @@ constexpr double kHandRoundingM = 1e-7;
 // stopping steps of the truth
 constexpr double kNoiselessTransTolM = 0.001;
 constexpr double kNoiselessRotTolDeg = 0.05;
+// a target point of exact depth is its pixel's true point to double rounding [m]
+constexpr double kExactPointTolM = 1e-9;
 // the free direction counts as held when the estimate along it is this close to where it
 // should be [m], and as free when it is this far from the truth [m]
 constexpr double kHeldTolM = 0.002;
@@ -232,6 +235,28 @@ TEST_P(AlignRgbdRecovers, AKnownMotionInABoxRoomFromAPerturbedGuess) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Motions, AlignRgbdRecovers, ::testing::Values(0, 1, 2));
+
+// the target lies on the surface the camera saw: on exact depth (the noiseless Kinect's depth is
+// the ray's true depth) every target point is its pixel's true 3D point, at the room's creases
+// too, where a target smoothed over the normals' window would leave the surface
+TEST(AlignRgbd, TheTargetIsTheSurfaceSeenAcrossCreases) {
+  const SensorFrame frame = BoxRoomKinect().Capture(BoxRoomCamera());
+  const IcpTarget target = TargetOf(frame);
+  const CameraIntrinsics& K = frame.intrinsics;
+  int checked = 0;
+  double max_error_m = 0.0;
+  for (int v = 0; v < K.height; ++v) {
+    for (int u = 0; u < K.width; ++u) {
+      const int k = target.PointAt(u, v);
+      if (k < 0) continue;
+      const Eigen::Vector3d truth = BackProject(K, u, v, frame.depth.at(u, v));
+      max_error_m = std::max(max_error_m, (target.points()[k] - truth).norm());
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, K.width * K.height * 8 / 10);
+  EXPECT_LT(max_error_m, kExactPointTolM);
+}
 
 TEST(AlignRgbd, IsIndependentOfThreadCount) {
   const Pose truth = Motion({0.04, -0.01, 0.03}, {0.1, 1.0, 0.2}, 3.0);
