@@ -4,8 +4,8 @@
 # bionic pipeline with the back end. A front end that slides along the corridor's axis, or loses
 # the turn, fails it. Paths are relative to the repository root.
 #
-# Each threshold is a margin beyond the value measured when it was set (`measured`, 2026-12-21,
-# commit 7a1a6c0, Release); the run is
+# Each threshold is a margin beyond the value measured when it was set (`measured`, 2026-12-25,
+# the target of measured points, Release); the run is
 # deterministic, so the margins absorb compiler and library floating point and small simulator
 # changes. When a change improves a metric on purpose, move the threshold and the measured value
 # together, with the reason in the commit.
@@ -13,6 +13,6 @@ run:
   scenario: scenes/scenarios/corridor_walk.yaml
   pipeline: slam/configs/rgbd_slam_bionic.yaml
 thresholds:                          # metrics.json fields, dotted
-  ate.rmse_m:             {max: 0.025, measured: 0.0166205}   # +50 %
-  map.fscore:             {min: 0.77, measured: 0.851562}   # -10 %
+  ate.rmse_m:             {max: 0.021, measured: 0.0140126}   # +50 %
+  map.fscore:             {min: 0.77, measured: 0.851573}   # -10 %
   decisions.accepted_pct: {min: 95, measured: 100.0}
